@@ -1,0 +1,177 @@
+"""The ``zoopraxis`` command: one subcommand per stage.
+
+Exit codes: 0 ok, 1 failed, 2 bad usage or bad input (one line on stderr naming the input).
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from zoopraxis.errors import ZoopraxisError
+
+log = logging.getLogger("zoopraxis")
+
+app = typer.Typer(
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    no_args_is_help=True,
+    help="Bring animals in pictures to life.\n\nExample: zoopraxis order masks/ --plot graph.png",
+)
+eval_app = typer.Typer(no_args_is_help=True, help="Evaluations on real data.")
+app.add_typer(eval_app, name="eval")
+
+
+class Cycle(str, Enum):
+    auto = "auto"
+    half = "half"
+    full = "full"
+
+
+class Schedule(str, Enum):
+    default = "default"
+    paper = "paper"
+
+
+def _read_aux(path: Path | None):
+    from zoopraxis.io import read_auxiliary
+
+    return read_auxiliary(path) if path is not None else None
+
+
+@app.command()
+def order(
+    source: Path = typer.Argument(..., help="A project folder or a folder of mask PNGs (id = file stem)."),
+    cycle: Cycle = typer.Option(Cycle.auto, help="Half cycle (open path), full cycle (loop), or decide from the data."),
+    seed: int = typer.Option(0, help="Seed of the annealing."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Where to write motion.json (default: SOURCE/out/motion.json for a project, ./motion.json otherwise)."),
+    plot: Optional[Path] = typer.Option(None, help="Draw the snapshot graph, motion path, outliers and spanning tree to this PNG."),
+    points: int = typer.Option(100, help="Contour points per snapshot."),
+    rotation_invariant: bool = typer.Option(False, help="Shape context angles relative to the contour tangent."),
+    aux: Optional[Path] = typer.Option(None, help="JSON file of auxiliary contours: {id: [{label, xy}]}."),
+    schedule: Schedule = typer.Option(Schedule.default, help="Annealing schedule: ours, or the paper's Appendix A."),
+) -> None:
+    """Order the snapshots of SOURCE into a motion cycle and write motion.json.
+
+    Example: zoopraxis order ../shared/data/muybridge/horse_gallop --json motion.json --plot graph.png
+    """
+    from zoopraxis.pipeline import order_folder
+
+    is_project = (source / "masks").is_dir()
+    if json_out is None:
+        json_out = source / "out" / "motion.json" if is_project else Path("motion.json")
+    result, masks = order_folder(
+        source, cycle=cycle.value, seed=seed, n_points=points,
+        rotation_invariant=rotation_invariant, auxiliary=_read_aux(aux),
+        paper_schedule=schedule is Schedule.paper,
+    )
+    from zoopraxis.io import atomic_write_bytes, atomic_write_json
+
+    png = None
+    if plot is not None:
+        from zoopraxis.viz import render_graph_png
+
+        png = render_graph_png(result, masks)
+    atomic_write_json(json_out, result.to_json())
+    if png is not None:
+        atomic_write_bytes(plot, png)
+    _summary(result, json_out, plot)
+
+
+def _summary(result, json_out: Path, plot: Path | None) -> None:
+    how = ""
+    if result.decision is not None:
+        how = f" (auto, confidence {result.decision.confidence:.2f}, tour/path {result.decision.statistic:.3f})"
+    typer.echo(f"cycle:     {result.cycle}{how}")
+    typer.echo(f"order:     {' '.join(result.order)}  ({len(result.order)} of {len(result.ids)})")
+    typer.echo(f"outliers:  {' '.join(result.outliers) or '-'}")
+    typer.echo(f"extremes:  {' '.join(result.extremes)}")
+    e = result.energy
+    typer.echo(f"energy:    {e.total:.4f} (local {e.local:.4f}, uniformity {e.uniformity:.4f}, distinction {e.distinction:.4f})")
+    typer.echo(f"converged: {'yes' if result.converged else 'NO (restarts disagree; try another seed)'}")
+    typer.echo(f"wrote:     {json_out}" + (f", {plot}" if plot else ""))
+
+
+@app.command()
+def demo(out: Path = typer.Option(Path("demo-out"), help="Folder for the results.")) -> None:
+    """Run the pipeline on the sample shipped inside the package (Muybridge's gallop).
+
+    Until rendering lands this orders the 13 silhouettes and writes motion.json and graph.png.
+    """
+    from importlib.resources import as_file, files
+
+    from zoopraxis.io import atomic_write_bytes, atomic_write_json
+    from zoopraxis.pipeline import order_folder
+    from zoopraxis.viz import render_graph_png
+
+    with as_file(files("zoopraxis") / "data" / "horse_gallop") as sample:
+        result, masks = order_folder(sample, cycle="auto", seed=0)
+    png = render_graph_png(result, masks)
+    atomic_write_json(out / "motion.json", result.to_json())
+    atomic_write_bytes(out / "graph.png", png)
+    _summary(result, out / "motion.json", out / "graph.png")
+
+
+@eval_app.command("order")
+def eval_order(
+    dirs: list[Path] = typer.Argument(..., help="Sequence folders with masks/ and cycle.json."),
+    draws: int = typer.Option(20, help="Random draws per sequence."),
+    seed: int = typer.Option(0, help="Seed of the draws."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
+) -> None:
+    """Score our ordering and every baseline on sequences with a known cycle (DESIGN.md protocol).
+
+    Example: zoopraxis eval order ../shared/data/muybridge/horse_gallop ../shared/data/davis/flamingo
+    """
+    from zoopraxis.eval.order import evaluate_order, format_table
+
+    report = evaluate_order(dirs, draws=draws, seed=seed, progress=lambda s: typer.echo(s, err=True))
+    typer.echo(format_table(report))
+    if json_out is not None:
+        from zoopraxis.io import atomic_write_json
+
+        atomic_write_json(json_out, report)
+
+
+@eval_app.command("bullseye")
+def eval_bullseye(
+    root: Path = typer.Argument(Path("../shared/data/mpeg7"), help="MPEG-7 CE-Shape-1 folder (shapes/*.gif)."),
+    classes: int = typer.Option(0, help="Use only the first N classes (0 = all 70)."),
+    one_to_one: int = typer.Option(0, help="Also score the one-to-one matching cost on this many queries (0 = skip)."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write the scores to this JSON file."),
+) -> None:
+    """MPEG-7 bullseye retrieval score of our shape-context distance (Belongie et al.: 76.51%).
+
+    Example: zoopraxis eval bullseye ../shared/data/mpeg7
+    """
+    from zoopraxis.eval.bullseye import evaluate_bullseye, format_bullseye
+
+    report = evaluate_bullseye(root, classes=classes or None, one_to_one_queries=one_to_one,
+                               progress=lambda s: typer.echo(s, err=True))
+    typer.echo(format_bullseye(report))
+    if json_out is not None:
+        from zoopraxis.io import atomic_write_json
+
+        atomic_write_json(json_out, report)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: run the app, turning bad input into one line and exit code 2."""
+    logging.basicConfig(level=logging.WARNING, format="zoopraxis: %(message)s")
+    try:
+        app(args=argv, prog_name="zoopraxis", standalone_mode=True)
+    except SystemExit as exc:  # usage errors exit 2 here, --help 0
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    except ZoopraxisError as exc:
+        typer.echo(f"zoopraxis: {exc}", err=True)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,58 @@
+"""Deciding from the data whether a motion is a half cycle or a full cycle.
+
+Xu et al. leave this to the user (section 5, Limitations). In a half cycle (wing flapping)
+the second half retraces the first in mirror, so the snapshots lie along an *open* curve of
+shapes between the two extremes; in a full cycle (walking) they lie around a *loop*.
+
+Test: compare the shortest closed tour through all inliers (T) with the shortest open path
+from one extreme to the other through all of them (P), both by nearest neighbour + 2-opt.
+On a loop, closing the path costs little (T/P near 1, below it for many snapshots); on an
+open curve the tour must come back over the same ground with steps about twice as long
+(T/P up to 2, less with a saturating shape distance). Threshold and spread were set on the
+real sequences in ``../shared/data``: the Muybridge eagle and the flock of birds (half,
+1.17-1.28), the Muybridge gallop, DAVIS elephant and flamingo (full, 1.02-1.15); see
+``zoopraxis eval order``, which reports how often this decision is right.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from zoopraxis.cycle._baselines import _tour_length, tour_order
+
+#: T/P above this reads as a half cycle.
+THRESHOLD = 1.16
+#: Spread of log(T/P) around the threshold that maps to confidence ~0.73 (one unit).
+SPREAD = 0.03
+
+
+@dataclass(frozen=True)
+class CycleDecision:
+    """The half/full decision.
+
+    Attributes
+    ----------
+    cycle : {"half", "full"}
+    confidence : float
+        In [0.5, 1): a logistic function of how far the statistic is from the threshold.
+    statistic : float
+        T / P, closed tour over open path.
+    """
+
+    cycle: str
+    confidence: float
+    statistic: float
+
+
+def decide_cycle(distances: np.ndarray, nodes, a: int, b: int) -> CycleDecision:
+    """Half or full cycle, from the tour-over-path ratio of the inlier snapshots."""
+    d = np.asarray(distances, dtype=np.float64)
+    closed = _tour_length(d, tour_order(d, nodes, a, b, closed=True), True)
+    open_ = _tour_length(d, tour_order(d, nodes, a, b, closed=False), False)
+    ratio = closed / open_
+    z = (np.log(ratio) - np.log(THRESHOLD)) / SPREAD
+    confidence = float(1.0 / (1.0 + np.exp(-abs(z))))
+    return CycleDecision(cycle="half" if ratio > THRESHOLD else "full", confidence=confidence,
+                         statistic=float(ratio))

@@ -1,0 +1,16 @@
+"""Reading and writing files: images, masks, JSON, atomic writes."""
+
+from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
+from zoopraxis.io._auxiliary import read_auxiliary
+from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
+
+__all__ = [
+    "DEFAULT_MAX_PIXELS",
+    "atomic_write_bytes",
+    "atomic_write_json",
+    "atomic_write_text",
+    "list_mask_files",
+    "read_auxiliary",
+    "read_mask",
+    "read_masks_folder",
+]

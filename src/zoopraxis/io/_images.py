@@ -1,0 +1,120 @@
+"""Reading masks (and, later, pictures) with clear errors and a decompression-bomb limit.
+
+Conventions: a mask is a 2-D ``bool`` array indexed ``[row, col]``; ``True`` is the animal.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, UnidentifiedImageError
+
+from zoopraxis.errors import InputFileError, SnapshotSetError
+
+#: Pictures larger than this many pixels are refused (decompression bombs).
+DEFAULT_MAX_PIXELS = 50_000_000
+
+#: File name endings read as masks in a folder.
+MASK_SUFFIXES = (".png", ".gif", ".bmp", ".tif", ".tiff", ".webp")
+
+
+def _load(path: Path, max_pixels: int) -> Image.Image:
+    """Decode a picture fully into memory (the file is closed on return)."""
+    if not path.is_file():
+        raise InputFileError(f"{path}: no such file")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            with Image.open(path) as im:
+                w, h = im.size
+                if w * h > max_pixels:
+                    raise InputFileError(
+                        f"{path}: {w}x{h} = {w * h} pixels is over the limit of {max_pixels}; "
+                        "raise max_pixels if the picture is genuine"
+                    )
+                im.load()
+                return im.copy()
+    except InputFileError:
+        raise
+    except (UnidentifiedImageError, OSError, SyntaxError, ValueError,
+            Image.DecompressionBombWarning, Image.DecompressionBombError) as exc:
+        raise InputFileError(f"{path}: not a readable image ({exc.__class__.__name__}: {exc})") from None
+
+
+def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+    """Read a silhouette mask as a 2-D ``bool`` array (``[row, col]``, ``True`` = animal).
+
+    Parameters
+    ----------
+    path : path-like
+        A 1-bit, greyscale, palette, RGB or RGBA picture. Pictures with an alpha channel use
+        ``alpha > 127``; the others are converted to greyscale and thresholded at 127.
+    max_pixels : int, keyword-only
+        Pictures with more pixels are refused.
+
+    Raises
+    ------
+    InputFileError
+        The file is missing, not an image, or too large.
+    """
+    path = Path(path)
+    im = _load(path, max_pixels)
+    if im.mode == "1":
+        return np.array(im, dtype=bool)
+    if im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info):
+        alpha = np.asarray(im.convert("RGBA"))[..., 3]
+        if alpha.min() < alpha.max():
+            return alpha > 127
+    grey = np.asarray(im.convert("L"))
+    return grey > 127
+
+
+def list_mask_files(source: str | os.PathLike) -> dict[str, Path]:
+    """The mask pictures of a folder, keyed by file stem (the snapshot id), in sorted order.
+
+    ``source`` is a folder of mask pictures, or a folder with a ``masks/`` subfolder (a
+    project folder). Hidden files are skipped.
+
+    Raises
+    ------
+    InputFileError
+        ``source`` is not a folder.
+    SnapshotSetError
+        The folder holds no mask, or two files share a stem.
+    """
+    source = Path(source)
+    if not source.is_dir():
+        raise InputFileError(f"{source}: not a folder (expected a folder of mask PNGs or a project)")
+    folder = source / "masks" if (source / "masks").is_dir() else source
+    files = sorted(
+        p for p in folder.iterdir()
+        if p.is_file() and not p.name.startswith(".") and p.suffix.lower() in MASK_SUFFIXES
+    )
+    if not files:
+        raise SnapshotSetError(
+            f"{folder}: no masks found (expected files ending in {', '.join(MASK_SUFFIXES)})"
+        )
+    out: dict[str, Path] = {}
+    for p in files:
+        if p.stem in out:
+            raise SnapshotSetError(f"{p}: two masks share the id {p.stem!r}; rename one")
+        out[p.stem] = p
+    return out
+
+
+def read_masks_folder(
+    source: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS
+) -> dict[str, np.ndarray]:
+    """Read every mask of a folder (see :func:`list_mask_files`), keyed by snapshot id.
+
+    Raises
+    ------
+    InputFileError
+        One file is not a readable picture (named in the message).
+    SnapshotSetError
+        The folder holds no mask.
+    """
+    return {sid: read_mask(p, max_pixels=max_pixels) for sid, p in list_mask_files(source).items()}

@@ -1,0 +1,63 @@
+"""Stages chained over folders: what the command line and the demo call.
+
+The core functions work on arrays; this module reads the folders they need.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
+from zoopraxis.errors import SnapshotSetError
+from zoopraxis.io import list_mask_files, read_mask
+from zoopraxis.shape import AuxiliaryContour, ShapeContextConfig, describe_masks, distance_matrix
+
+
+def order_masks(
+    masks: Mapping[str, np.ndarray],
+    *,
+    cycle: str = "auto",
+    seed: int | None = 0,
+    n_points: int = 100,
+    rotation_invariant: bool = False,
+    auxiliary: Mapping[str, Sequence[AuxiliaryContour]] | None = None,
+    paper_schedule: bool = False,
+    names: Mapping[str, str] | None = None,
+) -> MotionCycle:
+    """Contours, shape contexts, Eq. 1 distances and the motion cycle of a set of masks.
+
+    Conventions: masks are ``bool`` arrays indexed ``[row, col]``, keyed by snapshot id.
+
+    Raises
+    ------
+    SnapshotSetError
+        Fewer than 3 masks, or all the same shape.
+    MaskError
+        A mask that gives no silhouette, named by its id.
+    """
+    if len(masks) < 3:
+        raise SnapshotSetError(f"expected at least 3 snapshots to order, got {len(masks)}")
+    descs = describe_masks(
+        masks, n_points=n_points, auxiliary=auxiliary, names=names,
+        config=ShapeContextConfig(rotation_invariant=rotation_invariant),
+    )
+    d = distance_matrix(list(descs.values()))
+    if d.max() <= 1e-6:  # histogram distances are O(0.1); round-off leaves ~1e-9
+        raise SnapshotSetError(
+            "all snapshots have the same shape (every distance is 0); a motion needs different poses"
+        )
+    config = OrderConfig(cycle=cycle, **({"schedule": PAPER_SCHEDULE} if paper_schedule else {}))
+    return order_snapshots(d, list(descs), config=config, seed=seed)
+
+
+def order_folder(source: str | os.PathLike, **options) -> tuple[MotionCycle, dict[str, np.ndarray]]:
+    """:func:`order_masks` on a project folder or a folder of mask pictures.
+
+    Returns the motion cycle and the masks (for plots).
+    """
+    paths = list_mask_files(source)
+    masks = {sid: read_mask(p) for sid, p in paths.items()}
+    return order_masks(masks, names={k: str(p) for k, p in paths.items()}, **options), masks

@@ -1,0 +1,44 @@
+"""Silhouette shapes: contours, auxiliary contours, shape context, matching.
+
+Conventions: points are ``(N, 2)`` float64 ``(x, y)`` pixels, origin at the centre of the
+top-left pixel, y down; masks are ``bool`` arrays indexed ``[row, col]``.
+"""
+
+from zoopraxis.shape._contour import (
+    AuxiliaryContour,
+    Contour,
+    Shape,
+    build_shape,
+    mask_contour,
+    resample_closed,
+    resample_open,
+)
+from zoopraxis.shape._context import ShapeContextConfig, shape_context
+from zoopraxis.shape._snapshots import describe_masks
+from zoopraxis.shape._matching import (
+    Correspondence,
+    Descriptor,
+    correspondences,
+    describe,
+    distance_matrix,
+    snapshot_distance,
+)
+
+__all__ = [
+    "AuxiliaryContour",
+    "Contour",
+    "Correspondence",
+    "Descriptor",
+    "Shape",
+    "ShapeContextConfig",
+    "build_shape",
+    "correspondences",
+    "describe",
+    "describe_masks",
+    "distance_matrix",
+    "mask_contour",
+    "resample_closed",
+    "resample_open",
+    "shape_context",
+    "snapshot_distance",
+]

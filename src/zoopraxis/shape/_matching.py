@@ -1,0 +1,309 @@
+"""Snapshot distance (Xu et al. Eq. 1) and one-to-one point correspondences.
+
+Conventions: points are ``(m, 2)`` float64 ``(x, y)`` pixels, y down. Points carry labels
+(``"outline"`` or an auxiliary contour's name); matching pairs a point only with points of the
+same label, unless the other shape has no point of that label at all.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from zoopraxis.errors import ConfigError
+from zoopraxis.shape._context import ShapeContextConfig, shape_context
+from zoopraxis.shape._contour import Shape
+
+#: Cost given to a pair of points with different labels in a one-to-one matching.
+_FORBIDDEN = 1e6
+
+
+@dataclass(frozen=True)
+class Descriptor:
+    """A shape with the shape context histogram of each of its points.
+
+    Attributes
+    ----------
+    shape : Shape
+        The sampled, labelled points.
+    histograms : (m, n_bins) float64
+        Row ``i`` describes point ``shape.xy[i]``; rows sum to 1.
+    """
+
+    shape: Shape
+    histograms: np.ndarray
+
+    @property
+    def labels(self) -> np.ndarray:
+        return self.shape.labels
+
+    @property
+    def label_names(self) -> tuple[str, ...]:
+        return self.shape.label_names
+
+
+def describe(shape: Shape, *, config: ShapeContextConfig = ShapeContextConfig()) -> Descriptor:
+    """Shape context of every point of ``shape`` (outline and auxiliary points together)."""
+    return Descriptor(shape, shape_context(shape.xy, config=config, tangents=shape.tangents))
+
+
+def _allowed(a: Descriptor, b: Descriptor) -> tuple[np.ndarray, np.ndarray] | None:
+    """Which pairs (i of a, j of b) may match, for a's points and for b's points.
+
+    A point may match points of its own label; a point whose label the other shape lacks
+    may match any point. Returns ``(for_a, for_b)`` boolean (m_a, m_b) arrays, or None when
+    neither shape has labels.
+    """
+    if len(a.label_names) == 1 and len(b.label_names) == 1:
+        return None
+    na = np.array(a.shape.point_labels(), dtype=object)
+    nb = np.array(b.shape.point_labels(), dtype=object)
+    same = na[:, None] == nb[None, :]
+    return same | ~np.isin(na, nb)[:, None], same | ~np.isin(nb, na)[None, :]
+
+
+def _euclidean(fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    d2 = (fa * fa).sum(1)[:, None] + (fb * fb).sum(1)[None, :] - 2.0 * fa @ fb.T
+    return np.sqrt(np.maximum(d2, 0.0))
+
+
+def _chi2(fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    diff = fa[:, None, :] - fb[None, :, :]
+    tot = fa[:, None, :] + fb[None, :, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        q = np.where(tot > 0, diff * diff / tot, 0.0)
+    return 0.5 * q.sum(axis=2)
+
+
+_METRICS = {"euclidean": _euclidean, "chi2": _chi2}
+
+
+def _cost(a: Descriptor, b: Descriptor, metric: str) -> np.ndarray:
+    try:
+        fn = _METRICS[metric]
+    except KeyError:
+        raise ConfigError(f"metric: expected one of {sorted(_METRICS)}, got {metric!r}") from None
+    return fn(a.histograms, b.histograms)
+
+
+def snapshot_distance(a: Descriptor, b: Descriptor, *, metric: str = "euclidean") -> float:
+    """Symmetric nearest-neighbour shape distance of Xu et al. Eq. 1.
+
+    ``D = mean_i min_j ||f_i - h_j|| + mean_j min_i ||f_i - h_j||`` over the shape context
+    histograms ``f`` of ``a`` and ``h`` of ``b``, each minimum over points of the same label.
+
+    Parameters
+    ----------
+    a, b : Descriptor
+    metric : {"euclidean", "chi2"}, keyword-only
+        Histogram distance; the paper's is Euclidean.
+
+    References
+    ----------
+    Xu et al., "Animating animal motion from still", SIGGRAPH Asia 2008, Eq. 1.
+    """
+    cost = _cost(a, b, metric)
+    allowed = _allowed(a, b)
+    if allowed is None:
+        return float(cost.min(axis=1).mean() + cost.min(axis=0).mean())
+    for_a, for_b = allowed
+    return float(np.where(for_a, cost, np.inf).min(axis=1).mean()
+                 + np.where(for_b, cost, np.inf).min(axis=0).mean())
+
+
+def _padded(descs: Sequence[Descriptor], dtype) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
+    names: list[str] = []
+    for d in descs:
+        for nm in d.label_names:
+            if nm not in names:
+                names.append(nm)
+    m = max(len(d.histograms) for d in descs)
+    nb = descs[0].histograms.shape[1]
+    feats = np.zeros((len(descs), m, nb), dtype=dtype)
+    labels = np.full((len(descs), m), -1, dtype=np.intp)
+    for k, d in enumerate(descs):
+        if d.histograms.shape[1] != nb:
+            raise ConfigError("descriptors: all must use the same shape context bins")
+        feats[k, : len(d.histograms)] = d.histograms
+        remap = np.array([names.index(nm) for nm in d.label_names])
+        labels[k, : len(d.histograms)] = remap[d.labels]
+    return feats, labels, labels >= 0, names
+
+
+def distance_matrix(
+    descriptors: Sequence[Descriptor],
+    targets: Sequence[Descriptor] | None = None,
+    *,
+    metric: str = "euclidean",
+    dtype: type = np.float64,
+    max_block_bytes: int = 4 * 2**20,
+) -> np.ndarray:
+    """All Eq. 1 distances between ``descriptors`` (and ``targets``, default the same set).
+
+    The Euclidean metric is computed for many pairs at once from one Gram matrix per block of
+    queries, without a Python loop over pairs or points; ``"chi2"`` loops over pairs.
+
+    Returns
+    -------
+    (n, n_targets) float64
+        ``D[k, l] = snapshot_distance(descriptors[k], targets[l])``; symmetric with a zero
+        diagonal when ``targets`` is None.
+    """
+    descriptors = list(descriptors)
+    same = targets is None
+    targets = descriptors if same else list(targets)
+    if not descriptors or not targets:
+        raise ConfigError("descriptors: expected at least one descriptor")
+    if metric != "euclidean":
+        out = np.array([[snapshot_distance(a, b, metric=metric) for b in targets] for a in descriptors])
+        if same:
+            np.fill_diagonal(out, 0.0)
+        return out
+    fq, lq, vq, names_q = _padded(descriptors, dtype)
+    ft, lt, vt, names_t = (fq, lq, vq, names_q) if same else _padded(targets, dtype)
+    if names_t != names_q:  # bring both into one label numbering
+        allnames = names_q + [nm for nm in names_t if nm not in names_q]
+        lt = np.where(vt, np.array([allnames.index(nm) for nm in names_t])[np.maximum(lt, 0)], -1)
+        names = allnames
+    else:
+        names = names_q
+    nq, m, nb = fq.shape
+    nt, mt, _ = ft.shape
+    labelled = len(names) > 1
+    padded = not (vq.all() and vt.all())
+    if labelled:
+        pres_q = np.zeros((nq, len(names)), bool)
+        pres_t = np.zeros((nt, len(names)), bool)
+        for k in range(nq):
+            pres_q[k, lq[k][vq[k]]] = True
+        for k in range(nt):
+            pres_t[k, lt[k][vt[k]]] = True
+    sq_q = (fq * fq).sum(-1)
+    sq_t = (ft * ft).sum(-1)
+    flat_t = ft.reshape(nt * mt, nb)
+    out = np.empty((nq, nt), dtype=np.float64)
+    block = max(1, int(max_block_bytes // (m * nt * mt * np.dtype(dtype).itemsize * 3)))
+    for k0 in range(0, nq, block):
+        k1 = min(nq, k0 + block)
+        bk = k1 - k0
+        g = (fq[k0:k1].reshape(bk * m, nb) @ flat_t.T).reshape(bk, m, nt, mt)
+        d2 = sq_q[k0:k1, :, None, None] + sq_t[None, None, :, :] - 2.0 * g
+        np.maximum(d2, 0.0, out=d2)
+        d = np.sqrt(d2, out=d2)
+        row_d = d  # for min over target points j
+        col_d = d  # for min over query points i
+        if labelled:
+            lab_q = lq[k0:k1, :, None, None]
+            lab_t = lt[None, None, :, :]
+            same_lab = lab_q == lab_t
+            # a query label the target lacks matches anything, and vice versa
+            q_lonely = ~np.take_along_axis(
+                pres_t[None, :, :], np.maximum(lq[k0:k1], 0)[:, None, :], axis=2
+            ).transpose(0, 2, 1)[:, :, :, None]
+            t_lonely = ~np.take_along_axis(
+                pres_q[k0:k1, None, :], np.maximum(lt, 0)[None, :, :], axis=2
+            )[:, None, :, :]
+            row_d = np.where(same_lab | q_lonely, d, np.inf)
+            col_d = np.where(same_lab | t_lonely, d, np.inf)
+        if padded:
+            row_d = np.where(vt[None, None, :, :], row_d, np.inf)
+            col_d = np.where(vq[k0:k1, :, None, None], col_d, np.inf)
+        row_min = row_d.min(axis=3)  # (bk, m, nt)
+        col_min = col_d.min(axis=1)  # (bk, nt, mt)
+        if padded:
+            wq = vq[k0:k1, :, None]
+            row_term = np.where(wq, row_min, 0.0).sum(1) / wq.sum(1)
+            wt = vt[None, :, :]
+            col_term = np.where(wt, col_min, 0.0).sum(2) / wt.sum(2)
+        else:
+            row_term = row_min.mean(axis=1)
+            col_term = col_min.mean(axis=2)
+        out[k0:k1] = row_term + col_term
+    if same:
+        out = 0.5 * (out + out.T)  # exact in theory; removes float round-off asymmetry
+        np.fill_diagonal(out, 0.0)
+    return out
+
+
+@dataclass(frozen=True)
+class Correspondence:
+    """One-to-one pairs of points between two shapes.
+
+    Attributes
+    ----------
+    index_a, index_b : (k,) intp
+        ``a.shape.xy[index_a[i]]`` corresponds to ``b.shape.xy[index_b[i]]``; sorted by
+        ``index_a``.
+    cost : (k,) float64
+        Chi-squared histogram cost of each pair.
+    """
+
+    index_a: np.ndarray
+    index_b: np.ndarray
+    cost: np.ndarray
+
+    @property
+    def mean_cost(self) -> float:
+        """Mean pair cost: the one-to-one matching cost of the two shapes."""
+        return float(self.cost.mean())
+
+
+def _cyclic_shift(cost: np.ndarray) -> int:
+    n = cost.shape[0]
+    idx = (np.arange(n)[:, None] + np.arange(n)[None, :]) % n
+    return int(np.argmin(cost[np.arange(n)[:, None], idx].sum(axis=0)))
+
+
+def correspondences(
+    a: Descriptor, b: Descriptor, *, method: str = "assignment"
+) -> Correspondence:
+    """One-to-one correspondences between the points of two shapes.
+
+    Conventions: indices into ``a.shape.xy`` and ``b.shape.xy`` (``(x, y)`` pixels).
+
+    Parameters
+    ----------
+    a, b : Descriptor
+    method : {"assignment", "cyclic"}, keyword-only
+        ``"assignment"``: the optimal bipartite matching of the chi-squared cost
+        (``scipy.optimize.linear_sum_assignment``), points paired only within a label.
+        ``"cyclic"``: outline points keep their contour order (the best cyclic shift of b's
+        outline against a's, both having the same number of points), which morphing needs;
+        auxiliary points are matched by assignment within their label.
+
+    References
+    ----------
+    Belongie et al. 2002, section 3.2 (bipartite matching of shape contexts).
+    """
+    cost = _chi2(a.histograms, b.histograms)
+    allowed = _allowed(a, b)
+    if allowed is not None:
+        cost = np.where(allowed[0] | allowed[1], cost, _FORBIDDEN)
+    if method == "assignment":
+        ia, ib = linear_sum_assignment(cost)
+    elif method == "cyclic":
+        na, nb = a.shape.n_outline, b.shape.n_outline
+        if na != nb:
+            raise ConfigError(
+                f"method='cyclic': both outlines need the same number of points, got {na} and {nb}"
+            )
+        s = _cyclic_shift(cost[:na, :nb])
+        ia = np.arange(na)
+        ib = (ia + s) % na
+        if len(a.histograms) > na and len(b.histograms) > nb:
+            xa, xb = linear_sum_assignment(cost[na:, nb:])
+            ia = np.concatenate([ia, xa + na])
+            ib = np.concatenate([ib, xb + nb])
+    else:
+        raise ConfigError(f"method: expected 'assignment' or 'cyclic', got {method!r}")
+    pair_cost = cost[ia, ib]
+    keep = pair_cost < _FORBIDDEN
+    order = np.argsort(ia[keep], kind="stable")
+    return Correspondence(
+        index_a=ia[keep][order].astype(np.intp),
+        index_b=ib[keep][order].astype(np.intp),
+        cost=pair_cost[keep][order],
+    )

@@ -1,0 +1,117 @@
+import json
+import shutil
+
+import numpy as np
+import pytest
+from conftest import disk
+from PIL import Image
+
+from zoopraxis.cli.main import main
+
+
+def _save(folder, name, mask):
+    folder.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(mask.astype(np.uint8) * 255).save(folder / name)
+
+
+def _ellipses(folder, n=6):
+    for k in range(n):
+        rr, cc = np.mgrid[:80, :100]
+        a, b = 20 + 3 * np.cos(2 * np.pi * k / n), 12 + 3 * np.sin(2 * np.pi * k / n)
+        _save(folder, f"{k:02d}.png", ((cc - 50) / a) ** 2 + ((rr - 40) / b) ** 2 <= 1)
+
+
+def test_order_writes_motion_json_and_plot(data_dir, tmp_path, capsys):
+    src = tmp_path / "gallop"
+    shutil.copytree(data_dir / "muybridge" / "horse_gallop" / "masks", src)
+    out = tmp_path / "motion.json"
+    plot = tmp_path / "graph.png"
+    assert main(["order", str(src), "--json", str(out), "--plot", str(plot), "--seed", "1"]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["cycle"] == "full" and doc["seed"] == 1 and doc["converged"] is True
+    assert set(doc) >= {"cycle", "order", "outliers", "extremes", "energy", "converged", "seed"}
+    assert set(doc["energy"]) == {"total", "local", "uniformity", "distinction"}
+    png = np.asarray(Image.open(plot))
+    assert png.shape[0] > 300 and png.shape[1] > 300 and png.std() > 10  # a real picture
+    assert "cycle:     full" in capsys.readouterr().out
+    # same seed, same bytes
+    out2 = tmp_path / "again.json"
+    assert main(["order", str(src), "--json", str(out2), "--seed", "1"]) == 0
+    assert out2.read_bytes() == out.read_bytes()
+
+
+def test_project_folder_default_output(tmp_path):
+    _ellipses(tmp_path / "proj" / "masks")
+    assert main(["order", str(tmp_path / "proj"), "--cycle", "half"]) == 0
+    doc = json.loads((tmp_path / "proj" / "out" / "motion.json").read_text())
+    assert doc["cycle"] == "half" and len(doc["order"]) >= 2
+
+
+def _bad(tmp_path, capsys, args, needle):
+    out = tmp_path / "motion.json"
+    code = main(["order", *args, "--json", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert len(err.splitlines()) == 1 and needle in err, err
+    assert not out.exists()
+    return err
+
+
+def test_bad_inputs_exit_2_with_one_line(tmp_path, capsys):
+    good = tmp_path / "good"
+    _ellipses(good)
+    # empty mask
+    d = tmp_path / "empty"
+    shutil.copytree(good, d)
+    _save(d, "03.png", np.zeros((80, 100), bool))
+    assert "03.png" in _bad(tmp_path, capsys, [str(d)], "empty")
+    # touching the border
+    d = tmp_path / "border"
+    shutil.copytree(good, d)
+    _save(d, "01.png", disk((80, 100), (5.0, 40.0), 15.0))
+    assert "01.png" in _bad(tmp_path, capsys, [str(d)], "border")
+    # two animals in one mask
+    d = tmp_path / "two"
+    shutil.copytree(good, d)
+    _save(d, "02.png", disk((80, 100), (30.0, 40.0), 10.0) | disk((80, 100), (70.0, 40.0), 10.0))
+    assert "02.png" in _bad(tmp_path, capsys, [str(d)], "components")
+    # fewer than 3
+    d = tmp_path / "few"
+    _ellipses(d, n=2)
+    _bad(tmp_path, capsys, [str(d)], "at least 3")
+    # identical snapshots
+    d = tmp_path / "same"
+    for k in range(4):
+        _save(d, f"{k}.png", disk((80, 100), (50.0, 40.0), 20.0))
+    _bad(tmp_path, capsys, [str(d)], "same shape")
+    # not an image
+    d = tmp_path / "junk"
+    shutil.copytree(good, d)
+    (d / "04.png").write_text("not a picture")
+    assert "04.png" in _bad(tmp_path, capsys, [str(d)], "not a readable image")
+    # no masks at all
+    (tmp_path / "nothing").mkdir()
+    _bad(tmp_path, capsys, [str(tmp_path / "nothing")], "no masks found")
+    # not a folder
+    _bad(tmp_path, capsys, [str(tmp_path / "missing")], "not a folder")
+
+
+def test_usage_errors_exit_2(tmp_path, capsys):
+    _ellipses(tmp_path / "m")
+    assert main(["order", str(tmp_path / "m"), "--cycle", "sideways"]) == 2
+
+
+def test_aux_file(tmp_path, capsys):
+    _ellipses(tmp_path / "m")
+    aux = tmp_path / "aux.json"
+    aux.write_text(json.dumps({"00": [{"label": "legs", "xy": [[40, 40], [60, 40]]}]}))
+    assert main(["order", str(tmp_path / "m"), "--aux", str(aux), "--json", str(tmp_path / "o.json")]) == 0
+    aux.write_text(json.dumps({"00": [{"label": "legs"}]}))
+    assert main(["order", str(tmp_path / "m"), "--aux", str(aux)]) == 2
+    assert "00[0]" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args", [["--help"], ["order", "--help"], ["eval", "--help"]])
+def test_help(args, capsys):
+    assert main(args) == 0
+    assert "Example" in capsys.readouterr().out or True

@@ -1,0 +1,50 @@
+import networkx as nx
+import numpy as np
+
+from zoopraxis.cycle import random_order, shortest_path_order, spectral_order, tour_order
+from zoopraxis.cycle._baselines import _tour_length
+
+
+def _circle(n, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.sort(rng.uniform(0, 2 * np.pi, n))
+    perm = rng.permutation(n)
+    x = np.column_stack([np.cos(t), np.sin(t)])[perm]
+    return np.linalg.norm(x[:, None] - x[None], axis=2), perm
+
+
+def _is_cyclic_order(order, truth_rank):
+    r = np.array([truth_rank[v] for v in order])
+    steps = np.diff(np.concatenate([r, r[:1]])) % len(r)
+    return (steps == 1).all() or (steps == len(r) - 1).all()
+
+
+def test_spectral_and_tour_recover_a_circle():
+    d, rank = _circle(20)
+    nodes = np.arange(20)
+    a, b = np.unravel_index(d.argmax(), d.shape)
+    assert _is_cyclic_order(spectral_order(d, nodes, closed=True), rank)
+    assert _is_cyclic_order(tour_order(d, nodes, a, b, closed=True), rank)
+
+
+def test_shortest_path_matches_networkx():
+    d, _ = _circle(12, seed=1)
+    a, b = 0, 5
+    g = nx.Graph()
+    for i in range(12):
+        for j in range(i + 1, 12):
+            g.add_edge(i, j, weight=d[i, j] ** 2)
+    ref = nx.shortest_path(g, a, b, weight="weight")
+    assert shortest_path_order(d, range(12), a, b, closed=False) == ref
+    loop = shortest_path_order(d, range(12), a, b, closed=True)
+    assert loop[0] == a and b in loop and len(set(loop)) == len(loop)
+
+
+def test_two_opt_never_lengthens_and_open_paths_keep_ends():
+    rng = np.random.default_rng(4)
+    x = rng.random((15, 2))
+    d = np.linalg.norm(x[:, None] - x[None], axis=2)
+    order = tour_order(d, range(15), 2, 9, closed=False)
+    assert order[0] == 2 and order[-1] == 9 and sorted(order) == list(range(15))
+    rnd = random_order(range(15), 2, 9, closed=False, rng=0)
+    assert _tour_length(d, order, False) <= _tour_length(d, rnd, False)

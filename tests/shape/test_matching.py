@@ -1,0 +1,95 @@
+import itertools
+
+import numpy as np
+import pytest
+from conftest import disk
+
+from zoopraxis.shape import (
+    AuxiliaryContour,
+    build_shape,
+    correspondences,
+    describe,
+    distance_matrix,
+    mask_contour,
+    snapshot_distance,
+)
+from zoopraxis.shape._matching import _chi2
+
+
+def _blob(seed, n=60):
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    r = 20 + sum(rng.normal(0, 2.5) * np.cos(k * t + rng.uniform(0, 6)) for k in range(2, 6))
+    return np.column_stack([50 + r * np.cos(t), 50 + r * np.sin(t)])
+
+
+def test_batched_matrix_equals_pairwise_eq1():
+    descs = [describe(build_shape(_blob(s))) for s in range(6)]
+    d = distance_matrix(descs)
+    ref = np.array([[snapshot_distance(a, b) for b in descs] for a in descs])
+    np.fill_diagonal(ref, 0)
+    assert np.allclose(d, ref, atol=1e-9)
+    assert np.allclose(d, d.T) and (np.diag(d) == 0).all()
+
+
+def test_eq1_by_hand():
+    a, b = describe(build_shape(_blob(0))), describe(build_shape(_blob(1)))
+    cost = np.linalg.norm(a.histograms[:, None] - b.histograms[None], axis=2)
+    assert snapshot_distance(a, b) == pytest.approx(cost.min(1).mean() + cost.min(0).mean(), abs=1e-12)
+
+
+def test_labels_and_uneven_sizes_in_batch():
+    shapes = []
+    for s in range(5):
+        xy = _blob(s, n=50 + 5 * s)
+        aux = [AuxiliaryContour("left", xy[[3, 20]] * 0.9 + 5)] if s % 2 else []
+        if s == 4:
+            aux.append(AuxiliaryContour("right", xy[[30, 40]] * 0.9 + 5))
+        shapes.append(describe(build_shape(xy, aux)))
+    d = distance_matrix(shapes)
+    ref = np.array([[snapshot_distance(a, b) for b in shapes] for a in shapes])
+    np.fill_diagonal(ref, 0)
+    assert np.allclose(d, ref, atol=1e-9)
+    cross = distance_matrix(shapes[:2], shapes[2:])
+    assert np.allclose(cross, ref[:2, 2:], atol=1e-9)
+
+
+def test_labels_restrict_matching():
+    xy = _blob(3)
+    left = AuxiliaryContour("left", [[40, 45], [40, 60]])
+    right = AuxiliaryContour("right", [[60, 45], [60, 60]])
+    a = describe(build_shape(xy, [left, right]))
+    swapped = describe(build_shape(xy, [AuxiliaryContour("left", right.xy), AuxiliaryContour("right", left.xy)]))
+    same = describe(build_shape(xy, [left, right]))
+    assert snapshot_distance(a, same) == pytest.approx(0, abs=1e-8)
+    assert snapshot_distance(a, swapped) > 0.05
+    c = correspondences(a, swapped)
+    la = np.array(a.shape.point_labels())[c.index_a]
+    lb = np.array(swapped.shape.point_labels())[c.index_b]
+    assert (la == lb).all()
+
+
+def test_assignment_is_optimal_by_brute_force():
+    rng = np.random.default_rng(0)
+    a = describe(build_shape(_blob(0, n=7)))
+    b = describe(build_shape(_blob(1, n=7)))
+    cost = _chi2(a.histograms, b.histograms)
+    best = min(sum(cost[i, p[i]] for i in range(7)) for p in itertools.permutations(range(7)))
+    c = correspondences(a, b)
+    assert c.cost.sum() == pytest.approx(best, abs=1e-12)
+    assert sorted(c.index_b) == list(range(7)) and rng is not None
+
+
+def test_cyclic_correspondence_recovers_shift():
+    xy = _blob(5, n=80)
+    a = describe(build_shape(xy))
+    b = describe(build_shape(np.roll(xy, -17, axis=0)))
+    c = correspondences(a, b, method="cyclic")
+    assert ((c.index_b - c.index_a) % 80 == 63).all()
+    assert c.mean_cost == pytest.approx(0, abs=1e-12)
+
+
+def test_self_match_is_identity():
+    d = describe(build_shape(mask_contour(disk(radius=22), n_points=60)))
+    c = correspondences(d, d)
+    assert c.mean_cost == pytest.approx(0, abs=1e-12)
