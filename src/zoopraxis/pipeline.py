@@ -13,7 +13,7 @@ import numpy as np
 from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.errors import SnapshotSetError
 from zoopraxis.io import list_mask_files, read_mask
-from zoopraxis.shape import AuxiliaryContour, ShapeContextConfig, describe_masks, distance_matrix
+from zoopraxis.shape import DEFAULT_METRIC, AuxiliaryContour, ShapeContextConfig, describe_masks, distance_matrix
 
 
 def order_masks(
@@ -25,6 +25,8 @@ def order_masks(
     rotation_invariant: bool = False,
     auxiliary: Mapping[str, Sequence[AuxiliaryContour]] | None = None,
     paper_schedule: bool = False,
+    metric: str = DEFAULT_METRIC,
+    fill: bool = True,
     names: Mapping[str, str] | None = None,
 ) -> MotionCycle:
     """Contours, shape contexts, Eq. 1 distances and the motion cycle of a set of masks.
@@ -44,12 +46,12 @@ def order_masks(
         masks, n_points=n_points, auxiliary=auxiliary, names=names,
         config=ShapeContextConfig(rotation_invariant=rotation_invariant),
     )
-    d = distance_matrix(list(descs.values()))
+    d = distance_matrix(list(descs.values()), metric=metric)
     if d.max() <= 1e-6:  # histogram distances are O(0.1); round-off leaves ~1e-9
         raise SnapshotSetError(
             "all snapshots have the same shape (every distance is 0); a motion needs different poses"
         )
-    config = OrderConfig(cycle=cycle, **({"schedule": PAPER_SCHEDULE} if paper_schedule else {}))
+    config = OrderConfig(cycle=cycle, fill=fill, **({"schedule": PAPER_SCHEDULE} if paper_schedule else {}))
     return order_snapshots(d, list(descs), config=config, seed=seed)
 
 

@@ -2,7 +2,7 @@ import networkx as nx
 import numpy as np
 
 from zoopraxis.cycle import random_order, shortest_path_order, spectral_order, tour_order
-from zoopraxis.cycle._baselines import _tour_length
+from zoopraxis.cycle._baselines import _tour_length, knn_graph
 
 
 def _circle(n, seed=0):
@@ -30,10 +30,12 @@ def test_spectral_and_tour_recover_a_circle():
 def test_shortest_path_matches_networkx():
     d, _ = _circle(12, seed=1)
     a, b = 0, 5
+    w = knn_graph(d, 3)
     g = nx.Graph()
     for i in range(12):
         for j in range(i + 1, 12):
-            g.add_edge(i, j, weight=d[i, j] ** 2)
+            if w[i, j] > 0:
+                g.add_edge(i, j, weight=w[i, j])
     ref = nx.shortest_path(g, a, b, weight="weight")
     assert shortest_path_order(d, range(12), a, b, closed=False) == ref
     loop = shortest_path_order(d, range(12), a, b, closed=True)
@@ -48,3 +50,10 @@ def test_two_opt_never_lengthens_and_open_paths_keep_ends():
     assert order[0] == 2 and order[-1] == 9 and sorted(order) == list(range(15))
     rnd = random_order(range(15), 2, 9, closed=False, rng=0)
     assert _tour_length(d, order, False) <= _tour_length(d, rnd, False)
+
+
+def test_knn_graph_is_connected_and_symmetric():
+    d, _ = _circle(15, seed=2)
+    w = knn_graph(d, 1)
+    assert (w == w.T).all()
+    assert nx.is_connected(nx.from_numpy_array(w))

@@ -23,10 +23,11 @@ def _blob(seed, n=60):
     return np.column_stack([50 + r * np.cos(t), 50 + r * np.sin(t)])
 
 
-def test_batched_matrix_equals_pairwise_eq1():
+@pytest.mark.parametrize("metric", ["hellinger", "euclidean"])
+def test_batched_matrix_equals_pairwise_eq1(metric):
     descs = [describe(build_shape(_blob(s))) for s in range(6)]
-    d = distance_matrix(descs)
-    ref = np.array([[snapshot_distance(a, b) for b in descs] for a in descs])
+    d = distance_matrix(descs, metric=metric)
+    ref = np.array([[snapshot_distance(a, b, metric=metric) for b in descs] for a in descs])
     np.fill_diagonal(ref, 0)
     assert np.allclose(d, ref, atol=1e-9)
     assert np.allclose(d, d.T) and (np.diag(d) == 0).all()
@@ -35,7 +36,14 @@ def test_batched_matrix_equals_pairwise_eq1():
 def test_eq1_by_hand():
     a, b = describe(build_shape(_blob(0))), describe(build_shape(_blob(1)))
     cost = np.linalg.norm(a.histograms[:, None] - b.histograms[None], axis=2)
-    assert snapshot_distance(a, b) == pytest.approx(cost.min(1).mean() + cost.min(0).mean(), abs=1e-12)
+    assert snapshot_distance(a, b, metric="euclidean") == pytest.approx(
+        cost.min(1).mean() + cost.min(0).mean(), abs=1e-12)
+    root = np.linalg.norm(np.sqrt(a.histograms)[:, None] - np.sqrt(b.histograms)[None], axis=2)
+    assert snapshot_distance(a, b) == pytest.approx(root.min(1).mean() + root.min(0).mean(), abs=1e-9)
+    num = (a.histograms[:, None] - b.histograms[None]) ** 2
+    den = a.histograms[:, None] + b.histograms[None]
+    chi = 0.5 * (num / np.where(den > 0, den, 1.0)).sum(axis=2)
+    assert snapshot_distance(a, b, metric="chi2") == pytest.approx(chi.min(1).mean() + chi.min(0).mean())
 
 
 def test_labels_and_uneven_sizes_in_batch():

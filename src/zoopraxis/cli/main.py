@@ -33,6 +33,12 @@ class Cycle(str, Enum):
     full = "full"
 
 
+class Metric(str, Enum):
+    hellinger = "hellinger"
+    euclidean = "euclidean"
+    chi2 = "chi2"
+
+
 class Schedule(str, Enum):
     default = "default"
     paper = "paper"
@@ -55,6 +61,8 @@ def order(
     rotation_invariant: bool = typer.Option(False, help="Shape context angles relative to the contour tangent."),
     aux: Optional[Path] = typer.Option(None, help="JSON file of auxiliary contours: {id: [{label, xy}]}."),
     schedule: Schedule = typer.Option(Schedule.default, help="Annealing schedule: ours, or the paper's Appendix A."),
+    metric: Metric = typer.Option(Metric.hellinger, help="Histogram distance inside Eq. 1 (euclidean = the paper's literal norm)."),
+    fill: bool = typer.Option(True, help="Put back snapshots the Eq. 5 path misses (--no-fill: the paper's path alone)."),
 ) -> None:
     """Order the snapshots of SOURCE into a motion cycle and write motion.json.
 
@@ -68,7 +76,7 @@ def order(
     result, masks = order_folder(
         source, cycle=cycle.value, seed=seed, n_points=points,
         rotation_invariant=rotation_invariant, auxiliary=_read_aux(aux),
-        paper_schedule=schedule is Schedule.paper,
+        paper_schedule=schedule is Schedule.paper, metric=metric.value, fill=fill,
     )
     from zoopraxis.io import atomic_write_bytes, atomic_write_json
 
@@ -89,6 +97,8 @@ def _summary(result, json_out: Path, plot: Path | None) -> None:
         how = f" (auto, confidence {result.decision.confidence:.2f}, tour/path {result.decision.statistic:.3f})"
     typer.echo(f"cycle:     {result.cycle}{how}")
     typer.echo(f"order:     {' '.join(result.order)}  ({len(result.order)} of {len(result.ids)})")
+    if result.filled:
+        typer.echo(f"filled:    {' '.join(result.filled)} (put back into the Eq. 5 path)")
     typer.echo(f"outliers:  {' '.join(result.outliers) or '-'}")
     typer.echo(f"extremes:  {' '.join(result.extremes)}")
     e = result.energy
@@ -120,7 +130,7 @@ def demo(out: Path = typer.Option(Path("demo-out"), help="Folder for the results
 @eval_app.command("order")
 def eval_order(
     dirs: list[Path] = typer.Argument(..., help="Sequence folders with masks/ and cycle.json."),
-    draws: int = typer.Option(20, help="Random draws per sequence."),
+    draws: int = typer.Option(40, help="Random draws per sequence."),
     seed: int = typer.Option(0, help="Seed of the draws."),
     json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
 ) -> None:

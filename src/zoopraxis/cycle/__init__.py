@@ -8,6 +8,7 @@ Conventions: nodes are indices into a snapshot distance matrix; snapshot names a
 from zoopraxis.cycle._auto import CycleDecision, decide_cycle
 from zoopraxis.cycle._baselines import random_order, shortest_path_order, spectral_order, tour_order
 from zoopraxis.cycle._energy import Energy, path_energy
+from zoopraxis.cycle._fill import FILL_FACTOR, fill_gaps
 from zoopraxis.cycle._graph import extremal_pair, find_outliers
 from zoopraxis.cycle._order import MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.cycle._search import (
@@ -24,6 +25,7 @@ from zoopraxis.cycle._tree import MotionSequence, motion_sequence, spanning_tree
 __all__ = [
     "DEFAULT_SCHEDULE",
     "EXACT_MAX_NODES",
+    "FILL_FACTOR",
     "PAPER_SCHEDULE",
     "AnnealSchedule",
     "CycleDecision",
@@ -36,6 +38,7 @@ __all__ = [
     "decide_cycle",
     "exact_path",
     "extremal_pair",
+    "fill_gaps",
     "find_outliers",
     "motion_sequence",
     "order_snapshots",

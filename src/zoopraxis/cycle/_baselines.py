@@ -7,7 +7,7 @@ nodes, and returns node indices in motion order. Conventions as in :mod:`zooprax
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse.csgraph import dijkstra
+from scipy.sparse.csgraph import connected_components, dijkstra
 
 
 def spectral_order(distances: np.ndarray, nodes, *, closed: bool) -> list[int]:
@@ -36,16 +36,33 @@ def spectral_order(distances: np.ndarray, nodes, *, closed: bool) -> list[int]:
     return [int(x) for x in nodes[np.argsort(key, kind="stable")]]
 
 
-def shortest_path_order(distances: np.ndarray, nodes, a: int, b: int, *, closed: bool) -> list[int]:
-    """Shortest path from a to b on the complete graph with squared distances as weights
-    (plain distances make the direct edge the shortest); for a loop, a second shortest path
+def knn_graph(distances: np.ndarray, k: int = 3) -> np.ndarray:
+    """Symmetric k-nearest-neighbour graph (weights = distances, 0 = no edge), with k raised
+    until the graph is connected."""
+    d = np.asarray(distances, dtype=np.float64)
+    n = len(d)
+    order = np.argsort(d + np.diag(np.full(n, np.inf)), axis=1)
+    for kk in range(min(k, n - 1), n):
+        w = np.zeros_like(d)
+        rows = np.repeat(np.arange(n), kk)
+        cols = order[:, :kk].ravel()
+        w[rows, cols] = d[rows, cols]
+        w = np.maximum(w, w.T)
+        if connected_components(w != 0, directed=False)[0] == 1:
+            return w
+    return d
+
+
+def shortest_path_order(distances: np.ndarray, nodes, a: int, b: int, *, closed: bool, k: int = 3) -> list[int]:
+    """Shortest path from a to b in the k-nearest-neighbour graph of the nodes (on the
+    complete graph the direct edge is always shortest); for a loop, a second shortest path
     back from b to a through the nodes the first one left."""
     d = np.asarray(distances, dtype=np.float64)
     nodes = [int(v) for v in nodes]
 
     def route(src: int, dst: int, allowed: list[int]) -> list[int]:
         idx = np.array(allowed)
-        w = d[np.ix_(idx, idx)] ** 2
+        w = knn_graph(d[np.ix_(idx, idx)], k)
         _, pred = dijkstra(w, directed=False, indices=allowed.index(src), return_predecessors=True)
         out = [allowed.index(dst)]
         while out[-1] != allowed.index(src):

@@ -11,7 +11,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from zoopraxis.cycle._auto import CycleDecision, decide_cycle
-from zoopraxis.cycle._energy import LAMBDA1, LAMBDA2, Energy
+from zoopraxis.cycle._energy import LAMBDA1, LAMBDA2, Energy, path_energy
+from zoopraxis.cycle._fill import fill_gaps
 from zoopraxis.cycle._graph import check_distances, extremal_pair, find_outliers
 from zoopraxis.cycle._search import DEFAULT_SCHEDULE, AnnealSchedule, anneal_path
 from zoopraxis.cycle._tree import motion_sequence, spanning_tree
@@ -34,6 +35,9 @@ class OrderConfig:
         Outlier threshold ``mu + c * sigma`` (paper: 2.0).
     schedule : AnnealSchedule
         Annealing schedule; ``PAPER_SCHEDULE`` is Appendix A's.
+    fill : bool
+        Put back snapshots the Eq. 5 path misses (see :func:`fill_gaps`); off for the
+        paper's path alone.
     """
 
     cycle: str = "auto"
@@ -41,6 +45,7 @@ class OrderConfig:
     lambda2: float = LAMBDA2
     outlier_c: float = 2.0
     schedule: AnnealSchedule = field(default_factory=lambda: DEFAULT_SCHEDULE)
+    fill: bool = True
 
     def __post_init__(self) -> None:
         if self.cycle not in CYCLES:
@@ -73,8 +78,11 @@ class MotionCycle:
     extremes : tuple of str
         The two most distant inliers.
     energy : Energy
+        Eq. 5 terms of the final path.
     converged : bool
-        The annealing restarts agreed on the optimum.
+        The annealing restarts agreed on the optimum of Eq. 5.
+    filled : tuple of str
+        Snapshots put back into the annealed path by gap filling.
     seed : int
     parent : dict
         Spanning tree: ``parent[id]`` for every snapshot off the motion path.
@@ -91,6 +99,7 @@ class MotionCycle:
     converged: bool
     seed: int
     parent: dict[str, str]
+    filled: tuple[str, ...] = ()
 
     @property
     def closed(self) -> bool:
@@ -115,6 +124,7 @@ class MotionCycle:
             "extremes": list(self.extremes),
             "energy": {k: round(v, 6) for k, v in self.energy.to_dict().items()},
             "converged": bool(self.converged),
+            "filled": list(self.filled),
             "seed": int(self.seed),
             "snapshots": list(self.ids),
             "tree": dict(sorted(self.parent.items())),
@@ -143,8 +153,8 @@ def order_snapshots(
     Steps: outliers (nearest distance above ``mu + c sigma``) are set aside; the two most
     distant inliers are the extremes; half or full is decided (``cycle="auto"``) or taken
     from the config; Eq. 5 is minimised by annealing over open paths between the extremes
-    (half) or loops through both (full); a spanning tree joins every other snapshot, the
-    outliers last.
+    (half) or loops through both (full); snapshots the path misses are put back
+    (``config.fill``); a spanning tree joins every other snapshot, the outliers last.
 
     Parameters
     ----------
@@ -189,18 +199,26 @@ def order_snapshots(
         d, a, b, closed=cycle == "full", nodes=nodes, schedule=config.schedule, rng=seed,
         lambda1=config.lambda1, lambda2=config.lambda2, scale=scale,
     )
-    parent = spanning_tree(d, result.path, nodes)
-    parent.update(spanning_tree(d, list(result.path) + list(parent), None))
+    path = list(result.path)
+    energy = result.energy
+    if config.fill:
+        path = fill_gaps(d, path, nodes, closed=cycle == "full")
+        energy = path_energy(d, path, closed=cycle == "full", lambda1=config.lambda1,
+                             lambda2=config.lambda2, scale=scale)
+    filled = tuple(ids[i] for i in path if i not in result.path)
+    parent = spanning_tree(d, path, nodes)
+    parent.update(spanning_tree(d, path + list(parent), None))
     return MotionCycle(
         ids=ids,
         distances=d,
         cycle=cycle,
         decision=decision,
-        order=tuple(ids[i] for i in result.path),
+        order=tuple(ids[i] for i in path),
         outliers=tuple(ids[i] for i in np.flatnonzero(outlier)),
         extremes=(ids[a], ids[b]),
-        energy=result.energy,
+        energy=energy,
         converged=result.converged,
         seed=int(seed),
         parent={ids[c]: ids[p] for c, p in parent.items()},
+        filled=filled,
     )

@@ -16,6 +16,7 @@ from zoopraxis.shape._contour import (
 from zoopraxis.shape._context import ShapeContextConfig, shape_context
 from zoopraxis.shape._snapshots import describe_masks
 from zoopraxis.shape._matching import (
+    DEFAULT_METRIC,
     Correspondence,
     Descriptor,
     correspondences,
@@ -25,6 +26,7 @@ from zoopraxis.shape._matching import (
 )
 
 __all__ = [
+    "DEFAULT_METRIC",
     "AuxiliaryContour",
     "Contour",
     "Correspondence",

@@ -78,18 +78,27 @@ def _chi2(fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
     return 0.5 * q.sum(axis=2)
 
 
-_METRICS = {"euclidean": _euclidean, "chi2": _chi2}
+def _hellinger(fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    return _euclidean(np.sqrt(fa), np.sqrt(fb))
+
+
+_METRICS = {"hellinger": _hellinger, "euclidean": _euclidean, "chi2": _chi2}
+
+#: Histogram distance used by default: Euclidean distance of square-root histograms.
+DEFAULT_METRIC = "hellinger"
+
+
+def _check_metric(metric: str) -> str:
+    if metric not in _METRICS:
+        raise ConfigError(f"metric: expected one of {', '.join(_METRICS)}, got {metric!r}")
+    return metric
 
 
 def _cost(a: Descriptor, b: Descriptor, metric: str) -> np.ndarray:
-    try:
-        fn = _METRICS[metric]
-    except KeyError:
-        raise ConfigError(f"metric: expected one of {sorted(_METRICS)}, got {metric!r}") from None
-    return fn(a.histograms, b.histograms)
+    return _METRICS[_check_metric(metric)](a.histograms, b.histograms)
 
 
-def snapshot_distance(a: Descriptor, b: Descriptor, *, metric: str = "euclidean") -> float:
+def snapshot_distance(a: Descriptor, b: Descriptor, *, metric: str = DEFAULT_METRIC) -> float:
     """Symmetric nearest-neighbour shape distance of Xu et al. Eq. 1.
 
     ``D = mean_i min_j ||f_i - h_j|| + mean_j min_i ||f_i - h_j||`` over the shape context
@@ -98,8 +107,12 @@ def snapshot_distance(a: Descriptor, b: Descriptor, *, metric: str = "euclidean"
     Parameters
     ----------
     a, b : Descriptor
-    metric : {"euclidean", "chi2"}, keyword-only
-        Histogram distance; the paper's is Euclidean.
+    metric : {"hellinger", "euclidean", "chi2"}, keyword-only
+        Histogram distance ``||f - h||``. ``"euclidean"`` is the paper's literal norm;
+        ``"chi2"`` is Belongie et al.'s matching cost; ``"hellinger"`` (the default) is the
+        Euclidean distance of the square-root histograms, a close relative of chi-squared
+        (both are f-divergences) that can be batched as matrix products. On the DAVIS
+        flamingo and elephant it orders the cycle best of the three (``zoopraxis eval order``).
 
     References
     ----------
@@ -114,7 +127,9 @@ def snapshot_distance(a: Descriptor, b: Descriptor, *, metric: str = "euclidean"
                  + np.where(for_b, cost, np.inf).min(axis=0).mean())
 
 
-def _padded(descs: Sequence[Descriptor], dtype) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
+def _padded(
+    descs: Sequence[Descriptor], dtype, root: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
     names: list[str] = []
     for d in descs:
         for nm in d.label_names:
@@ -127,7 +142,7 @@ def _padded(descs: Sequence[Descriptor], dtype) -> tuple[np.ndarray, np.ndarray,
     for k, d in enumerate(descs):
         if d.histograms.shape[1] != nb:
             raise ConfigError("descriptors: all must use the same shape context bins")
-        feats[k, : len(d.histograms)] = d.histograms
+        feats[k, : len(d.histograms)] = np.sqrt(d.histograms) if root else d.histograms
         remap = np.array([names.index(nm) for nm in d.label_names])
         labels[k, : len(d.histograms)] = remap[d.labels]
     return feats, labels, labels >= 0, names
@@ -137,14 +152,15 @@ def distance_matrix(
     descriptors: Sequence[Descriptor],
     targets: Sequence[Descriptor] | None = None,
     *,
-    metric: str = "euclidean",
+    metric: str = DEFAULT_METRIC,
     dtype: type = np.float64,
     max_block_bytes: int = 4 * 2**20,
 ) -> np.ndarray:
     """All Eq. 1 distances between ``descriptors`` (and ``targets``, default the same set).
 
-    The Euclidean metric is computed for many pairs at once from one Gram matrix per block of
-    queries, without a Python loop over pairs or points; ``"chi2"`` loops over pairs.
+    The ``"hellinger"`` and ``"euclidean"`` metrics are computed for many pairs at once from
+    one Gram matrix per block of queries, without a Python loop over pairs or points;
+    ``"chi2"`` loops over pairs.
 
     Returns
     -------
@@ -157,13 +173,14 @@ def distance_matrix(
     targets = descriptors if same else list(targets)
     if not descriptors or not targets:
         raise ConfigError("descriptors: expected at least one descriptor")
-    if metric != "euclidean":
+    if _check_metric(metric) == "chi2":
         out = np.array([[snapshot_distance(a, b, metric=metric) for b in targets] for a in descriptors])
         if same:
             np.fill_diagonal(out, 0.0)
         return out
-    fq, lq, vq, names_q = _padded(descriptors, dtype)
-    ft, lt, vt, names_t = (fq, lq, vq, names_q) if same else _padded(targets, dtype)
+    root = metric == "hellinger"
+    fq, lq, vq, names_q = _padded(descriptors, dtype, root)
+    ft, lt, vt, names_t = (fq, lq, vq, names_q) if same else _padded(targets, dtype, root)
     if names_t != names_q:  # bring both into one label numbering
         allnames = names_q + [nm for nm in names_t if nm not in names_q]
         lt = np.where(vt, np.array([allnames.index(nm) for nm in names_t])[np.maximum(lt, 0)], -1)

@@ -1,0 +1,1 @@
+"""Evaluations on real data: ordering, retrieval."""

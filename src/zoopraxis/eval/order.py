@@ -1,0 +1,280 @@
+"""``zoopraxis eval order``: ordering scored on real sequences with a known cycle.
+
+Protocol (DESIGN.md): from a usable sequence take N frames (12-30) at random inside a
+periodic range, give their masks to each method with the names hidden (rows shuffled), and
+score the returned order against the true phase. Every method sees the same draws, the
+same distance matrix, the same outliers and extremes. Methods:
+
+- ``ours``: the Eq. 5 motion path (annealing) with its gaps filled, cycle type from
+  ``cycle.json``;
+- ``ours-eq5``: the Eq. 5 path alone, as in the paper;
+- ``ours-auto``: ``ours`` with the cycle type decided from the data;
+- ``spectral``: spectral seriation (circular for full cycles, Fiedler order for half);
+- ``spectral-bbox``: the same on ``1 - IoU`` of bounding-box-aligned masks;
+- ``shortest``: shortest path between the extremes (a loop: there and back);
+- ``tour``: nearest-neighbour tour + 2-opt;
+- ``random``: every snapshot in random order.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from zoopraxis.cycle import (
+    OrderConfig,
+    extremal_pair,
+    find_outliers,
+    order_snapshots,
+    random_order,
+    shortest_path_order,
+    spectral_order,
+    tour_order,
+)
+from zoopraxis.errors import InputFileError
+from zoopraxis.eval.metrics import (
+    cyclic_triple_score,
+    half_cycle_score,
+    largest_gap,
+    true_phase,
+)
+from zoopraxis.io import list_mask_files, read_mask
+from zoopraxis.shape import DEFAULT_METRIC, describe_masks, distance_matrix
+
+METHODS = ("ours", "ours-eq5", "ours-auto", "spectral", "spectral-bbox", "shortest", "tour", "random")
+MIN_RETURNED = 6
+MAX_GAP = 0.25
+
+
+def read_cycle(folder: Path) -> dict:
+    """``cycle.json`` of a sequence folder, with a clear error when it is missing or broken."""
+    path = Path(folder) / "cycle.json"
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputFileError(f"{path}: no such file (a sequence needs cycle.json to be scored)") from None
+    except json.JSONDecodeError as exc:
+        raise InputFileError(f"{path}: not valid JSON ({exc})") from None
+
+
+def bbox_iou_distances(masks: Sequence[np.ndarray], size: int = 64) -> np.ndarray:
+    """``1 - IoU`` of masks cropped to their bounding boxes and resized to ``size`` squared."""
+    crops = []
+    for m in masks:
+        rows = np.flatnonzero(m.any(1))
+        cols = np.flatnonzero(m.any(0))
+        c = m[rows[0] : rows[-1] + 1, cols[0] : cols[-1] + 1].astype(np.uint8)
+        crops.append(cv2.resize(c, (size, size), interpolation=cv2.INTER_NEAREST).astype(bool).ravel())
+    x = np.array(crops, dtype=np.float64)
+    inter = x @ x.T
+    area = x.sum(1)
+    union = area[:, None] + area[None, :] - inter
+    d = 1.0 - inter / np.maximum(union, 1)
+    np.fill_diagonal(d, 0.0)
+    return d
+
+
+def _nan_to_none(x: float) -> float | None:
+    return None if x != x else float(x)
+
+
+def _score(phases: np.ndarray, closed: bool) -> float:
+    return cyclic_triple_score(phases) if closed else half_cycle_score(phases)
+
+
+def _entry(order_idx, phases_all, closed: bool, input_gap: float) -> dict:
+    ph = phases_all[np.asarray(order_idx, dtype=np.intp)]
+    gap = largest_gap(ph)
+    return {
+        "score": _nan_to_none(_score(ph, closed)),
+        "returned": len(order_idx),
+        "gap": gap,
+        "covers": bool(len(order_idx) >= MIN_RETURNED and (gap <= MAX_GAP or gap <= input_gap + 1e-9)),
+    }
+
+
+def evaluate_sequence(
+    folder: str | Path,
+    *,
+    draws: int = 40,
+    seed: int = 0,
+    n_range: tuple[int, int] = (12, 30),
+    period_key: str | None = None,
+    n_points: int = 100,
+    metric: str = DEFAULT_METRIC,
+) -> dict:
+    """Run the protocol on one sequence folder (``masks/`` and ``cycle.json``).
+
+    Parameters
+    ----------
+    n_points : int, keyword-only
+        Contour points per snapshot.
+    metric : str, keyword-only
+        Histogram distance inside Eq. 1 (see :func:`zoopraxis.shape.snapshot_distance`).
+    period_key : str, optional
+        Which period of ``cycle.json`` to score against; default ``silhouette_period_frames``
+        when present (the silhouettes repeat then), else ``period_frames``.
+
+    Returns
+    -------
+    dict
+        ``{"name", "cycle", "period", "draws": [...], "summary": {method: {...}}}``; for a
+        sequence that is not usable, ``{"name", "skipped": reason}``.
+    """
+    folder = Path(folder)
+    info = read_cycle(folder)
+    name = folder.name
+    if not info.get("usable"):
+        return {"name": name, "skipped": info.get("reason", "cycle.json says it is not usable")}
+    closed = info["cycle"] == "full"
+    key = period_key or ("silhouette_period_frames" if info.get("silhouette_period_frames") else "period_frames")
+    period = float(info[key])
+    anchors = info.get("phase_anchors") if key == "period_frames" else None
+    files = list_mask_files(folder)
+    frames = sorted(int(s) for s in files)
+    in_range = [f for f in frames if any(lo <= f <= hi for lo, hi in info["periodic_ranges"])]
+    masks = {f"{f:05d}": read_mask(files[f"{f:05d}"]) for f in in_range}
+    t0 = time.perf_counter()
+    descs = describe_masks(masks, n_points=n_points)
+    d_all = distance_matrix(list(descs.values()), metric=metric)
+    d_box = bbox_iou_distances(list(masks.values()))
+    describe_s = time.perf_counter() - t0
+    phase_all = true_phase(in_range, period, anchors)
+    rng = np.random.default_rng(seed)
+    rows = []
+    for k in range(draws):
+        n = int(min(len(in_range), rng.integers(n_range[0], n_range[1] + 1)))
+        pick = rng.permutation(len(in_range))[:n]  # shuffled: row order carries no time
+        d = d_all[np.ix_(pick, pick)]
+        ph = phase_all[pick]
+        input_gap = largest_gap(ph)
+        ids = [f"s{j:02d}" for j in range(n)]
+        draw_seed = int(rng.integers(2**31))
+        t = time.perf_counter()
+        ours = order_snapshots(d, ids, config=OrderConfig(cycle=info["cycle"]), seed=draw_seed)
+        ours_s = time.perf_counter() - t
+        auto = order_snapshots(d, ids, config=OrderConfig(cycle="auto"), seed=draw_seed)
+        eq5 = order_snapshots(d, ids, config=OrderConfig(cycle=info["cycle"], fill=False), seed=draw_seed)
+        back = {s: j for j, s in enumerate(ids)}
+        out = find_outliers(d)
+        nodes = np.flatnonzero(~out)
+        a, b = extremal_pair(d, ~out)
+        db = d_box[np.ix_(pick, pick)]
+        orders = {
+            "ours": [back[s] for s in ours.order],
+            "ours-eq5": [back[s] for s in eq5.order],
+            "ours-auto": [back[s] for s in auto.order],
+            "spectral": spectral_order(d, nodes, closed=closed),
+            "spectral-bbox": spectral_order(db, nodes, closed=closed),
+            "shortest": shortest_path_order(d, nodes, a, b, closed=closed),
+            "tour": tour_order(d, nodes, a, b, closed=closed),
+            "random": random_order(nodes, a, b, closed=closed, rng=draw_seed),
+        }
+        row = {"n": n, "frames": [in_range[i] for i in pick], "input_gap": input_gap,
+               "seconds_ours": ours_s, "converged": bool(ours.converged),
+               "auto_cycle": auto.cycle, "auto_confidence": auto.decision.confidence,
+               "auto_statistic": auto.decision.statistic, "methods": {}}
+        for m, o in orders.items():
+            closed_m = closed if m != "ours-auto" else auto.closed
+            e = _entry(o, ph, closed_m, input_gap)
+            if m == "ours-auto" and closed_m != closed:
+                e["score"] = _nan_to_none(_score(ph[np.asarray(o)], closed))  # as the truth says
+            row["methods"][m] = e
+        rows.append(row)
+    summary = {}
+    for m in METHODS:
+        sc = np.array([np.nan if r["methods"][m]["score"] is None else r["methods"][m]["score"]
+                       for r in rows], dtype=np.float64)
+        summary[m] = {
+            "score": float(np.nanmean(sc)),
+            "score_std": float(np.nanstd(sc)),
+            "returned": float(np.mean([r["methods"][m]["returned"] for r in rows])),
+            "covers": float(np.mean([r["methods"][m]["covers"] for r in rows])),
+        }
+    return {
+        "name": name,
+        "cycle": info["cycle"],
+        "period_key": key,
+        "period": period,
+        "frames_in_range": len(in_range),
+        "describe_seconds": describe_s,
+        "auto_correct": float(np.mean([r["auto_cycle"] == info["cycle"] for r in rows])),
+        "converged": float(np.mean([r["converged"] for r in rows])),
+        "draws": rows,
+        "summary": summary,
+    }
+
+
+def evaluate_order(
+    folders: Sequence[str | Path],
+    *,
+    draws: int = 40,
+    seed: int = 0,
+    progress: Callable[[str], None] | None = None,
+    **options,
+) -> dict:
+    """:func:`evaluate_sequence` on every folder, plus each method's mean over the usable ones.
+
+    A sequence with a ``silhouette_period_frames`` is scored against it and, in a second
+    entry named ``<name>@gait``, against its gait period. ``options`` go to
+    :func:`evaluate_sequence` (``n_points``, ``metric``).
+    """
+    seqs = []
+    for f in folders:
+        f = Path(f)
+        r = evaluate_sequence(f, draws=draws, seed=seed, **options)
+        seqs.append(r)
+        if progress:
+            progress(f"{r['name']}: " + (f"skipped ({r['skipped']})" if "skipped" in r else
+                                          f"{len(r['draws'])} draws, ours {r['summary']['ours']['score']:.3f}"))
+        if "skipped" not in r and r["period_key"] == "silhouette_period_frames":
+            g = evaluate_sequence(f, draws=draws, seed=seed, period_key="period_frames", **options)
+            g["name"] = f"{r['name']}@gait"
+            g["reported_only"] = True
+            seqs.append(g)
+    scored = [s for s in seqs if "skipped" not in s and not s.get("reported_only")]
+    overall = {
+        m: float(np.mean([s["summary"][m]["score"] for s in scored])) if scored else float("nan")
+        for m in METHODS
+    }
+    return {"protocol": {"draws": draws, "seed": seed, "n": [12, 30], "min_returned": MIN_RETURNED,
+                         "max_gap": MAX_GAP, **options},
+            "sequences": seqs, "mean": overall}
+
+
+def format_table(report: dict) -> str:
+    """A terminal table: mean score per sequence and method, then coverage and auto rows."""
+    cols = list(METHODS)
+    width = max(14, *(len(s["name"]) for s in report["sequences"])) + 2
+    head = "sequence".ljust(width) + "".join(c.rjust(14) for c in cols)
+    lines = [head, "-" * len(head)]
+    for s in report["sequences"]:
+        if "skipped" in s:
+            lines.append(s["name"].ljust(width) + f"skipped: {s['skipped'][:80]}")
+            continue
+        tag = f"{s['name']}{' *' if s.get('reported_only') else ''}"
+        lines.append(tag.ljust(width) + "".join(f"{s['summary'][c]['score']:14.3f}" for c in cols))
+    lines.append("-" * len(head))
+    lines.append("mean".ljust(width) + "".join(f"{report['mean'][c]:14.3f}" for c in cols))
+    lines.append("")
+    lines.append("per sequence: snapshots returned / fraction of draws covering the cycle "
+                 f"(>= {MIN_RETURNED} snapshots, no gap > {MAX_GAP} unless the input has one)")
+    for s in report["sequences"]:
+        if "skipped" in s:
+            continue
+        lines.append(s["name"].ljust(width) + "".join(
+            f"{s['summary'][c]['returned']:8.1f}/{s['summary'][c]['covers']:.2f}" for c in cols))
+    lines.append("")
+    for s in report["sequences"]:
+        if "skipped" in s or s.get("reported_only"):
+            continue
+        lines.append(f"{s['name']}: truth {s['cycle']}, auto right in {s['auto_correct']:.0%} of draws; "
+                     f"annealing converged in {s['converged']:.0%}; scored against {s['period_key']} = {s['period']:g}")
+    if any(s.get("reported_only") for s in report["sequences"]):
+        lines.append("* scored against the gait period, reported only (not in the mean)")
+    return "\n".join(lines)
