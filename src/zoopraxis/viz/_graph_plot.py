@@ -26,6 +26,21 @@ def mds_layout(distances: np.ndarray) -> np.ndarray:
     return vecs[:, top] * np.sqrt(np.maximum(vals[top], 1e-12))
 
 
+def declutter(pos: np.ndarray, min_sep: float, *, iterations: int = 200) -> np.ndarray:
+    """Push apart points closer than ``min_sep`` (so thumbnails do not cover each other),
+    moving each as little as possible; the layout keeps its overall shape."""
+    p = np.array(pos, dtype=np.float64)
+    for _ in range(iterations):
+        diff = p[:, None, :] - p[None, :, :]
+        dist = np.hypot(diff[..., 0], diff[..., 1]) + np.eye(len(p))
+        overlap = np.clip(min_sep - dist, 0.0, None)
+        np.fill_diagonal(overlap, 0.0)
+        if overlap.max() < 1e-4:
+            break
+        p += 0.5 * (diff / dist[..., None] * overlap[..., None]).sum(axis=1)
+    return p
+
+
 def _thumbnail(mask: np.ndarray, size: int = 64) -> np.ndarray:
     rows = np.flatnonzero(mask.any(axis=1))
     cols = np.flatnonzero(mask.any(axis=0))
@@ -63,7 +78,7 @@ def render_graph_png(
     index = {s: i for i, s in enumerate(ids)}
     pos = mds_layout(result.distances)
     span = np.ptp(pos, axis=0).max() or 1.0
-    pos = pos / span
+    pos = declutter(pos / span, 0.13)
     fig = Figure(figsize=(9, 7.5), dpi=dpi)
     ax = fig.add_subplot()
     ax.set_aspect("equal")
