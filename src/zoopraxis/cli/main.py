@@ -70,6 +70,7 @@ def order(
     """
     from zoopraxis.pipeline import order_folder
 
+    logging.getLogger("zoopraxis.shape").setLevel(logging.INFO)  # say which specks were dropped
     is_project = (source / "masks").is_dir()
     if json_out is None:
         json_out = source / "out" / "motion.json" if is_project else Path("motion.json")

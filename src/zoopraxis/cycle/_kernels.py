@@ -315,3 +315,111 @@ def exact_kernel(dn, nodes, a, b, closed, lmin, lam1, lam2):
             length -= 1
             used[path[length]] = False
     return best_path, best
+
+
+@numba.njit(cache=True)
+def _full_energy(dn, cand, clen, closed, lam1, lam2):
+    s1, s2, ne = _adjacent_stats(dn, cand, clen, closed)
+    pair = 0.0
+    for i in range(clen):
+        for j in range(i + 1, clen):
+            pair += dn[cand[i], cand[j]]
+    return _energy_from_stats(s1, s2, ne, pair, clen, lam1, lam2)
+
+
+@numba.njit(cache=True)
+def polish_kernel(dn, path_in, pool, b, closed, lmin, lam1, lam2):
+    """Steepest descent over every move of the annealer (insert, remove, replace, swap,
+    reverse, relocate) until none lowers the energy: a local optimum for all moves."""
+    n = dn.shape[0]
+    cap = pool.shape[0] + 2
+    path = np.empty(cap, np.int64)
+    cand = np.empty(cap, np.int64)
+    best_c = np.empty(cap, np.int64)
+    onpath = np.zeros(n, np.bool_)
+    length = path_in.shape[0]
+    for i in range(length):
+        path[i] = path_in[i]
+        onpath[path_in[i]] = True
+    energy = _full_energy(dn, path, length, closed, lam1, lam2)
+    while True:
+        best = energy
+        best_len = -1
+        lo, hi = _free_range(length, closed)
+        # remove
+        if length > lmin:
+            for q in range(lo, hi + 1):
+                if path[q] == b:
+                    continue
+                c = 0
+                for i in range(length):
+                    if i != q:
+                        cand[c] = path[i]
+                        c += 1
+                e = _full_energy(dn, cand, c, closed, lam1, lam2)
+                if e < best - 1e-12:
+                    best = e
+                    best_len = c
+                    best_c[:c] = cand[:c]
+        for vi in range(pool.shape[0]):
+            v = pool[vi]
+            if onpath[v]:
+                continue
+            # insert v before position q
+            for q in range(1, hi + 2):
+                for i in range(q):
+                    cand[i] = path[i]
+                cand[q] = v
+                for i in range(q, length):
+                    cand[i + 1] = path[i]
+                e = _full_energy(dn, cand, length + 1, closed, lam1, lam2)
+                if e < best - 1e-12:
+                    best = e
+                    best_len = length + 1
+                    best_c[: length + 1] = cand[: length + 1]
+            # replace the node at q by v
+            for q in range(lo, hi + 1):
+                if path[q] == b:
+                    continue
+                for i in range(length):
+                    cand[i] = path[i]
+                cand[q] = v
+                e = _full_energy(dn, cand, length, closed, lam1, lam2)
+                if e < best - 1e-12:
+                    best = e
+                    best_len = length
+                    best_c[:length] = cand[:length]
+        for i0 in range(lo, hi + 1):
+            for j0 in range(i0 + 1, hi + 1):
+                for kind in range(4):
+                    for i in range(length):
+                        cand[i] = path[i]
+                    if kind == 0:  # swap
+                        cand[i0] = path[j0]
+                        cand[j0] = path[i0]
+                    elif kind == 1:  # reverse
+                        for i in range(i0, j0 + 1):
+                            cand[i] = path[i0 + j0 - i]
+                    elif kind == 2:  # move i0 to j0
+                        for i in range(i0, j0):
+                            cand[i] = path[i + 1]
+                        cand[j0] = path[i0]
+                    else:  # move j0 to i0
+                        for i in range(j0, i0, -1):
+                            cand[i] = path[i - 1]
+                        cand[i0] = path[j0]
+                    e = _full_energy(dn, cand, length, closed, lam1, lam2)
+                    if e < best - 1e-12:
+                        best = e
+                        best_len = length
+                        best_c[:length] = cand[:length]
+        if best_len < 0:
+            break
+        for i in range(length):
+            onpath[path[i]] = False
+        length = best_len
+        for i in range(length):
+            path[i] = best_c[i]
+            onpath[path[i]] = True
+        energy = best
+    return path[:length].copy(), energy

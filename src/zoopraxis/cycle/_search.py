@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from zoopraxis.cycle._energy import LAMBDA1, LAMBDA2, Energy, path_energy
-from zoopraxis.cycle._kernels import anneal_kernel, exact_kernel
+from zoopraxis.cycle._kernels import anneal_kernel, exact_kernel, polish_kernel
 from zoopraxis.errors import ConfigError
 
 #: Largest graph (inlier nodes) the exact search accepts.
@@ -25,14 +25,17 @@ class AnnealSchedule:
 
     ``k=None`` means ``max(200, 20 * n)`` for n nodes. ``restarts`` independent runs are made
     from different seeds; the search has converged when at least two reach the same best
-    energy (one run, when ``restarts == 1``, is never called converged).
+    energy (one run, when ``restarts == 1``, is never called converged). ``polish`` ends
+    each run with steepest descent over every move, so each restart stops at a local optimum
+    of the whole move set, not just where the cooling left it.
     """
 
     t0: float = 0.2
     k: int | None = None
-    factor: float = 0.95
+    factor: float = 0.9
     limit: float = 1e-4
-    restarts: int = 4
+    restarts: int = 16
+    polish: bool = True
 
     def __post_init__(self) -> None:
         if not (self.t0 > self.limit > 0 and 0 < self.factor < 1 and self.restarts >= 1):
@@ -47,9 +50,14 @@ class AnnealSchedule:
         return self.k if self.k is not None else max(200, 20 * n)
 
 
-#: The paper's schedule (Appendix A): T0 = 50,000, K = 500, factor 0.992, limit 0.01.
-PAPER_SCHEDULE = AnnealSchedule(t0=50_000.0, k=500, factor=0.992, limit=0.01, restarts=2)
-#: The default: the same moves, cooled from a temperature on the scale of the energy.
+#: The paper's schedule (Appendix A): T0 = 50,000, K = 500, factor 0.992, limit 0.01, and
+#: nothing after it. With distances normalised by max D the energy is of order 1 and its
+#: changes of order 0.01, so this schedule still ends warm (at T = 0.01 a worsening of 0.01
+#: is accepted with probability 1/e); it is kept as the paper's, for comparison.
+PAPER_SCHEDULE = AnnealSchedule(t0=50_000.0, k=500, factor=0.992, limit=0.01, restarts=2, polish=False)
+#: The default: the same moves, cooled from a temperature on the scale of the energy, many
+#: short restarts each ended by steepest descent (on 30 DAVIS elephant snapshots this finds
+#: lower energies than 4 longer restarts, in about 0.17 s).
 DEFAULT_SCHEDULE = AnnealSchedule()
 
 
@@ -81,7 +89,7 @@ class PathResult:
     proposals: int
 
 
-def _prepare(distances, a, b, nodes, closed, scale):
+def _prepare(distances, a, b, nodes, scale):
     d = np.asarray(distances, dtype=np.float64)
     n = d.shape[0]
     if nodes is None:
@@ -133,7 +141,8 @@ def anneal_path(
     scale : float, keyword-only
         Normalisation of the distances; default the largest distance among the nodes.
     """
-    dn, optional, scale = _prepare(distances, a, b, nodes, closed, scale)
+    dn, optional, scale = _prepare(distances, a, b, nodes, scale)
+    pool = np.concatenate([[a, b], optional]).astype(np.int64)
     rng = np.random.default_rng(rng)
     k = schedule.proposals_per_level(len(optional) + 2)
     lmin = 3 if closed else 2
@@ -149,6 +158,8 @@ def anneal_path(
             dn, optional, a, b, closed, init, lmin, schedule.t0, k, schedule.factor,
             schedule.limit, lambda1, lambda2, int(seed),
         )
+        if schedule.polish:
+            best_path, best = polish_kernel(dn, best_path, pool, b, closed, lmin, lambda1, lambda2)
         proposals += int(props)
         results.append((float(best), tuple(int(v) for v in best_path)))
     best_e = min(e for e, _ in results)
@@ -179,7 +190,7 @@ def exact_path(
 
     Same problem and arguments as :func:`anneal_path`; used to check the annealing.
     """
-    dn, optional, scale = _prepare(distances, a, b, nodes, closed, scale)
+    dn, optional, scale = _prepare(distances, a, b, nodes, scale)
     if len(optional) + 2 > EXACT_MAX_NODES:
         raise ConfigError(
             f"exact search: at most {EXACT_MAX_NODES} nodes, got {len(optional) + 2}; use anneal_path"

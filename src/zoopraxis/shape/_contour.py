@@ -9,7 +9,7 @@ and start at their leftmost point (the topmost of ties).
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -96,8 +96,8 @@ class Shape:
 
     xy: np.ndarray
     labels: np.ndarray
-    label_names: tuple[str, ...] = (OUTLINE,)
-    tangents: np.ndarray = field(default=None)  # type: ignore[assignment]
+    label_names: tuple[str, ...]
+    tangents: np.ndarray
 
     @property
     def n_outline(self) -> int:
@@ -215,7 +215,8 @@ def mask_contour(
         )
     component = labels == keep
     if others.size:
-        log.info("%s: dropped %d small component(s) of %d px in all", name, others.size, others.sum())
+        log.info("%s: kept the largest component (%d px), dropped %d smaller one(s) of %d px in all",
+                 name, areas[order[0]], others.size, others.sum())
     if not allow_border and (
         component[0].any() or component[-1].any() or component[:, 0].any() or component[:, -1].any()
     ):
