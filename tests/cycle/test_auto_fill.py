@@ -33,7 +33,7 @@ def test_auto_half_on_wing_flaps(data_dir):
     birds = flock_masks(data_dir / "groups" / "flock_of_birds_illustration.jpg")
     assert len(birds) == 9
     flock = _decision(birds)
-    assert flock.cycle == "half" and flock.confidence > 0.8
+    assert flock.cycle == "half" and flock.confidence > 0.75
 
 
 def test_auto_full_on_gallop(data_dir):

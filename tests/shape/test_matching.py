@@ -36,14 +36,17 @@ def test_batched_matrix_equals_pairwise_eq1(metric):
 def test_eq1_by_hand():
     a, b = describe(build_shape(_blob(0))), describe(build_shape(_blob(1)))
     cost = np.linalg.norm(a.histograms[:, None] - b.histograms[None], axis=2)
-    assert snapshot_distance(a, b, metric="euclidean") == pytest.approx(
+    assert snapshot_distance(a, b, metric="euclidean", trim=0) == pytest.approx(
         cost.min(1).mean() + cost.min(0).mean(), abs=1e-12)
     root = np.linalg.norm(np.sqrt(a.histograms)[:, None] - np.sqrt(b.histograms)[None], axis=2)
-    assert snapshot_distance(a, b) == pytest.approx(root.min(1).mean() + root.min(0).mean(), abs=1e-9)
+    assert snapshot_distance(a, b, trim=0) == pytest.approx(root.min(1).mean() + root.min(0).mean(), abs=1e-9)
+    # trimmed: the 30% best-matched points of each side (18 of 60) left out of its mean
+    rows, cols = np.sort(root.min(1)), np.sort(root.min(0))
+    assert snapshot_distance(a, b) == pytest.approx(rows[18:].mean() + cols[18:].mean(), abs=1e-9)
     num = (a.histograms[:, None] - b.histograms[None]) ** 2
     den = a.histograms[:, None] + b.histograms[None]
     chi = 0.5 * (num / np.where(den > 0, den, 1.0)).sum(axis=2)
-    assert snapshot_distance(a, b, metric="chi2") == pytest.approx(chi.min(1).mean() + chi.min(0).mean())
+    assert snapshot_distance(a, b, metric="chi2", trim=0) == pytest.approx(chi.min(1).mean() + chi.min(0).mean())
 
 
 def test_labels_and_uneven_sizes_in_batch():

@@ -9,11 +9,12 @@ from one extreme to the other through all of them (P), both by nearest neighbour
 On a loop, closing the path costs little (T/P near 1, below it for many snapshots); on an
 open curve the tour must come back over the same ground with steps about twice as long
 (T/P up to 2, less with a saturating shape distance). Threshold and spread were set on the
-real sets in ``../shared/data`` with the default (Hellinger) distance: the Muybridge eagle
-(1.16) and the flock of birds (1.20) are half cycles; the whole Muybridge gallop (1.04) and
-random draws of 12-30 DAVIS elephant and flamingo frames (1.02-1.16) are full ones. Sets of
-fewer than about 12 snapshots of a full cycle can read as half (subsets of 7-11 gallop frames
-give 1.14-1.22): the confidence says so, and ``--cycle`` overrides. ``zoopraxis eval order``
+real sets in ``../shared/data`` with the default distance (Hellinger, trimmed): the
+Muybridge eagle (1.155) and the flock of birds (1.20) are half cycles; the whole Muybridge
+gallop (1.04) and random draws of 12-30 DAVIS elephant and flamingo frames (1.01-1.16) are
+full ones. The margin is thin: a draw of a full cycle can read as half, and so can sets of
+fewer than about 12 snapshots of one (subsets of 7-11 gallop frames give 1.14-1.21). The
+confidence says so, and ``--cycle`` overrides. ``zoopraxis eval order``
 reports how often the decision is right.
 """
 

@@ -17,6 +17,7 @@ from zoopraxis.shape._context import ShapeContextConfig, shape_context
 from zoopraxis.shape._snapshots import describe_masks
 from zoopraxis.shape._matching import (
     DEFAULT_METRIC,
+    DEFAULT_TRIM,
     Correspondence,
     Descriptor,
     correspondences,
@@ -27,6 +28,7 @@ from zoopraxis.shape._matching import (
 
 __all__ = [
     "DEFAULT_METRIC",
+    "DEFAULT_TRIM",
     "AuxiliaryContour",
     "Contour",
     "Correspondence",
