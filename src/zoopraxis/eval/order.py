@@ -107,6 +107,7 @@ def evaluate_sequence(
     period_key: str | None = None,
     n_points: int = 100,
     metric: str = DEFAULT_METRIC,
+    ranges: Sequence[tuple[int, int]] | None = None,
 ) -> dict:
     """Run the protocol on one sequence folder (``masks/`` and ``cycle.json``).
 
@@ -116,6 +117,9 @@ def evaluate_sequence(
         Contour points per snapshot.
     metric : str, keyword-only
         Histogram distance inside Eq. 1 (see :func:`zoopraxis.shape.snapshot_distance`).
+    ranges : sequence of (first, last), keyword-only
+        Draw only from these frames instead of ``cycle.json``'s ``periodic_ranges`` (for
+        instance one viewpoint of a turning animal).
     period_key : str, optional
         Which period of ``cycle.json`` to score against; default ``silhouette_period_frames``
         when present (the silhouettes repeat then), else ``period_frames``.
@@ -137,7 +141,8 @@ def evaluate_sequence(
     anchors = info.get("phase_anchors") if key == "period_frames" else None
     files = list_mask_files(folder)
     frames = sorted(int(s) for s in files)
-    in_range = [f for f in frames if any(lo <= f <= hi for lo, hi in info["periodic_ranges"])]
+    spans = info["periodic_ranges"] if ranges is None else ranges
+    in_range = [f for f in frames if any(lo <= f <= hi for lo, hi in spans)]
     masks = {f"{f:05d}": read_mask(files[f"{f:05d}"]) for f in in_range}
     t0 = time.perf_counter()
     descs = describe_masks(masks, n_points=n_points)
