@@ -30,7 +30,7 @@ class AnnealSchedule:
     of the whole move set, not just where the cooling left it.
     """
 
-    t0: float = 0.2
+    t0: float = 1.0
     k: int | None = None
     factor: float = 0.9
     limit: float = 1e-4
@@ -57,7 +57,8 @@ class AnnealSchedule:
 PAPER_SCHEDULE = AnnealSchedule(t0=50_000.0, k=500, factor=0.992, limit=0.01, restarts=2, polish=False)
 #: The default: the same moves, cooled from a temperature on the scale of the energy, many
 #: short restarts each ended by steepest descent (on 30 DAVIS elephant snapshots this finds
-#: lower energies than 4 longer restarts, in about 0.17 s).
+#: lower energies than 4 longer restarts, in about 0.12 s; T0 = 1 so that the first levels
+#: still accept most moves).
 DEFAULT_SCHEDULE = AnnealSchedule()
 
 
@@ -152,7 +153,8 @@ def anneal_path(
     proposals = 0
     for seed in rng.integers(0, 2**31 - 1, size=schedule.restarts):
         sub = np.random.default_rng(int(seed))
-        take = sub.permutation(optional)[: max(lmin - 2, len(optional) // 2)]
+        # restarts begin from paths of every length, so that long and short optima are tried
+        take = sub.permutation(optional)[: int(sub.integers(max(lmin - 2, 0), len(optional) + 1))]
         init = np.concatenate([[a], take, [b]]).astype(np.int64)
         best_path, best, props, _, _ = anneal_kernel(
             dn, optional, a, b, closed, init, lmin, schedule.t0, k, schedule.factor,
