@@ -5,6 +5,7 @@ The core functions work on arrays; this module reads the folders they need.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping, Sequence
 
@@ -13,7 +14,14 @@ import numpy as np
 from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.errors import SnapshotSetError
 from zoopraxis.io import list_mask_files, read_mask
-from zoopraxis.shape import DEFAULT_METRIC, AuxiliaryContour, ShapeContextConfig, describe_masks, distance_matrix
+from zoopraxis.shape import (
+    DEFAULT_METRIC,
+    DEFAULT_TRIM,
+    AuxiliaryContour,
+    ShapeContextConfig,
+    describe_masks,
+    distance_matrix,
+)
 
 
 def order_masks(
@@ -27,6 +35,7 @@ def order_masks(
     paper_schedule: bool = False,
     metric: str = DEFAULT_METRIC,
     fill: bool = True,
+    trim: float = DEFAULT_TRIM,
     names: Mapping[str, str] | None = None,
 ) -> MotionCycle:
     """Contours, shape contexts, Eq. 1 distances and the motion cycle of a set of masks.
@@ -46,13 +55,19 @@ def order_masks(
         masks, n_points=n_points, auxiliary=auxiliary, names=names,
         config=ShapeContextConfig(rotation_invariant=rotation_invariant),
     )
-    d = distance_matrix(list(descs.values()), metric=metric)
+    d = distance_matrix(list(descs.values()), metric=metric, trim=trim)
     if d.max() <= 1e-6:  # histogram distances are O(0.1); round-off leaves ~1e-9
         raise SnapshotSetError(
             "all snapshots have the same shape (every distance is 0); a motion needs different poses"
         )
     config = OrderConfig(cycle=cycle, fill=fill, **({"schedule": PAPER_SCHEDULE} if paper_schedule else {}))
-    return order_snapshots(d, list(descs), config=config, seed=seed)
+    result = order_snapshots(d, list(descs), config=config, seed=seed)
+    shape_settings = {
+        "n_points": n_points, "metric": metric, "trim": trim,
+        "rotation_invariant": rotation_invariant,
+        "auxiliary_contours": sum(len(v) for v in (auxiliary or {}).values()),
+    }
+    return dataclasses.replace(result, settings={**result.settings, **shape_settings})
 
 
 def order_folder(source: str | os.PathLike, **options) -> tuple[MotionCycle, dict[str, np.ndarray]]:

@@ -15,8 +15,6 @@ import typer
 
 from zoopraxis.errors import ZoopraxisError
 
-log = logging.getLogger("zoopraxis")
-
 app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -63,6 +61,7 @@ def order(
     schedule: Schedule = typer.Option(Schedule.default, help="Annealing schedule: ours, or the paper's Appendix A."),
     metric: Metric = typer.Option(Metric.hellinger, help="Histogram distance inside Eq. 1 (euclidean = the paper's literal norm)."),
     fill: bool = typer.Option(True, help="Put back snapshots the Eq. 5 path misses (--no-fill: the paper's path alone)."),
+    trim: float = typer.Option(0.3, help="Share of best-matched points left out of Eq. 1's means (0 = the paper's plain mean)."),
 ) -> None:
     """Order the snapshots of SOURCE into a motion cycle and write motion.json.
 
@@ -77,7 +76,7 @@ def order(
     result, masks = order_folder(
         source, cycle=cycle.value, seed=seed, n_points=points,
         rotation_invariant=rotation_invariant, auxiliary=_read_aux(aux),
-        paper_schedule=schedule is Schedule.paper, metric=metric.value, fill=fill,
+        paper_schedule=schedule is Schedule.paper, metric=metric.value, fill=fill, trim=trim,
     )
     from zoopraxis.io import atomic_write_bytes, atomic_write_json
 

@@ -5,6 +5,7 @@ Conventions: snapshots are named by string ids; the distance matrix rows follow 
 
 from __future__ import annotations
 
+import dataclasses
 import secrets
 from dataclasses import dataclass, field
 
@@ -83,6 +84,8 @@ class MotionCycle:
         The annealing restarts agreed on the optimum of Eq. 5.
     filled : tuple of str
         Snapshots put back into the annealed path by gap filling.
+    settings : dict
+        The resolved settings that produced the result (written to ``motion.json``).
     seed : int
     parent : dict
         Spanning tree: ``parent[id]`` for every snapshot off the motion path.
@@ -100,6 +103,7 @@ class MotionCycle:
     seed: int
     parent: dict[str, str]
     filled: tuple[str, ...] = ()
+    settings: dict = field(default_factory=dict)
 
     @property
     def closed(self) -> bool:
@@ -125,6 +129,7 @@ class MotionCycle:
             "energy": {k: round(v, 6) for k, v in self.energy.to_dict().items()},
             "converged": bool(self.converged),
             "filled": list(self.filled),
+            "settings": dict(sorted(self.settings.items())),
             "seed": int(self.seed),
             "snapshots": list(self.ids),
             "tree": dict(sorted(self.parent.items())),
@@ -221,4 +226,9 @@ def order_snapshots(
         seed=int(seed),
         parent={ids[c]: ids[p] for c, p in parent.items()},
         filled=filled,
+        settings={
+            "cycle": config.cycle, "lambda1": config.lambda1, "lambda2": config.lambda2,
+            "outlier_c": config.outlier_c, "fill": config.fill,
+            "schedule": dataclasses.asdict(config.schedule),
+        },
     )
