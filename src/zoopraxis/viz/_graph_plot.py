@@ -78,7 +78,8 @@ def render_graph_png(
     index = {s: i for i, s in enumerate(ids)}
     pos = mds_layout(result.distances)
     span = np.ptp(pos, axis=0).max() or 1.0
-    pos = declutter(pos / span, 0.13)
+    crowd = float(np.clip(np.sqrt(12.0 / len(ids)), 0.5, 1.0))  # smaller thumbnails when many
+    pos = declutter(pos / span, 0.13 * crowd)
     fig = Figure(figsize=(9, 7.5), dpi=dpi)
     ax = fig.add_subplot()
     ax.set_aspect("equal")
@@ -92,7 +93,7 @@ def render_graph_png(
     for k, i in enumerate(path):
         ax.annotate(str(k + 1), pos[i], xytext=(0, -24), textcoords="offset points", ha="center",
                     fontsize=9, color="black", fontweight="bold", zorder=6)
-    zoom = 0.75
+    zoom = 0.75 * crowd
     for s, i in index.items():
         ring = "tab:green" if s in result.extremes else ("tab:red" if s in result.outliers else
                                                          ("black" if s in result.order else "tab:blue"))
