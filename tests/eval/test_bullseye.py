@@ -29,8 +29,8 @@ def test_three_classes_beat_chance(report: dict) -> None:
     # Under a random ranking a query finds itself plus 39 * 19 / 59 of its 19 classmates
     # among its 40 neighbours on average.
     chance = (1 + 39 * 19 / 59) / 20
-    for key in ("eq1_hellinger", "eq1_hellinger_rotation_invariant", "eq1_euclidean",
-                "eq1_euclidean_rotation_invariant"):
+    for key in ("eq1_default", "eq1_default_rotation_invariant", "eq1_paper",
+                "eq1_paper_rotation_invariant"):
         score = report["scores"][key]
         assert 2 / 20 < score <= 1.0
         assert score > chance + 0.1, (key, score, chance)
@@ -42,13 +42,13 @@ def test_per_class_keys(report: dict) -> None:
     assert sorted(report["per_class"]) == names
     assert all(0 < v <= 1 for v in report["per_class"].values())
     mean = np.mean(list(report["per_class"].values()))  # equal class sizes
-    assert mean == pytest.approx(report["scores"]["eq1_hellinger"])
+    assert mean == pytest.approx(report["scores"]["eq1_default"])
 
 
 def test_format_names_published_figure(report: dict) -> None:
     text = format_bullseye(report)
     assert "Belongie et al. 2002 (shape context + TPS + appearance)" in text
-    assert "76.51%" in text and f"{report['scores']['eq1_hellinger']:.2%}" in text
+    assert "76.51%" in text and f"{report['scores']['eq1_default']:.2%}" in text
 
 
 def test_one_to_one_on_a_few_queries() -> None:

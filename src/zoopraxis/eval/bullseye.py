@@ -22,6 +22,7 @@ import numpy as np
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io import read_mask
 from zoopraxis.shape import (
+    DEFAULT_TRIM,
     Descriptor,
     ShapeContextConfig,
     build_shape,
@@ -42,11 +43,14 @@ N_POINTS = 100
 #: Pixels of background added around every mask (many MPEG-7 shapes fill their picture).
 _PAD = 3
 
+#: The Eq. 1 variants scored: (key, metric, trim): our default and the paper's plain form.
+VARIANTS = (("eq1_default", "hellinger", DEFAULT_TRIM), ("eq1_paper", "euclidean", 0.0))
+
 _LABELS = {
-    "eq1_hellinger": "Eq. 1, Hellinger (default)",
-    "eq1_hellinger_rotation_invariant": "Eq. 1, Hellinger, rotation invariant",
-    "eq1_euclidean": "Eq. 1, Euclidean (paper)",
-    "eq1_euclidean_rotation_invariant": "Eq. 1, Euclidean, rotation invariant",
+    "eq1_default": f"Eq. 1, Hellinger, trim {DEFAULT_TRIM} (default)",
+    "eq1_default_rotation_invariant": f"Eq. 1, Hellinger, trim {DEFAULT_TRIM}, rotation invariant",
+    "eq1_paper": "Eq. 1, Euclidean, plain mean (paper)",
+    "eq1_paper_rotation_invariant": "Eq. 1, Euclidean, plain mean, rotation invariant",
     "one_to_one_chi2": "one-to-one, chi-squared",
 }
 _PUBLISHED_LABEL = "Belongie et al. 2002 (shape context + TPS + appearance)"
@@ -122,7 +126,6 @@ def evaluate_bullseye(
     *,
     classes: int | None = None,
     one_to_one_queries: int = 0,
-    metrics: Sequence[str] = ("hellinger", "euclidean"),
     progress: Callable[[str], None] | None = None,
 ) -> dict:
     """Bullseye retrieval score of the Eq. 1 shape distance on MPEG-7 CE-Shape-1 part B.
@@ -137,9 +140,6 @@ def evaluate_bullseye(
         The MPEG-7 folder, holding ``shapes/<class>-<k>.gif``.
     classes : int, optional, keyword-only
         Use only the first N classes in sorted class-name order (None: all).
-    metrics : sequence of str, keyword-only
-        Histogram distances inside Eq. 1 to score (each with and without rotation
-        invariance); the first gives ``per_class``.
     one_to_one_queries : int, keyword-only
         If > 0, also rank every shape by the one-to-one matching cost
         (:func:`zoopraxis.shape.correspondences`, Hungarian on the chi-squared cost, x-axis
@@ -152,7 +152,8 @@ def evaluate_bullseye(
     -------
     dict
         JSON-serialisable: ``shapes``, ``classes``, ``n_points``, ``scores`` (fractions in
-        [0, 1]: ``eq1_<metric>``, ``eq1_<metric>_rotation_invariant`` and, with
+        [0, 1]: ``eq1_default``, ``eq1_paper`` (see ``VARIANTS``), each also
+        ``_rotation_invariant``, and, with
         ``one_to_one_queries``, ``one_to_one_chi2`` and ``one_to_one_queries``),
         ``published_belongie_2002``, ``seconds`` (timings), ``per_class`` (the
         first metric's score of each class) and ``data`` (masks that touch the picture
@@ -218,12 +219,12 @@ def evaluate_bullseye(
 
     scores: dict[str, float | int] = {}
     per_class: dict[str, float] = {}
-    runs = [(f"eq1_{m}" + ("_rotation_invariant" if rot else ""), m, rot)
-            for m in metrics for rot in (False, True)]
-    for key, metric, rot in runs:
+    runs = [(name + ("_rotation_invariant" if rot else ""), metric, trim, rot)
+            for name, metric, trim in VARIANTS for rot in (False, True)]
+    for key, metric, trim, rot in runs:
         dlist = descs[rot]
         t0 = time.perf_counter()
-        dist = distance_matrix(dlist, dtype=np.float32, metric=metric)
+        dist = distance_matrix(dlist, dtype=np.float32, metric=metric, trim=trim)
         seconds[key] = time.perf_counter() - t0
         hits = bullseye_hits(dist, labels)
         scores[key] = _score(hits, labels, sizes)

@@ -2,15 +2,20 @@
 
 from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
 from zoopraxis.io._auxiliary import read_auxiliary
+from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, read_picture
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
 
 __all__ = [
     "DEFAULT_MAX_PIXELS",
+    "PICTURE_FORMATS",
+    "Picture",
     "atomic_write_bytes",
     "atomic_write_json",
     "atomic_write_text",
+    "decode_picture",
     "list_mask_files",
     "read_auxiliary",
     "read_mask",
     "read_masks_folder",
+    "read_picture",
 ]

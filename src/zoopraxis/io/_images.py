@@ -21,14 +21,25 @@ DEFAULT_MAX_PIXELS = 50_000_000
 MASK_SUFFIXES = (".png", ".gif", ".bmp", ".tif", ".tiff", ".webp")
 
 
-def _load(path: Path, max_pixels: int) -> Image.Image:
-    """Decode a picture fully into memory (the file is closed on return)."""
+def load_image(path: Path, max_pixels: int, formats: tuple[str, ...] | None = None) -> Image.Image:
+    """Decode a picture fully into memory (the file is closed on return).
+
+    Refuses a missing file, an unreadable one, a format outside ``formats`` (when given)
+    and a picture of more than ``max_pixels`` pixels, before decoding it, with an
+    :class:`InputFileError` naming the file.
+    """
+    path = Path(path)
     if not path.is_file():
         raise InputFileError(f"{path}: no such file")
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             with Image.open(path) as im:
+                if formats is not None and im.format not in formats:
+                    raise InputFileError(
+                        f"{path}: {im.format} pictures are not supported; expected "
+                        f"{', '.join(formats)}"
+                    )
                 w, h = im.size
                 if w * h > max_pixels:
                     raise InputFileError(
@@ -61,7 +72,7 @@ def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS) 
         The file is missing, not an image, or too large.
     """
     path = Path(path)
-    im = _load(path, max_pixels)
+    im = load_image(path, max_pixels)
     if im.mode == "1":
         return np.array(im, dtype=bool)
     if im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info):
