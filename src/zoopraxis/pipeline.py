@@ -13,7 +13,7 @@ import numpy as np
 
 from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.errors import SnapshotSetError
-from zoopraxis.io import list_mask_files, read_mask
+from zoopraxis.io import Project, is_project, list_mask_files, load_project, read_mask
 from zoopraxis.shape import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -70,11 +70,51 @@ def order_masks(
     return dataclasses.replace(result, settings={**result.settings, **shape_settings})
 
 
-def order_folder(source: str | os.PathLike, **options) -> tuple[MotionCycle, dict[str, np.ndarray]]:
+def project_masks(project: Project) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+    """The masks of a project's snapshots that are not excluded, and their file names.
+
+    Raises
+    ------
+    SnapshotSetError
+        A snapshot that takes part has no mask file yet.
+    """
+    masks, names = {}, {}
+    for s in project.snapshots:
+        if s.excluded:
+            continue
+        path = project.root / s.mask
+        if not path.is_file():
+            raise SnapshotSetError(
+                f"{project.file}: snapshot {s.id!r} has no mask ({s.mask} is missing); "
+                "extract it or mark it excluded"
+            )
+        masks[s.id] = read_mask(path)
+        names[s.id] = str(path)
+    return masks, names
+
+
+def order_folder(
+    source: str | os.PathLike, *, cycle: str | None = None, seed: int | None = None, **options
+) -> tuple[MotionCycle, dict[str, np.ndarray]]:
     """:func:`order_masks` on a project folder or a folder of mask pictures.
 
+    For a project (``project.json``), the snapshots that are not excluded take part, with
+    the project's auxiliary contours, and ``cycle`` and ``seed`` default to the project's.
     Returns the motion cycle and the masks (for plots).
     """
+    if is_project(source):
+        project = load_project(source)
+        masks, names = project_masks(project)
+        aux = {sid: [AuxiliaryContour(c["label"], c["xy"]) for c in items]
+               for sid, items in project.auxiliary.items() if sid in masks}
+        options.setdefault("auxiliary", aux or None)
+        result = order_masks(masks, names=names, cycle=cycle or project.cycle,
+                             seed=project.seed if seed is None else seed, **options)
+        return result, masks
+    cycle = cycle or "auto"
+    seed = 0 if seed is None else seed
     paths = list_mask_files(source)
     masks = {sid: read_mask(p) for sid, p in paths.items()}
-    return order_masks(masks, names={k: str(p) for k, p in paths.items()}, **options), masks
+    result = order_masks(masks, names={k: str(p) for k, p in paths.items()}, cycle=cycle, seed=seed,
+                         **options)
+    return result, masks

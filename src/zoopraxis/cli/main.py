@@ -50,10 +50,10 @@ def _read_aux(path: Path | None):
 
 @app.command()
 def order(
-    source: Path = typer.Argument(..., help="A project folder or a folder of mask PNGs (id = file stem)."),
-    cycle: Cycle = typer.Option(Cycle.auto, help="Half cycle (open path), full cycle (loop), or decide from the data."),
-    seed: int = typer.Option(0, help="Seed of the annealing."),
-    json_out: Optional[Path] = typer.Option(None, "--json", help="Where to write motion.json (default: SOURCE/out/motion.json for a project, ./motion.json otherwise)."),
+    source: Path = typer.Argument(..., help="A project folder (project.json) or a folder of mask PNGs (id = file stem; a masks/ subfolder is used when present)."),
+    cycle: Optional[Cycle] = typer.Option(None, help="Half cycle (open path), full cycle (loop), or decide from the data (auto; default: the project's, else auto)."),
+    seed: Optional[int] = typer.Option(None, help="Seed of the annealing (default: the project's, else 0)."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Where to write motion.json (default: SOURCE/out/motion.json for a project or a folder with masks/, ./motion.json otherwise)."),
     plot: Optional[Path] = typer.Option(None, help="Draw the snapshot graph, motion path, outliers and spanning tree to this PNG."),
     points: int = typer.Option(100, help="Contour points per snapshot."),
     rotation_invariant: bool = typer.Option(False, help="Shape context angles relative to the contour tangent."),
@@ -70,11 +70,13 @@ def order(
     from zoopraxis.pipeline import order_folder
 
     logging.getLogger("zoopraxis.shape").setLevel(logging.INFO)  # say which specks were dropped
-    is_project = (source / "masks").is_dir()
+    from zoopraxis.io import is_project
+
     if json_out is None:
-        json_out = source / "out" / "motion.json" if is_project else Path("motion.json")
+        as_project = is_project(source) or (source / "masks").is_dir()
+        json_out = source / "out" / "motion.json" if as_project else Path("motion.json")
     result, masks = order_folder(
-        source, cycle=cycle.value, seed=seed, n_points=points,
+        source, cycle=cycle.value if cycle else None, seed=seed, n_points=points,
         rotation_invariant=rotation_invariant, auxiliary=_read_aux(aux),
         paper_schedule=schedule is Schedule.paper, metric=metric.value, fill=fill, trim=trim,
     )
@@ -105,6 +107,21 @@ def _summary(result, json_out: Path, plot: Path | None) -> None:
     typer.echo(f"energy:    {e.total:.4f} (local {e.local:.4f}, uniformity {e.uniformity:.4f}, distinction {e.distinction:.4f})")
     typer.echo(f"converged: {'yes' if result.converged else 'NO (restarts disagree; try another seed)'}")
     typer.echo(f"wrote:     {json_out}" + (f", {plot}" if plot else ""))
+
+
+@app.command()
+def new(
+    project: Path = typer.Argument(..., help="The project folder to create (must not exist, or be empty)."),
+    images: list[Path] = typer.Argument(..., help="Input pictures (JPEG, PNG, WebP, TIFF)."),
+) -> None:
+    """Create a project folder: project.json, images/ (copies of IMAGES), masks/, out/.
+
+    Example: zoopraxis new myherd herd.jpg
+    """
+    from zoopraxis.io import create_project
+
+    p = create_project(project, images)
+    typer.echo(f"created {p.root} with {len(p.images)} picture(s): {', '.join(p.images)}")
 
 
 @app.command()

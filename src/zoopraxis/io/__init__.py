@@ -2,20 +2,38 @@
 
 from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
 from zoopraxis.io._auxiliary import read_auxiliary
+from zoopraxis.io._project import (
+    SCHEMA_VERSION,
+    Project,
+    SnapshotEntry,
+    create_project,
+    is_project,
+    load_project,
+    parse_project,
+    save_project,
+)
 from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, read_picture
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
 
 __all__ = [
     "DEFAULT_MAX_PIXELS",
     "PICTURE_FORMATS",
+    "SCHEMA_VERSION",
     "Picture",
+    "Project",
+    "SnapshotEntry",
     "atomic_write_bytes",
     "atomic_write_json",
     "atomic_write_text",
+    "create_project",
     "decode_picture",
+    "is_project",
     "list_mask_files",
+    "load_project",
+    "parse_project",
     "read_auxiliary",
     "read_mask",
     "read_masks_folder",
     "read_picture",
+    "save_project",
 ]

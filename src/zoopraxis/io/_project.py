@@ -1,0 +1,314 @@
+"""The project folder (DESIGN.md contract): ``project.json``, ``images/``, ``masks/``, ``out/``.
+
+``project.json`` is schema-versioned and validated on every load: an unknown key, a missing
+key or a value of the wrong type is refused with the key's path and the reason, and nothing
+is half-read. Every write is atomic. Conventions: boxes and strokes are ``(x, y)`` pixels of
+the snapshot's source picture (origin at the centre of the top-left pixel, y down); a box is
+``[x0, y0, x1, y1]`` with ``x0 < x1`` and ``y0 < y1``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from zoopraxis.errors import ConfigError, InputFileError
+from zoopraxis.io._atomic import atomic_write_json
+
+#: Version written by this release; older versions are upgraded on load.
+SCHEMA_VERSION = 1
+PROJECT_FILE = "project.json"
+CYCLES = ("auto", "half", "full")
+_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+
+
+@dataclass(frozen=True)
+class SnapshotEntry:
+    """One individual in a picture.
+
+    Attributes
+    ----------
+    id : str
+        Letters, digits, ``_``, ``.``, ``-``; at most 64; also the mask's file stem.
+    image : str
+        File name of its source picture in ``images/``.
+    box : tuple of 4 float, or None
+        ``(x0, y0, x1, y1)`` around the animal in the source picture.
+    fg, bg : tuple of polylines
+        Foreground / background strokes, each a tuple of ``(x, y)`` points (one point is a dot).
+    brush : float
+        Stroke radius in pixels.
+    excluded : bool
+        Occluded or unwanted: kept in the project, left out of the inference.
+    """
+
+    id: str
+    image: str
+    box: tuple[float, float, float, float] | None = None
+    fg: tuple[tuple[tuple[float, float], ...], ...] = ()
+    bg: tuple[tuple[tuple[float, float], ...], ...] = ()
+    brush: float = 4.0
+    excluded: bool = False
+
+    @property
+    def mask(self) -> str:
+        """The mask file, relative to the project folder."""
+        return f"masks/{self.id}.png"
+
+
+@dataclass(frozen=True)
+class Project:
+    """A project folder's ``project.json``.
+
+    Attributes
+    ----------
+    root : Path
+        The project folder.
+    images : tuple of str
+        Input pictures, file names in ``images/``.
+    snapshots : tuple of SnapshotEntry
+    cycle : {"auto", "half", "full"}
+    seed : int
+    auxiliary : dict
+        ``{snapshot id: [{"label": str, "xy": [[x, y], ...]}, ...]}`` (paper Fig. 5).
+    """
+
+    root: Path
+    images: tuple[str, ...] = ()
+    snapshots: tuple[SnapshotEntry, ...] = ()
+    cycle: str = "auto"
+    seed: int = 0
+    auxiliary: dict = field(default_factory=dict)
+
+    @property
+    def file(self) -> Path:
+        return self.root / PROJECT_FILE
+
+    def snapshot(self, sid: str) -> SnapshotEntry:
+        for s in self.snapshots:
+            if s.id == sid:
+                return s
+        raise ConfigError(f"{self.file}: no snapshot {sid!r}")
+
+    def with_snapshots(self, snapshots) -> "Project":
+        return replace(self, snapshots=tuple(snapshots))
+
+    def to_json(self) -> dict:
+        return {
+            "schema_version": SCHEMA_VERSION,
+            "images": list(self.images),
+            "snapshots": [_snapshot_json(s) for s in self.snapshots],
+            "cycle": self.cycle,
+            "seed": self.seed,
+            "auxiliary": self.auxiliary,
+        }
+
+
+def _snapshot_json(s: SnapshotEntry) -> dict:
+    return {
+        "id": s.id,
+        "image": s.image,
+        "box": None if s.box is None else list(s.box),
+        "fg": [[list(p) for p in line] for line in s.fg],
+        "bg": [[list(p) for p in line] for line in s.bg],
+        "brush": s.brush,
+        "excluded": s.excluded,
+    }
+
+
+class _Reader:
+    """Typed access to a JSON document with errors that name the key path."""
+
+    def __init__(self, file: Path):
+        self.file = file
+
+    def fail(self, where: str, why: str) -> None:
+        raise InputFileError(f"{self.file}: {where}: {why}")
+
+    def obj(self, value, where: str, required: set[str], optional: set[str] = frozenset()) -> dict:
+        if not isinstance(value, dict):
+            self.fail(where, f"expected an object, got {type(value).__name__}")
+        unknown = sorted(set(value) - required - set(optional))
+        if unknown:
+            self.fail(f"{where}.{unknown[0]}" if where else unknown[0],
+                      f"unknown key (expected {', '.join(sorted(required | set(optional)))})")
+        missing = sorted(required - set(value))
+        if missing:
+            self.fail(f"{where}.{missing[0]}" if where else missing[0], "missing")
+        return value
+
+    def typed(self, value, where: str, kind, name: str):
+        ok = isinstance(value, kind) and not (kind in (int, (int, float)) and isinstance(value, bool))
+        if not ok:
+            self.fail(where, f"expected {name}, got {json.dumps(value)[:40]}")
+        return value
+
+    def number(self, value, where: str) -> float:
+        return float(self.typed(value, where, (int, float), "a number"))
+
+    def points(self, value, where: str) -> tuple[tuple[float, float], ...]:
+        self.typed(value, where, list, "a list of [x, y] points")
+        out = []
+        for k, p in enumerate(value):
+            if not (isinstance(p, list) and len(p) == 2):
+                self.fail(f"{where}[{k}]", "expected an [x, y] point")
+            out.append((self.number(p[0], f"{where}[{k}][0]"), self.number(p[1], f"{where}[{k}][1]")))
+        if not out:
+            self.fail(where, "expected at least one point")
+        return tuple(out)
+
+
+def _upgrade(doc: dict, file: Path) -> dict:
+    """Bring an older schema up to ``SCHEMA_VERSION`` (none exists yet), or say why not."""
+    version = doc.get("schema_version")
+    if not isinstance(version, int) or isinstance(version, bool):
+        raise InputFileError(f"{file}: schema_version: expected an integer, got {version!r}")
+    if version > SCHEMA_VERSION:
+        raise InputFileError(
+            f"{file}: schema_version {version} is newer than this zoopraxis reads "
+            f"({SCHEMA_VERSION}); upgrade zoopraxis"
+        )
+    if version < 1:
+        raise InputFileError(f"{file}: schema_version {version} is not a zoopraxis project schema")
+    return doc
+
+
+def parse_project(doc, root: Path) -> Project:
+    """Validate a decoded ``project.json`` document and return the :class:`Project`."""
+    file = Path(root) / PROJECT_FILE
+    r = _Reader(file)
+    r.obj(doc, "", {"schema_version", "images", "snapshots"}, {"cycle", "seed", "auxiliary"})
+    doc = _upgrade(doc, file)
+    images = tuple(r.typed(v, f"images[{k}]", str, "a file name")
+                   for k, v in enumerate(r.typed(doc["images"], "images", list, "a list")))
+    for k, name in enumerate(images):
+        if Path(name).name != name or name.startswith("."):
+            r.fail(f"images[{k}]", f"expected a plain file name in images/, got {name!r}")
+    snaps = []
+    seen = set()
+    for k, raw in enumerate(r.typed(doc["snapshots"], "snapshots", list, "a list")):
+        w = f"snapshots[{k}]"
+        r.obj(raw, w, {"id", "image"}, {"box", "fg", "bg", "brush", "excluded"})
+        sid = r.typed(raw["id"], f"{w}.id", str, "a string")
+        if not _ID.match(sid):
+            r.fail(f"{w}.id", f"{sid!r} is not a valid id (letters, digits, _ . -, at most 64)")
+        if sid in seen:
+            r.fail(f"{w}.id", f"{sid!r} is used twice")
+        seen.add(sid)
+        image = r.typed(raw["image"], f"{w}.image", str, "a file name")
+        if image not in images:
+            r.fail(f"{w}.image", f"{image!r} is not one of the project's images")
+        box = raw.get("box")
+        if box is not None:
+            r.typed(box, f"{w}.box", list, "[x0, y0, x1, y1]")
+            if len(box) != 4:
+                r.fail(f"{w}.box", "expected [x0, y0, x1, y1]")
+            box = tuple(r.number(v, f"{w}.box[{i}]") for i, v in enumerate(box))
+            if not (box[0] < box[2] and box[1] < box[3]):
+                r.fail(f"{w}.box", f"expected x0 < x1 and y0 < y1, got {list(box)}")
+        strokes = {}
+        for key in ("fg", "bg"):
+            lines = r.typed(raw.get(key, []), f"{w}.{key}", list, "a list of strokes")
+            strokes[key] = tuple(r.points(line, f"{w}.{key}[{i}]") for i, line in enumerate(lines))
+        brush = r.number(raw.get("brush", 4.0), f"{w}.brush")
+        if brush <= 0:
+            r.fail(f"{w}.brush", f"expected a radius > 0, got {brush}")
+        excluded = r.typed(raw.get("excluded", False), f"{w}.excluded", bool, "true or false")
+        snaps.append(SnapshotEntry(sid, image, box, strokes["fg"], strokes["bg"], brush, excluded))
+    cycle = r.typed(doc.get("cycle", "auto"), "cycle", str, "a string")
+    if cycle not in CYCLES:
+        r.fail("cycle", f"expected one of {', '.join(CYCLES)}, got {cycle!r}")
+    seed = r.typed(doc.get("seed", 0), "seed", int, "an integer")
+    aux = r.typed(doc.get("auxiliary", {}), "auxiliary", dict, "an object")
+    for sid, items in aux.items():
+        if sid not in seen:
+            r.fail(f"auxiliary.{sid}", "no snapshot has this id")
+        for i, item in enumerate(r.typed(items, f"auxiliary.{sid}", list, "a list of contours")):
+            r.obj(item, f"auxiliary.{sid}[{i}]", {"label", "xy"})
+            r.typed(item["label"], f"auxiliary.{sid}[{i}].label", str, "a string")
+            if len(r.points(item["xy"], f"auxiliary.{sid}[{i}].xy")) < 2:
+                r.fail(f"auxiliary.{sid}[{i}].xy", "expected at least 2 points")
+    return Project(root=Path(root), images=images, snapshots=tuple(snaps), cycle=cycle, seed=seed,
+                   auxiliary=aux)
+
+
+def load_project(root: str | os.PathLike) -> Project:
+    """Read and validate ``root/project.json``.
+
+    Raises
+    ------
+    InputFileError
+        No project there, broken JSON, or a key that is unknown, missing or of the wrong
+        type (named with its path, e.g. ``snapshots[2].box``).
+    """
+    root = Path(root)
+    file = root / PROJECT_FILE
+    try:
+        text = file.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputFileError(f"{root}: not a zoopraxis project (no {PROJECT_FILE})") from None
+    try:
+        doc = json.loads(text)
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InputFileError(f"{file}: not valid JSON ({exc})") from None
+    return parse_project(doc, root)
+
+
+def is_project(root: str | os.PathLike) -> bool:
+    """Whether ``root`` holds a ``project.json``."""
+    return (Path(root) / PROJECT_FILE).is_file()
+
+
+def save_project(project: Project) -> Path:
+    """Validate and write ``project.json`` atomically; returns its path."""
+    doc = project.to_json()
+    parse_project(json.loads(json.dumps(doc)), project.root)  # never write what we cannot read
+    return atomic_write_json(project.file, doc)
+
+
+def create_project(root: str | os.PathLike, images, *, read=None) -> Project:
+    """Make a new project folder holding copies of ``images``.
+
+    Each picture is checked with ``read`` (default :func:`zoopraxis.io.read_picture`)
+    before anything is written; the folder must not exist yet or be empty.
+
+    Raises
+    ------
+    InputFileError
+        The folder is in use, a picture is unreadable, or two pictures share a file name.
+    """
+    from zoopraxis.io._pictures import read_picture
+
+    root = Path(root)
+    read = read or read_picture
+    if root.exists() and (not root.is_dir() or any(root.iterdir())):
+        raise InputFileError(f"{root}: already exists and is not an empty folder")
+    images = [Path(p) for p in images]
+    if not images:
+        raise InputFileError(f"{root}: a project needs at least one picture")
+    names = [p.name for p in images]
+    if len(set(names)) != len(names):
+        raise InputFileError(f"{root}: two pictures share a file name; rename one")
+    for p in images:
+        read(p)  # refuse unreadable pictures before creating anything
+    staging = root.with_name(f".{root.name}.creating")
+    if staging.exists():
+        shutil.rmtree(staging)
+    try:
+        for sub in ("images", "masks", "out"):
+            (staging / sub).mkdir(parents=True)
+        for p in images:
+            shutil.copy2(p, staging / "images" / p.name)
+        project = Project(root=staging, images=tuple(names))
+        save_project(project)
+        if root.exists():
+            root.rmdir()
+        os.replace(staging, root)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return replace(project, root=root)
