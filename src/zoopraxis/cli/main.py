@@ -124,6 +124,54 @@ def new(
     typer.echo(f"created {p.root} with {len(p.images)} picture(s): {', '.join(p.images)}")
 
 
+def _parse_points(text: str, what: str) -> list[tuple[float, float]]:
+    try:
+        pts = [tuple(float(v) for v in p.split(",")) for p in text.split(";") if p.strip()]
+    except ValueError:
+        pts = []
+    if not pts or any(len(p) != 2 for p in pts):
+        raise typer.BadParameter(f"{what}: expected X,Y[;X,Y...], got {text!r}")
+    return pts
+
+
+@app.command()
+def extract(
+    image: Path = typer.Argument(..., help="The picture (JPEG, PNG, WebP, TIFF)."),
+    box: list[str] = typer.Option(..., help="X0,Y0,X1,Y1 around one animal; repeat for several."),
+    fg: list[str] = typer.Option([], help="Foreground stroke X,Y[;X,Y...] (one point: a dot); goes to the box it lies in."),
+    bg: list[str] = typer.Option([], help="Background stroke X,Y[;X,Y...]."),
+    brush: float = typer.Option(4.0, help="Stroke radius in pixels."),
+    out: Path = typer.Option(..., help="Writes OUT/masks/<id>.png and OUT/snapshots/<id>.png (RGBA cut-out)."),
+) -> None:
+    """Cut the animals in the boxes out of IMAGE with GrabCut: one mask and one cut-out per box.
+
+    Example: zoopraxis extract herd.jpg --box 436,210,597,350 --fg 510,280 --out herd-out
+    """
+    from zoopraxis.io import read_picture
+    from zoopraxis.still import assign_strokes, check_box, extract_many
+    from zoopraxis.still.files import write_extractions
+
+    picture = read_picture(image)
+    boxes = []
+    for k, text in enumerate(box):
+        try:
+            vals = [float(v) for v in text.split(",")]
+        except ValueError:
+            vals = []
+        if len(vals) != 4:
+            raise typer.BadParameter(f"--box: expected X0,Y0,X1,Y1, got {text!r}")
+        boxes.append(check_box(vals, picture.shape, name=f"--box {text}"))
+    fg_lines = [_parse_points(t, "--fg") for t in fg]
+    bg_lines = [_parse_points(t, "--bg") for t in bg]
+    per_box = assign_strokes(boxes, fg_lines, bg_lines)
+    ids = [f"{image.stem}-{k:02d}" for k in range(len(boxes))]
+    results = extract_many(picture.rgb, boxes, per_box, brush=brush, names=ids)
+    write_extractions(out, picture.rgb, dict(zip(ids, results)))
+    for sid, r in zip(ids, results):
+        typer.echo(f"{sid}: box {','.join(map(str, r.box))}, {int(r.mask.sum())} px")
+    typer.echo(f"wrote:     {out / 'masks'}, {out / 'snapshots'}")
+
+
 @app.command()
 def demo(out: Path = typer.Option(Path("demo-out"), help="Folder for the results.")) -> None:
     """Run the pipeline on the sample shipped inside the package (Muybridge's gallop).

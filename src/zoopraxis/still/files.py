@@ -1,0 +1,46 @@
+"""Writing extractions: ``masks/<id>.png`` (1-bit) and ``snapshots/<id>.png`` (RGBA cut-out).
+
+Everything is encoded in memory first, then written atomically, so a failure leaves no
+half-written file.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from zoopraxis.io import atomic_write_bytes
+
+
+def encode_png(array: np.ndarray) -> bytes:
+    """PNG bytes of a bool mask (1-bit) or a uint8 grey / RGB / RGBA array."""
+    buf = io.BytesIO()
+    if array.dtype == bool:
+        Image.fromarray(array).save(buf, format="PNG")
+    else:
+        Image.fromarray(np.asarray(array, dtype=np.uint8)).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def cutout_rgba(rgb: np.ndarray, alpha: np.ndarray) -> np.ndarray:
+    """uint8 RGBA of the picture with the soft alpha, cropped to the alpha's bounding box."""
+    rows = np.flatnonzero((alpha > 0).any(axis=1))
+    cols = np.flatnonzero((alpha > 0).any(axis=0))
+    sl = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
+    out = np.dstack([rgb[sl], alpha[sl][..., None]])
+    return np.clip(np.round(out * 255.0), 0, 255).astype(np.uint8)
+
+
+def write_extractions(out: str | os.PathLike, rgb: np.ndarray, results: dict) -> None:
+    """Write each extraction's mask (in the picture's frame) and its cropped RGBA cut-out."""
+    out = Path(out)
+    files = {}
+    for sid, r in results.items():
+        files[out / "masks" / f"{sid}.png"] = encode_png(r.mask)
+        files[out / "snapshots" / f"{sid}.png"] = encode_png(cutout_rgba(rgb, r.alpha))
+    for path, data in files.items():
+        atomic_write_bytes(path, data)

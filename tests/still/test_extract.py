@@ -1,0 +1,81 @@
+import numpy as np
+import pytest
+from PIL import Image
+
+from zoopraxis.cli.main import main
+from zoopraxis.errors import ConfigError
+from zoopraxis.io import read_mask, read_picture
+from zoopraxis.still import assign_strokes, extract
+
+
+def _scene(seed=0):
+    """A red disc on a noisy green-grey background; returns rgb float32 and the true mask."""
+    rng = np.random.default_rng(seed)
+    h, w = 160, 220
+    rgb = np.clip(rng.normal([0.35, 0.5, 0.35], 0.06, (h, w, 3)), 0, 1).astype(np.float32)
+    rr, cc = np.mgrid[:h, :w]
+    disc = (cc - 110) ** 2 + (rr - 80) ** 2 <= 40**2
+    rgb[disc] = np.clip(rng.normal([0.8, 0.2, 0.15], 0.05, (disc.sum(), 3)), 0, 1)
+    return rgb, disc
+
+
+def _iou(a, b):
+    return (a & b).sum() / (a | b).sum()
+
+
+def test_box_alone_finds_the_disc():
+    rgb, disc = _scene()
+    r = extract(rgb, (62, 32, 158, 128))
+    assert _iou(r.mask, disc) > 0.95
+    assert r.alpha.dtype == np.float32 and 0 <= r.alpha.min() and r.alpha.max() <= 1
+    assert _iou(r.alpha > 0.5, r.mask) > 0.97
+    assert not r.mask[:, :55].any()  # nothing outside the box
+
+
+def test_strokes_are_hard_labels():
+    rgb, disc = _scene(1)
+    r = extract(rgb, (62, 32, 158, 128), bg=[[(110, 80)]], brush=6)
+    assert not r.mask[80, 110]  # the background dot is honoured even inside the disc
+    grass = extract(rgb, (62, 32, 158, 128), fg=[[(66, 36), (70, 36)]], brush=3)
+    assert grass.mask[36, 68]
+
+
+def test_bad_boxes_and_strokes():
+    rgb, _ = _scene()
+    with pytest.raises(ConfigError, match="outside"):
+        extract(rgb, (300, 10, 400, 50))
+    with pytest.raises(ConfigError, match="zero area"):
+        extract(rgb, (50, 50, 50, 90))
+    with pytest.raises(ConfigError, match="leaves the box"):
+        extract(rgb, (62, 32, 158, 128), fg=[[(10, 10)]])
+    with pytest.raises(ConfigError, match="lies in no box"):
+        assign_strokes([(0, 0, 10, 10)], fg=[[(50, 50)]])
+    both = assign_strokes([(0, 0, 100, 100), (40, 40, 60, 60)], fg=[[(50, 50)]], bg=[[(5, 5)]])
+    assert both == [([], [[(5.0, 5.0)]]), ([[(50.0, 50.0)]], [])]  # the smaller box wins
+
+
+def test_real_davis_frames(data_dir):
+    for seq, frame in (("bear", "00000"), ("rhino", "00000"), ("mallard-fly", "00040")):
+        gt = read_mask(data_dir / "davis" / seq / "masks" / f"{frame}.png")
+        rgb = read_picture(data_dir / "davis" / seq / "frames" / f"{frame}.jpg").rgb
+        rows, cols = np.flatnonzero(gt.any(1)), np.flatnonzero(gt.any(0))
+        pw, ph = 0.1 * (cols[-1] - cols[0]), 0.1 * (rows[-1] - rows[0])
+        box = (cols[0] - pw, rows[0] - ph, cols[-1] + pw, rows[-1] + ph)
+        assert _iou(extract(rgb, box).mask, gt) > 0.6, seq
+
+
+def test_cli_extract(tmp_path, capsys):
+    rgb, disc = _scene()
+    Image.fromarray((rgb * 255).astype(np.uint8)).save(tmp_path / "pic.png")
+    out = tmp_path / "out"
+    assert main(["extract", str(tmp_path / "pic.png"), "--box", "62,32,158,128", "--out", str(out)]) == 0
+    mask = read_mask(out / "masks" / "pic-00.png")
+    assert mask.shape == disc.shape and _iou(mask, disc) > 0.95
+    cut = np.asarray(Image.open(out / "snapshots" / "pic-00.png"))
+    assert cut.shape[2] == 4 and cut[..., 3].max() == 255 and cut[0, 0, 3] < 128
+    bad = tmp_path / "bad"
+    assert main(["extract", str(tmp_path / "pic.png"), "--box", "300,10,400,50", "--out", str(bad)]) == 2
+    assert "outside" in capsys.readouterr().err and not bad.exists()
+    assert main(["extract", str(tmp_path / "pic.png"), "--box", "62,32,158,128", "--fg", "5,5",
+                 "--out", str(bad)]) == 2
+    assert "lies in no box" in capsys.readouterr().err and not bad.exists()
