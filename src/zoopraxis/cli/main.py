@@ -213,6 +213,28 @@ def eval_order(
         atomic_write_json(json_out, report)
 
 
+@eval_app.command("extract")
+def eval_extract(
+    dirs: list[Path] = typer.Argument(..., help="Sequence folders with frames/*.jpg and masks/*.png."),
+    step: int = typer.Option(10, help="Use every STEP-th frame."),
+    strokes: int = typer.Option(10, help="Simulated corrective strokes at most (NoC@85 is capped here)."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
+) -> None:
+    """Interactive segmentation protocol: IoU from the box, after each simulated stroke, NoC@85.
+
+    Example: zoopraxis eval extract ../shared/data/davis/bear ../shared/data/davis/rhino
+    """
+    from zoopraxis.eval.extract import evaluate_extract, format_extract
+
+    report = evaluate_extract(dirs, step=step, max_strokes=strokes,
+                              progress=lambda s: typer.echo(s, err=True))
+    typer.echo(format_extract(report))
+    if json_out is not None:
+        from zoopraxis.io import atomic_write_json
+
+        atomic_write_json(json_out, report)
+
+
 @eval_app.command("bullseye")
 def eval_bullseye(
     root: Path = typer.Argument(Path("../shared/data/mpeg7"), help="MPEG-7 CE-Shape-1 folder (shapes/*.gif)."),

@@ -1,0 +1,185 @@
+"""``zoopraxis eval extract``: interactive segmentation protocol on DAVIS frames.
+
+The standard protocol of interactive segmentation benchmarks: a box from the ground-truth
+mask padded by 10%, then simulated corrective clicks, each a dot (radius ``brush``) at the
+interior-most point of the largest error region, foreground or background as the error
+demands. Scores: IoU from the box alone and after each stroke, and NoC@85, the number of
+strokes needed to reach IoU 0.85 (capped at ``max_strokes``). Ours (``zoopraxis.still``) is
+run beside plain OpenCV GrabCut on the whole picture with the same box and the same kind of
+strokes (each method gets the strokes its own errors call for).
+
+Conventions: pictures RGB float32 in [0, 1]; masks ``bool`` ``[row, col]``; points ``(x, y)``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import cv2
+import numpy as np
+from scipy import ndimage
+
+from zoopraxis.errors import InputFileError, MaskError
+from zoopraxis.io import read_mask, read_picture
+from zoopraxis.still import extract
+
+TARGET_IOU = 0.85
+
+
+def padded_box(mask: np.ndarray, pad: float = 0.1) -> tuple[float, float, float, float]:
+    """Bounding box ``(x0, y0, x1, y1)`` of a mask, grown by ``pad`` of its size on each side
+    and clipped to the picture."""
+    rows = np.flatnonzero(mask.any(axis=1))
+    cols = np.flatnonzero(mask.any(axis=0))
+    pw = pad * (cols[-1] - cols[0] + 1)
+    ph = pad * (rows[-1] - rows[0] + 1)
+    h, w = mask.shape
+    return (max(0.0, cols[0] - pw), max(0.0, rows[0] - ph), min(w - 1.0, cols[-1] + pw),
+            min(h - 1.0, rows[-1] + ph))
+
+
+def next_click(pred: np.ndarray, gt: np.ndarray) -> tuple[tuple[float, float], str] | None:
+    """The simulated user's next dot: the interior-most point of the largest error region,
+    ``"fg"`` where the animal was missed, ``"bg"`` where background was taken. None if no error."""
+    best = None
+    for kind, err in (("fg", gt & ~pred), ("bg", pred & ~gt)):
+        lab, n = ndimage.label(err, structure=np.ones((3, 3), bool))
+        if n == 0:
+            continue
+        sizes = np.bincount(lab.ravel())
+        sizes[0] = 0
+        k = int(sizes.argmax())
+        if best is None or sizes[k] > best[0]:
+            best = (sizes[k], kind, lab == k)
+    if best is None:
+        return None
+    region = np.pad(best[2], 1)
+    depth = ndimage.distance_transform_edt(region)[1:-1, 1:-1]
+    r, c = np.unravel_index(np.argmax(depth), depth.shape)
+    return (float(c), float(r)), best[1]
+
+
+def plain_grabcut(rgb, box, fg=(), bg=(), *, brush: float = 4.0, iterations: int = 5) -> np.ndarray:
+    """OpenCV GrabCut on the whole picture: the reference the issue measures against."""
+    img = np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8)
+    h, w = img.shape[:2]
+    x0, y0, x1, y1 = (int(round(v)) for v in box)
+    lab = np.full((h, w), cv2.GC_BGD, np.uint8)
+    lab[y0 : y1 + 1, x0 : x1 + 1] = cv2.GC_PR_FGD
+    for value, strokes in ((cv2.GC_BGD, bg), (cv2.GC_FGD, fg)):
+        for line in strokes:
+            for x, y in line:
+                cv2.circle(lab, (int(round(x)), int(round(y))), int(round(brush)), value, -1)
+    bgd = np.zeros((1, 65))
+    fgd = np.zeros((1, 65))
+    cv2.grabCut(img, lab, None, bgd, fgd, iterations, cv2.GC_INIT_WITH_MASK)
+    return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+
+
+def ours(rgb, box, fg=(), bg=(), *, brush: float = 4.0) -> np.ndarray:
+    try:
+        return extract(rgb, box, fg=fg, bg=bg, brush=brush).mask
+    except MaskError:
+        return np.zeros(rgb.shape[:2], bool)
+
+
+METHODS: dict[str, Callable] = {"ours": ours, "grabcut": plain_grabcut}
+
+
+def _iou(a: np.ndarray, b: np.ndarray) -> float:
+    return float((a & b).sum() / max((a | b).sum(), 1))
+
+
+def run_clicks(method: Callable, rgb, gt, *, max_strokes: int = 10, brush: float = 4.0) -> dict:
+    """IoU after 0..max_strokes simulated dots, NoC@85 and the time of the box-only run."""
+    box = padded_box(gt)
+    fg: list = []
+    bg: list = []
+    ious = []
+    t0 = time.perf_counter()
+    seconds = 0.0
+    for k in range(max_strokes + 1):
+        pred = method(rgb, box, fg, bg, brush=brush)
+        if k == 0:
+            seconds = time.perf_counter() - t0
+        ious.append(_iou(pred, gt))
+        if k == max_strokes or ious[-1] >= 0.999:
+            break
+        click = next_click(pred, gt)
+        if click is None:
+            break
+        (fg if click[1] == "fg" else bg).append([click[0]])
+    ious += [ious[-1]] * (max_strokes + 1 - len(ious))
+    reached = [k for k, v in enumerate(ious) if v >= TARGET_IOU]
+    return {"iou": ious, "noc85": reached[0] if reached else max_strokes, "seconds": seconds,
+            "box": [round(v, 1) for v in box]}
+
+
+def evaluate_extract(
+    folders: Sequence[str | Path],
+    *,
+    step: int = 10,
+    max_strokes: int = 10,
+    methods: Sequence[str] = ("ours", "grabcut"),
+    progress: Callable[[str], None] | None = None,
+) -> dict:
+    """Run the protocol on every ``step``-th frame of each sequence folder (``frames/*.jpg``
+    with ``masks/*.png``)."""
+    report = {"protocol": {"step": step, "max_strokes": max_strokes, "pad": 0.1, "target": TARGET_IOU},
+              "sequences": []}
+    for folder in map(Path, folders):
+        frames = sorted((folder / "frames").glob("*.jpg"))[::step]
+        if not frames:
+            raise InputFileError(f"{folder}: no frames/*.jpg found")
+        seq = {"name": folder.name, "frames": [], "summary": {}}
+        for f in frames:
+            gt = read_mask(folder / "masks" / f"{f.stem}.png")
+            if not gt.any():
+                continue
+            rgb = read_picture(f).rgb
+            seq["frames"].append({"frame": f.stem, **{m: run_clicks(METHODS[m], rgb, gt, max_strokes=max_strokes)
+                                                      for m in methods}})
+        for m in methods:
+            rows = [fr[m] for fr in seq["frames"]]
+            ious = np.array([r["iou"] for r in rows])
+            seq["summary"][m] = {
+                "iou": [float(v) for v in ious.mean(axis=0)],
+                "noc85": float(np.mean([r["noc85"] for r in rows])),
+                "seconds": float(np.mean([r["seconds"] for r in rows])),
+            }
+        report["sequences"].append(seq)
+        if progress:
+            progress(f"{folder.name}: {len(seq['frames'])} frames, " + ", ".join(
+                f"{m} {seq['summary'][m]['iou'][0]:.3f}" for m in methods))
+    report["mean"] = {
+        m: {
+            "iou": [float(v) for v in np.mean([s["summary"][m]["iou"] for s in report["sequences"]], axis=0)],
+            "noc85": float(np.mean([s["summary"][m]["noc85"] for s in report["sequences"]])),
+            "seconds": float(np.mean([s["summary"][m]["seconds"] for s in report["sequences"]])),
+        }
+        for m in methods
+    }
+    return report
+
+
+def format_extract(report: dict) -> str:
+    """Per-sequence table: IoU from the box, after 1/3/5 strokes, NoC@85, seconds."""
+    methods = list(report["mean"])
+    head = f"{'sequence':14s}" + "".join(
+        f"{m + ' box':>12s}{'1':>6s}{'3':>6s}{'5':>6s}{'NoC85':>7s}{'s':>6s}" for m in methods)
+    lines = [head, "-" * len(head)]
+
+    def row(name, summ):
+        out = f"{name:14s}"
+        for m in methods:
+            s = summ[m]
+            out += f"{s['iou'][0]:12.3f}{s['iou'][1]:6.3f}{s['iou'][3]:6.3f}{s['iou'][5]:6.3f}{s['noc85']:7.2f}{s['seconds']:6.2f}"
+        return out
+
+    for s in report["sequences"]:
+        lines.append(row(s["name"], s["summary"]))
+    lines.append("-" * len(head))
+    lines.append(row("mean", report["mean"]))
+    return "\n".join(lines)
