@@ -74,6 +74,7 @@ def plain_grabcut(rgb, box, fg=(), bg=(), *, brush: float = 4.0, iterations: int
                 cv2.circle(lab, (int(round(x)), int(round(y))), int(round(brush)), value, -1)
     bgd = np.zeros((1, 65))
     fgd = np.zeros((1, 65))
+    cv2.setRNGSeed(0)
     cv2.grabCut(img, lab, None, bgd, fgd, iterations, cv2.GC_INIT_WITH_MASK)
     return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
 

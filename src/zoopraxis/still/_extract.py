@@ -124,6 +124,7 @@ def _grabcut(img8: np.ndarray, labels: np.ndarray, iterations: int) -> np.ndarra
         return lab
     if not ((lab == cv2.GC_BGD) | (lab == cv2.GC_PR_BGD)).any():
         return lab
+    cv2.setRNGSeed(0)  # GrabCut seeds its colour models by k-means: same input, same mask
     cv2.grabCut(img8, lab, None, bgd, fgd, iterations, cv2.GC_INIT_WITH_MASK)
     return lab
 
