@@ -13,7 +13,7 @@ import numpy as np
 
 from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.errors import SnapshotSetError
-from zoopraxis.io import Project, is_project, list_mask_files, load_project, read_mask
+from zoopraxis.io import Project, atomic_write_bytes, is_project, list_mask_files, load_project, read_mask
 from zoopraxis.shape import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -118,3 +118,55 @@ def order_folder(
     result = order_masks(masks, names={k: str(p) for k, p in paths.items()}, cycle=cycle, seed=seed,
                          **options)
     return result, masks
+
+
+def extract_project(root: str | os.PathLike, *, force: bool = False) -> tuple[dict, list[str]]:
+    """Extract every snapshot of a project that has a box, honouring its strokes.
+
+    A snapshot whose picture, box, strokes and brush are unchanged since its mask was made
+    (recorded in ``out/extract.json``) is skipped unless ``force``. Everything is computed
+    before anything is written, so a bad snapshot leaves the project unchanged.
+
+    Returns
+    -------
+    (dict, list)
+        The new extractions by id, and the ids skipped as up to date.
+    """
+    import hashlib
+    import json as _json
+
+    from zoopraxis.io import atomic_write_json, read_picture
+    from zoopraxis.still import extract
+    from zoopraxis.still.files import cutout_rgba, encode_png
+
+    project = load_project(root)
+    cache_file = project.root / "out" / "extract.json"
+    try:
+        cache = _json.loads(cache_file.read_text(encoding="utf-8"))
+    except (FileNotFoundError, ValueError):
+        cache = {}
+    pictures: dict = {}
+    done, skipped, keys = {}, [], {}
+    for s in project.snapshots:
+        if s.box is None:
+            continue
+        image = project.root / "images" / s.image
+        stat = image.stat()
+        key = hashlib.sha256(_json.dumps(
+            [s.image, stat.st_size, stat.st_mtime_ns, s.box, s.fg, s.bg, s.brush], sort_keys=True
+        ).encode()).hexdigest()
+        keys[s.id] = key
+        if not force and cache.get(s.id) == key and (project.root / s.mask).is_file():
+            skipped.append(s.id)
+            continue
+        if s.image not in pictures:
+            pictures[s.image] = read_picture(image).rgb
+        done[s.id] = extract(pictures[s.image], s.box, fg=s.fg, bg=s.bg, brush=s.brush,
+                             name=f"{project.file}: snapshot {s.id}")
+    for sid, r in done.items():
+        rgb = pictures[project.snapshot(sid).image]
+        atomic_write_bytes(project.root / "masks" / f"{sid}.png", encode_png(r.mask))
+        atomic_write_bytes(project.root / "out" / "snapshots" / f"{sid}.png",
+                           encode_png(cutout_rgba(rgb, r.alpha)))
+    atomic_write_json(cache_file, {sid: keys[sid] for sid in sorted(keys)})
+    return done, skipped

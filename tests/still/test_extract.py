@@ -81,3 +81,34 @@ def test_cli_extract(tmp_path, capsys):
     assert main(["extract", str(tmp_path / "pic.png"), "--box", "62,32,158,128", "--fg", "5,5",
                  "--out", str(bad)]) == 2
     assert "lies in no box" in capsys.readouterr().err and not bad.exists()
+
+
+def test_project_extraction_refines_only_what_changed(tmp_path, capsys):
+    from zoopraxis.io import SnapshotEntry, create_project, load_project, save_project
+
+    rgb, disc = _scene()
+    pic = tmp_path / "pic.png"
+    Image.fromarray((rgb * 255).astype(np.uint8)).save(pic)
+    p = create_project(tmp_path / "proj", [pic])
+    save_project(p.with_snapshots([SnapshotEntry("a", "pic.png", (62, 32, 158, 128)),
+                                   SnapshotEntry("b", "pic.png", (70, 40, 150, 120))]))
+    sheet = tmp_path / "sheet.png"
+    assert main(["extract", str(p.root), "--sheet", str(sheet)]) == 0
+    assert _iou(read_mask(p.root / "masks" / "a.png"), disc) > 0.95
+    assert np.asarray(Image.open(sheet)).shape[2] == 3
+    capsys.readouterr()
+    assert main(["extract", str(p.root)]) == 0
+    assert "up to date: a b" in capsys.readouterr().out
+    proj = load_project(p.root)
+    save_project(proj.with_snapshots([proj.snapshot("a"),
+                                      SnapshotEntry("b", "pic.png", (70, 40, 150, 120), fg=(((110.0, 80.0),),))]))
+    assert main(["extract", str(p.root)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("b:") and "up to date: a" in out
+    before = (p.root / "masks" / "a.png").read_bytes()
+    proj = load_project(p.root)
+    save_project(proj.with_snapshots([SnapshotEntry("a", "pic.png", (62, 32, 158, 128), bg=(((5.0, 5.0),),)),
+                                      proj.snapshot("b")]))
+    assert main(["extract", str(p.root)]) == 2  # a stroke outside its box
+    assert "snapshot a" in capsys.readouterr().err
+    assert (p.root / "masks" / "a.png").read_bytes() == before

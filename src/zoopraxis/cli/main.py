@@ -136,40 +136,71 @@ def _parse_points(text: str, what: str) -> list[tuple[float, float]]:
 
 @app.command()
 def extract(
-    image: Path = typer.Argument(..., help="The picture (JPEG, PNG, WebP, TIFF)."),
-    box: list[str] = typer.Option(..., help="X0,Y0,X1,Y1 around one animal; repeat for several."),
+    source: Path = typer.Argument(..., help="A picture (JPEG, PNG, WebP, TIFF) or a project folder."),
+    box: list[str] = typer.Option([], help="X0,Y0,X1,Y1 around one animal; repeat for several (pictures only)."),
     fg: list[str] = typer.Option([], help="Foreground stroke X,Y[;X,Y...] (one point: a dot); goes to the box it lies in."),
     bg: list[str] = typer.Option([], help="Background stroke X,Y[;X,Y...]."),
     brush: float = typer.Option(4.0, help="Stroke radius in pixels."),
-    out: Path = typer.Option(..., help="Writes OUT/masks/<id>.png and OUT/snapshots/<id>.png (RGBA cut-out)."),
+    out: Optional[Path] = typer.Option(None, help="For a picture: writes OUT/masks/<id>.png and OUT/snapshots/<id>.png (RGBA cut-out)."),
+    sheet: Optional[Path] = typer.Option(None, help="Also write a contact sheet of the cut-outs to this PNG."),
+    force: bool = typer.Option(False, help="Project: re-extract every snapshot, not only the changed ones."),
 ) -> None:
-    """Cut the animals in the boxes out of IMAGE with GrabCut: one mask and one cut-out per box.
+    """Cut animals out with GrabCut: one mask and one RGBA cut-out per box.
 
-    Example: zoopraxis extract herd.jpg --box 436,210,597,350 --fg 510,280 --out herd-out
+    A project: every snapshot with a box, honouring its strokes; unchanged ones are skipped.
+
+    Example: zoopraxis extract herd.jpg --box 436,210,597,350 --fg 510,280 --out herd-out --sheet sheet.png
     """
-    from zoopraxis.io import read_picture
-    from zoopraxis.still import assign_strokes, check_box, extract_many
-    from zoopraxis.still.files import write_extractions
+    from zoopraxis.io import atomic_write_bytes, is_project, load_project
+    from zoopraxis.still.files import contact_sheet, encode_png
 
-    picture = read_picture(image)
-    boxes = []
-    for k, text in enumerate(box):
-        try:
-            vals = [float(v) for v in text.split(",")]
-        except ValueError:
-            vals = []
-        if len(vals) != 4:
-            raise typer.BadParameter(f"--box: expected X0,Y0,X1,Y1, got {text!r}")
-        boxes.append(check_box(vals, picture.shape, name=f"--box {text}"))
-    fg_lines = [_parse_points(t, "--fg") for t in fg]
-    bg_lines = [_parse_points(t, "--bg") for t in bg]
-    per_box = assign_strokes(boxes, fg_lines, bg_lines)
-    ids = [f"{image.stem}-{k:02d}" for k in range(len(boxes))]
-    results = extract_many(picture.rgb, boxes, per_box, brush=brush, names=ids)
-    write_extractions(out, picture.rgb, dict(zip(ids, results)))
-    for sid, r in zip(ids, results):
-        typer.echo(f"{sid}: box {','.join(map(str, r.box))}, {int(r.mask.sum())} px")
-    typer.echo(f"wrote:     {out / 'masks'}, {out / 'snapshots'}")
+    if is_project(source):
+        from zoopraxis.pipeline import extract_project
+
+        if box or fg or bg or out:
+            raise typer.BadParameter("--box, --fg, --bg and --out are for a picture; a project keeps them in project.json")
+        done, skipped = extract_project(source, force=force)
+        for sid, r in done.items():
+            typer.echo(f"{sid}: box {','.join(map(str, r.box))}, {int(r.mask.sum())} px")
+        if skipped:
+            typer.echo(f"up to date: {' '.join(skipped)}")
+        cut_dir = source / "out" / "snapshots"
+        wanted = [s.id for s in load_project(source).snapshots if s.box is not None]
+    else:
+        from zoopraxis.io import read_picture
+        from zoopraxis.still import assign_strokes, check_box, extract_many
+        from zoopraxis.still.files import write_extractions
+
+        if not box or out is None:
+            raise typer.BadParameter("a picture needs at least one --box and --out")
+        picture = read_picture(source)
+        boxes = []
+        for text in box:
+            try:
+                vals = [float(v) for v in text.split(",")]
+            except ValueError:
+                vals = []
+            if len(vals) != 4:
+                raise typer.BadParameter(f"--box: expected X0,Y0,X1,Y1, got {text!r}")
+            boxes.append(check_box(vals, picture.shape, name=f"--box {text}"))
+        per_box = assign_strokes(boxes, [_parse_points(t, "--fg") for t in fg],
+                                 [_parse_points(t, "--bg") for t in bg])
+        ids = [f"{source.stem}-{k:02d}" for k in range(len(boxes))]
+        results = extract_many(picture.rgb, boxes, per_box, brush=brush, names=ids)
+        write_extractions(out, picture.rgb, dict(zip(ids, results)))
+        for sid, r in zip(ids, results):
+            typer.echo(f"{sid}: box {','.join(map(str, r.box))}, {int(r.mask.sum())} px")
+        typer.echo(f"wrote:     {out / 'masks'}, {out / 'snapshots'}")
+        cut_dir = out / "snapshots"
+        wanted = ids
+    if sheet is not None:
+        import numpy as np
+        from PIL import Image
+
+        cuts = {sid: np.asarray(Image.open(cut_dir / f"{sid}.png").convert("RGBA")) for sid in wanted
+                if (cut_dir / f"{sid}.png").is_file()}
+        atomic_write_bytes(sheet, encode_png(contact_sheet(cuts)))
+        typer.echo(f"sheet:     {sheet} ({len(cuts)} cut-outs)")
 
 
 @app.command()

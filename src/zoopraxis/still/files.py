@@ -44,3 +44,24 @@ def write_extractions(out: str | os.PathLike, rgb: np.ndarray, results: dict) ->
         files[out / "snapshots" / f"{sid}.png"] = encode_png(cutout_rgba(rgb, r.alpha))
     for path, data in files.items():
         atomic_write_bytes(path, data)
+
+
+def contact_sheet(cutouts: dict, *, cell: int = 160, columns: int = 6) -> np.ndarray:
+    """uint8 RGB grid of RGBA cut-outs over a grey checkerboard (so alpha shows), each fitted
+    in a ``cell`` square, in the order given."""
+    n = max(1, len(cutouts))
+    cols = min(columns, n)
+    rows = -(-n // cols)
+    yy, xx = np.mgrid[: rows * cell, : cols * cell]
+    sheet = np.where(((yy // 8) + (xx // 8)) % 2 == 0, 200, 150).astype(np.float32)
+    sheet = np.repeat(sheet[..., None], 3, axis=2)
+    for k, rgba in enumerate(cutouts.values()):
+        im = Image.fromarray(rgba)
+        im.thumbnail((cell - 8, cell - 8))
+        a = np.asarray(im).astype(np.float32) / 255.0
+        r, c = divmod(k, cols)
+        y0 = r * cell + (cell - a.shape[0]) // 2
+        x0 = c * cell + (cell - a.shape[1]) // 2
+        region = sheet[y0 : y0 + a.shape[0], x0 : x0 + a.shape[1]]
+        region[:] = region * (1 - a[..., 3:]) + 255.0 * a[..., :3] * a[..., 3:]
+    return np.clip(sheet, 0, 255).astype(np.uint8)
