@@ -84,11 +84,11 @@ def test_validation_names_the_key(tmp_path, doc, where):
 def test_order_on_a_project(data_dir, tmp_path, capsys):
     frames = data_dir / "muybridge" / "horse_gallop"
     root = tmp_path / "gallop"
-    p = create_project(root, [frames / "frames" / "00000.png"])
+    p = create_project(root, [frames / "frames" / "00000.png", frames / "frames" / "00001.png"])
     snaps = []
-    for k in range(13):
+    for k in range(13):  # two pictures, one pool of snapshots
         shutil.copy(frames / "masks" / f"{k:05d}.png", root / "masks" / f"h{k:02d}.png")
-        snaps.append(SnapshotEntry(f"h{k:02d}", "00000.png", excluded=(k == 5)))
+        snaps.append(SnapshotEntry(f"h{k:02d}", f"0000{k % 2}.png", excluded=(k == 5)))
     save_project(p.with_snapshots(snaps))
     assert main(["order", str(root)]) == 0
     doc = json.loads((root / "out" / "motion.json").read_text())
