@@ -6,6 +6,8 @@ The core functions work on arrays; this module reads the folders they need.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 import os
 from collections.abc import Mapping, Sequence
 
@@ -13,7 +15,18 @@ import numpy as np
 
 from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.errors import SnapshotSetError
-from zoopraxis.io import Project, atomic_write_bytes, is_project, list_mask_files, load_project, read_mask
+from zoopraxis.io import (
+    Project,
+    atomic_write_bytes,
+    atomic_write_json,
+    is_project,
+    list_mask_files,
+    load_project,
+    read_mask,
+    read_picture,
+)
+from zoopraxis.still import extract
+from zoopraxis.still.files import cutout_rgba, encode_png
 from zoopraxis.shape import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -132,17 +145,10 @@ def extract_project(root: str | os.PathLike, *, force: bool = False) -> tuple[di
     (dict, list)
         The new extractions by id, and the ids skipped as up to date.
     """
-    import hashlib
-    import json as _json
-
-    from zoopraxis.io import atomic_write_json, read_picture
-    from zoopraxis.still import extract
-    from zoopraxis.still.files import cutout_rgba, encode_png
-
     project = load_project(root)
     cache_file = project.root / "out" / "extract.json"
     try:
-        cache = _json.loads(cache_file.read_text(encoding="utf-8"))
+        cache = json.loads(cache_file.read_text(encoding="utf-8"))
     except (FileNotFoundError, ValueError):
         cache = {}
     pictures: dict = {}
@@ -152,7 +158,7 @@ def extract_project(root: str | os.PathLike, *, force: bool = False) -> tuple[di
             continue
         image = project.root / "images" / s.image
         stat = image.stat()
-        key = hashlib.sha256(_json.dumps(
+        key = hashlib.sha256(json.dumps(
             [s.image, stat.st_size, stat.st_mtime_ns, s.box, s.fg, s.bg, s.brush], sort_keys=True
         ).encode()).hexdigest()
         keys[s.id] = key
