@@ -17,7 +17,6 @@ from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snap
 from zoopraxis.errors import SnapshotSetError
 from zoopraxis.io import (
     Project,
-    atomic_write_bytes,
     atomic_write_json,
     is_project,
     list_mask_files,
@@ -26,7 +25,7 @@ from zoopraxis.io import (
     read_picture,
 )
 from zoopraxis.still import extract
-from zoopraxis.still.files import cutout_rgba, encode_png
+from zoopraxis.still.files import write_extractions
 from zoopraxis.shape import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -169,10 +168,7 @@ def extract_project(root: str | os.PathLike, *, force: bool = False) -> tuple[di
             pictures[s.image] = read_picture(image).rgb
         done[s.id] = extract(pictures[s.image], s.box, fg=s.fg, bg=s.bg, brush=s.brush,
                              name=f"{project.file}: snapshot {s.id}")
-    for sid, r in done.items():
-        rgb = pictures[project.snapshot(sid).image]
-        atomic_write_bytes(project.root / "masks" / f"{sid}.png", encode_png(r.mask))
-        atomic_write_bytes(project.root / "out" / "snapshots" / f"{sid}.png",
-                           encode_png(cutout_rgba(rgb, r.alpha)))
+    write_extractions(project.root / "masks", project.root / "out" / "snapshots",
+                      {sid: pictures[project.snapshot(sid).image] for sid in done}, done)
     atomic_write_json(cache_file, {sid: keys[sid] for sid in sorted(keys)})
     return done, skipped

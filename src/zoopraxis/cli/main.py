@@ -42,6 +42,13 @@ class Schedule(str, Enum):
     paper = "paper"
 
 
+def _write_report(json_out: Path | None, report: dict) -> None:
+    if json_out is not None:
+        from zoopraxis.io import atomic_write_json
+
+        atomic_write_json(json_out, report)
+
+
 def _read_aux(path: Path | None):
     from zoopraxis.io import read_auxiliary
 
@@ -151,7 +158,7 @@ def extract(
 
     Example: zoopraxis extract herd.jpg --box 436,210,597,350 --fg 510,280 --out herd-out --sheet sheet.png
     """
-    from zoopraxis.io import atomic_write_bytes, is_project, load_project
+    from zoopraxis.io import atomic_write_bytes, is_project
     from zoopraxis.still.files import contact_sheet, encode_png
 
     if is_project(source):
@@ -160,12 +167,7 @@ def extract(
         if box or fg or bg or out:
             raise typer.BadParameter("--box, --fg, --bg and --out are for a picture; a project keeps them in project.json")
         done, skipped = extract_project(source, force=force)
-        for sid, r in done.items():
-            typer.echo(f"{sid}: box {','.join(map(str, r.box))}, {int(r.mask.sum())} px")
-        if skipped:
-            typer.echo(f"up to date: {' '.join(skipped)}")
         cut_dir = source / "out" / "snapshots"
-        wanted = [s.id for s in load_project(source).snapshots if s.box is not None]
     else:
         from zoopraxis.io import read_picture
         from zoopraxis.still import assign_strokes, check_box, extract_many
@@ -186,13 +188,17 @@ def extract(
         per_box = assign_strokes(boxes, [_parse_points(t, "--fg") for t in fg],
                                  [_parse_points(t, "--bg") for t in bg])
         ids = [f"{source.stem}-{k:02d}" for k in range(len(boxes))]
-        results = extract_many(picture.rgb, boxes, per_box, brush=brush, names=ids)
-        write_extractions(out, picture.rgb, dict(zip(ids, results)))
-        for sid, r in zip(ids, results):
-            typer.echo(f"{sid}: box {','.join(map(str, r.box))}, {int(r.mask.sum())} px")
-        typer.echo(f"wrote:     {out / 'masks'}, {out / 'snapshots'}")
+        done = dict(zip(ids, extract_many(picture.rgb, boxes, per_box, brush=brush, names=ids)))
+        skipped = []
         cut_dir = out / "snapshots"
-        wanted = ids
+        write_extractions(out / "masks", cut_dir, picture.rgb, done)
+    for sid, r in done.items():
+        typer.echo(f"{sid}: box {','.join(map(str, r.box))}, {int(r.mask.sum())} px")
+    if skipped:
+        typer.echo(f"up to date: {' '.join(skipped)}")
+    if not is_project(source):
+        typer.echo(f"wrote:     {out / 'masks'}, {cut_dir}")
+    wanted = [*done, *skipped]
     if sheet is not None:
         import numpy as np
         from PIL import Image
@@ -238,10 +244,7 @@ def eval_order(
 
     report = evaluate_order(dirs, draws=draws, seed=seed, progress=lambda s: typer.echo(s, err=True))
     typer.echo(format_table(report))
-    if json_out is not None:
-        from zoopraxis.io import atomic_write_json
-
-        atomic_write_json(json_out, report)
+    _write_report(json_out, report)
 
 
 @eval_app.command("extract")
@@ -260,10 +263,7 @@ def eval_extract(
     report = evaluate_extract(dirs, step=step, max_strokes=strokes,
                               progress=lambda s: typer.echo(s, err=True))
     typer.echo(format_extract(report))
-    if json_out is not None:
-        from zoopraxis.io import atomic_write_json
-
-        atomic_write_json(json_out, report)
+    _write_report(json_out, report)
 
 
 @eval_app.command("bullseye")
@@ -282,10 +282,7 @@ def eval_bullseye(
     report = evaluate_bullseye(root, classes=classes or None, one_to_one_queries=one_to_one,
                                progress=lambda s: typer.echo(s, err=True))
     typer.echo(format_bullseye(report))
-    if json_out is not None:
-        from zoopraxis.io import atomic_write_json
-
-        atomic_write_json(json_out, report)
+    _write_report(json_out, report)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -35,13 +35,19 @@ def cutout_rgba(rgb: np.ndarray, alpha: np.ndarray) -> np.ndarray:
     return np.clip(np.round(out * 255.0), 0, 255).astype(np.uint8)
 
 
-def write_extractions(out: str | os.PathLike, rgb: np.ndarray, results: dict) -> None:
-    """Write each extraction's mask (in the picture's frame) and its cropped RGBA cut-out."""
-    out = Path(out)
+def write_extractions(
+    mask_dir: str | os.PathLike, cut_dir: str | os.PathLike, rgb: np.ndarray, results: dict
+) -> None:
+    """Write each extraction's mask (in the picture's frame) to ``mask_dir/<id>.png`` and its
+    cropped RGBA cut-out to ``cut_dir/<id>.png``; every file is encoded before any is written.
+
+    ``rgb`` is one picture for all results, or a dict of pictures keyed like ``results``.
+    """
     files = {}
     for sid, r in results.items():
-        files[out / "masks" / f"{sid}.png"] = encode_png(r.mask)
-        files[out / "snapshots" / f"{sid}.png"] = encode_png(cutout_rgba(rgb, r.alpha))
+        picture = rgb[sid] if isinstance(rgb, dict) else rgb
+        files[Path(mask_dir) / f"{sid}.png"] = encode_png(r.mask)
+        files[Path(cut_dir) / f"{sid}.png"] = encode_png(cutout_rgba(picture, r.alpha))
     for path, data in files.items():
         atomic_write_bytes(path, data)
 
