@@ -69,24 +69,45 @@ def test_grid_map_is_exact_at_nodes_and_close_elsewhere():
     tps = ThinPlateSpline.fit(src, dst)
     h, w = 480, 500
     exact = dense_map(tps, (h, w), step=1)
-    for step in (4, 8):
+    for step in (4, 5, 8):
         fast = dense_map(tps, (h, w), step=step)
         err = np.hypot(fast.map_x - exact.map_x, fast.map_y - exact.map_y)
-        rows, cols = grid_nodes(h, step).astype(int), grid_nodes(w, step).astype(int)
-        assert err[np.ix_(rows, cols)].max() < 1e-3       # float32 exact at the nodes
         assert err.max() <= fast.max_deviation * 1.5 + 1e-3  # the reported deviation is honest
-        assert fast.max_deviation < (0.05 if step == 4 else 0.2)
-    # resizing the node grid instead (cv2.resize aligns pixel areas, not the nodes) shifts
-    # the border by a large part of a cell
+        assert fast.max_deviation < (0.05 if step < 8 else 0.2)
+        assert err[:, [0, -1]].max() < 0.2 and err[[0, -1]].max() < 0.2  # the border is as good
+        if step % 2:  # an odd step puts the nodes on pixels: exact there (float32)
+            rows, cols = grid_nodes(h, step), grid_nodes(w, step)
+            rows = rows[(rows >= 0) & (rows < h)].astype(int)
+            cols = cols[(cols >= 0) & (cols < w)].astype(int)
+            assert np.allclose(rows % step, (step - 1) // 2)
+            assert err[np.ix_(rows, cols)].max() < 1e-3
+    # the same grid without a dense check reports NaN, not a made-up bound
+    assert np.isnan(dense_map(tps, (h, w), step=8, check=False).max_deviation)
+    # resizing a grid of nodes at 0, 8, 16, ... to the picture's size instead (cv2.resize
+    # aligns pixel areas, not the nodes) shifts the border by a large part of a cell
     import cv2
 
-    rows, cols = grid_nodes(h, 8), grid_nodes(w, 8)
+    rows = np.unique(np.r_[np.arange(0, h, 8), h - 1]).astype(float)
+    cols = np.unique(np.r_[np.arange(0, w, 8), w - 1]).astype(float)
     gx, gy = np.meshgrid(cols, rows)
     g = tps(np.c_[gx.ravel(), gy.ravel()]).reshape(len(rows), len(cols), 2).astype(np.float32)
     resized = cv2.resize(g, (w, h), interpolation=cv2.INTER_LINEAR)
     naive = np.hypot(resized[..., 0] - exact.map_x, resized[..., 1] - exact.map_y)
-    ours = np.hypot(dense_map(tps, (h, w), step=8).map_x - exact.map_x, dense_map(tps, (h, w), step=8).map_y - exact.map_y)
+    ours = dense_map(tps, (h, w), step=8)
+    ours = np.hypot(ours.map_x - exact.map_x, ours.map_y - exact.map_y)
     assert naive[:, -1].max() > 1.0 and ours[:, -1].max() < 0.2
+
+
+def test_grid_evaluation_matches_pointwise_for_several_maps():
+    src, dst = _smooth_pair(n=40)
+    both = np.hstack([dst, 2 * src - dst])  # two maps with one set of control points
+    tps = ThinPlateSpline.fit(src, both, smoothing=3.0)
+    xs, ys = np.linspace(-10, 510, 23), np.linspace(-5, 480, 17)
+    gx, gy = np.meshgrid(xs, ys)
+    pointwise = tps(np.c_[gx.ravel(), gy.ravel()]).reshape(17, 23, 4)
+    assert np.abs(tps.grid(xs, ys) - pointwise).max() < 1e-9
+    one = ThinPlateSpline.fit(src, dst, smoothing=3.0)
+    assert np.abs(pointwise[..., :2] - one(np.c_[gx.ravel(), gy.ravel()]).reshape(17, 23, 2)).max() < 1e-9
 
 
 def test_rgba_warp_has_no_dark_fringe():

@@ -1,12 +1,15 @@
-"""Dense warps from a point map, fast: exact on a grid aligned to the image edges, bilinear
-in between, then ``cv2.remap``.
+"""Dense warps from a point map, fast: exact on a coarse grid, bilinear in between, then
+``cv2.remap``.
 
 Evaluating a thin-plate spline at every pixel costs ``O(pixels x control points)``. Here the
-map is evaluated exactly on grid nodes every ``step`` pixels, with the last row and column
-always nodes (so the border is exact: resizing a coarse grid with ``cv2.resize`` instead
-shifts it by up to half a cell), and interpolated bilinearly inside each cell. The
-deviation from the exact map is measured at every cell's centre, where bilinear
-interpolation of a smooth map errs most, and reported.
+map is evaluated exactly on grid nodes every ``step`` pixels and interpolated bilinearly
+inside each cell. The nodes sit where ``cv2.resize`` (bilinear, float weights) puts the
+samples of an image it enlarges ``step`` times, ``(k + 1/2) step - 1/2``, with one ring of
+nodes outside the picture, so the resize *is* exact bilinear interpolation between nodes
+and every pixel, the border included, lies inside a cell. (Resizing a grid of nodes at
+``0, step, 2 step, ...`` to the picture's size instead shifts the border by up to half a
+cell, about 4 px at step 8.) The deviation from the exact map is measured at every cell's
+centre, where bilinear interpolation of a smooth map errs most, and reported.
 
 Conventions: points and maps are ``(x, y)`` float pixels, origin at the centre of the
 top-left pixel; images and maps are indexed ``[row, col]``.
@@ -37,7 +40,7 @@ class DenseMap:
         Spacing of the exactly evaluated grid nodes (1: every pixel exact).
     max_deviation : float
         Largest distance, in pixels, between the interpolated and the exact map at the cell
-        centres (0 when ``step == 1``).
+        centres (0 when ``step == 1``; NaN when not measured).
     """
 
     map_x: np.ndarray
@@ -45,82 +48,142 @@ class DenseMap:
     step: int
     max_deviation: float
 
+    @property
+    def xy(self) -> np.ndarray:
+        """The map as one ``(H, W, 2)`` float32 array (``cv2.remap``'s two-channel form)."""
+        return np.dstack([self.map_x, self.map_y])
+
 
 def grid_nodes(n: int, step: int) -> np.ndarray:
-    """Node coordinates ``0, step, 2 step, ...`` and always the last pixel ``n - 1``."""
-    return np.unique(np.r_[np.arange(0, n, step), n - 1]).astype(np.float64)
+    """Node coordinates along an axis of ``n`` pixels: ``(k + 1/2) step - 1/2 - step`` for
+    ``k = 0 .. ceil(n / step) + 1``, the first and last outside the picture."""
+    count = -(-int(n) // int(step)) + 2
+    return (np.arange(count) + 0.5) * step - 0.5 - step
 
 
-def _lerp_weights(nodes: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    coords = np.arange(n, dtype=np.float64)
-    if len(nodes) == 1:
-        return np.zeros(n, np.int64), np.zeros(n)
-    j = np.clip(np.searchsorted(nodes, coords, side="right") - 1, 0, len(nodes) - 2)
-    t = (coords - nodes[j]) / (nodes[j + 1] - nodes[j])
-    return j, t
+def _values(f: PointMap, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """``f`` at every ``(xs[j], ys[i])`` as ``(len(ys), len(xs), D)``."""
+    grid = getattr(f, "grid", None)
+    if grid is not None:
+        return np.asarray(grid(xs, ys), dtype=np.float64)
+    gx, gy = np.meshgrid(xs, ys)
+    v = np.asarray(f(np.c_[gx.ravel(), gy.ravel()]), dtype=np.float64)
+    return v.reshape(len(ys), len(xs), -1)
 
 
-def dense_map(f: PointMap, shape: tuple[int, int], *, step: int = 8) -> DenseMap:
-    """The map ``f`` of ``(M, 2)`` ``(x, y)`` points at every pixel of a ``shape = (rows, cols)``
-    picture, exact on the edge-aligned grid of :func:`grid_nodes`, bilinear in between.
+def upsample(nodes: np.ndarray, shape: tuple[int, int], step: int) -> np.ndarray:
+    """Bilinear interpolation of values on the nodes of :func:`grid_nodes` at every pixel of
+    a ``(rows, cols)`` picture: ``(rows, cols, D)`` float32, ``D <= 4`` (a view of the
+    enlarged grid, which ``cv2`` takes as it is)."""
+    h, w = shape
+    g = np.ascontiguousarray(nodes, dtype=np.float32)
+    rows, cols, depth = g.shape
+    if depth > 4:
+        raise ConfigError(f"upsample: cv2.resize takes at most 4 values a node, got {depth}")
+    big = cv2.resize(g, (cols * step, rows * step), interpolation=cv2.INTER_LINEAR)
+    return big.reshape(rows * step, cols * step, depth)[step : step + h, step : step + w]
+
+
+def grid_map(f: PointMap, shape: tuple[int, int], *, step: int = 8, check: bool = True) -> tuple[list[np.ndarray], float]:
+    """The map ``f`` (``(M, 2)`` points to ``(M, D)``) at every pixel of a ``(rows, cols)``
+    picture, exact on the grid of :func:`grid_nodes` and bilinear in between: a list of
+    ``(rows, cols, 2)`` float32 maps (the values two at a time; ``D`` must be even), with
+    the measured deviation at the cell centres (NaN without ``check``).
 
     Raises
     ------
     ConfigError
-        ``step < 1`` or an empty shape.
+        ``step < 1``, an empty shape or an odd ``D``.
     """
     h, w = (int(v) for v in shape)
     if step < 1 or h < 1 or w < 1:
         raise ConfigError(f"dense map: expected step >= 1 and a non-empty shape, got step {step}, shape {shape}")
     if step == 1:
-        yy, xx = np.mgrid[:h, :w]
-        m = f(np.c_[xx.ravel(), yy.ravel()].astype(np.float64)).reshape(h, w, 2)
-        return DenseMap(m[..., 0].astype(np.float32), m[..., 1].astype(np.float32), 1, 0.0)
-    rows, cols = grid_nodes(h, step), grid_nodes(w, step)
-    gx, gy = np.meshgrid(cols, rows)
-    g = f(np.c_[gx.ravel(), gy.ravel()]).reshape(len(rows), len(cols), 2)
-    i, ty = _lerp_weights(rows, h)
-    j, tx = _lerp_weights(cols, w)
-    i1 = np.minimum(i + 1, len(rows) - 1)
-    j1 = np.minimum(j + 1, len(cols) - 1)
-    # separable: along each node row first (rows x W), then down the columns (H x W)
-    g32 = g.astype(np.float32)
-    along = g32[:, j] * (1 - tx)[None, :, None].astype(np.float32) + g32[:, j1] * tx[None, :, None].astype(np.float32)
-    m = along[i] * (1 - ty)[:, None, None].astype(np.float32) + along[i1] * ty[:, None, None].astype(np.float32)
-    deviation = 0.0
-    if len(rows) > 1 and len(cols) > 1:
-        cy, cx = (rows[:-1] + rows[1:]) / 2, (cols[:-1] + cols[1:]) / 2
-        ccx, ccy = np.meshgrid(cx, cy)
-        exact = f(np.c_[ccx.ravel(), ccy.ravel()]).reshape(len(cy), len(cx), 2)
-        approx = (g[:-1, :-1] + g[:-1, 1:] + g[1:, :-1] + g[1:, 1:]) / 4
-        deviation = float(np.sqrt(((exact - approx) ** 2).sum(-1)).max())
-    return DenseMap(m[..., 0].astype(np.float32), m[..., 1].astype(np.float32), step, deviation)
+        g = _values(f, np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64)).astype(np.float32)
+        deviation = 0.0
+    else:
+        rows, cols = grid_nodes(h, step), grid_nodes(w, step)
+        g = _values(f, cols, rows)
+        deviation = float("nan")
+        if check:
+            exact = _values(f, (cols[:-1] + cols[1:]) / 2, (rows[:-1] + rows[1:]) / 2)
+            approx = (g[:-1, :-1] + g[:-1, 1:] + g[1:, :-1] + g[1:, 1:]) / 4
+            deviation = float(np.sqrt(((exact - approx) ** 2).sum(-1)).max())
+    if g.shape[2] % 2:
+        raise ConfigError(f"dense map: expected (x, y) maps, got {g.shape[2]} values a point")
+    pairs = [g[..., c : c + 2] for c in range(0, g.shape[2], 2)]
+    if step == 1:
+        return [np.ascontiguousarray(p) for p in pairs], deviation
+    return [upsample(p, (h, w), step) for p in pairs], deviation
+
+
+def dense_map(f: PointMap, shape: tuple[int, int], *, step: int = 8, check: bool = True) -> DenseMap:
+    """The map ``f`` of ``(M, 2)`` ``(x, y)`` points at every pixel of a ``shape = (rows, cols)``
+    picture (:func:`grid_map` with ``D = 2``), as a :class:`DenseMap`.
+
+    Raises
+    ------
+    ConfigError
+        ``step < 1``, an empty shape, or a map that does not give ``(x, y)``.
+    """
+    maps, deviation = grid_map(f, shape, step=step, check=check)
+    if len(maps) != 1:
+        raise ConfigError(f"dense map: expected a map to (x, y) points, got {2 * len(maps)} values a point")
+    return DenseMap(np.ascontiguousarray(maps[0][..., 0]), np.ascontiguousarray(maps[0][..., 1]), step, deviation)
+
+
+def premultiply(image: np.ndarray) -> np.ndarray:
+    """RGBA ``uint8`` (or float in [0, 1]) to float32 with colour times alpha, alpha in the
+    picture's own scale (255 for ``uint8``)."""
+    src = np.asarray(image, dtype=np.float32)
+    scale = 255.0 if image.dtype == np.uint8 else 1.0
+    out = src.copy()
+    out[..., :3] *= src[..., 3:] / scale
+    return out
+
+
+def unpremultiply(image: np.ndarray, dtype=np.uint8) -> np.ndarray:
+    """The inverse of :func:`premultiply`: colour divided by alpha (0 where alpha is 0),
+    rounded and saturated for ``uint8``."""
+    img = np.asarray(image, dtype=np.float32)
+    scale = 255.0 if dtype == np.uint8 else 1.0
+    alpha = np.ascontiguousarray(img[..., 3])
+    inv = cv2.divide(scale, alpha)  # 0 where alpha is 0
+    inv[alpha <= 1e-6 * scale] = 0.0
+    out = img * inv[..., None]
+    out[..., 3] = alpha
+    if dtype == np.uint8:
+        return cv2.convertScaleAbs(out)
+    return out.astype(dtype, copy=False)
+
+
+def remap(image: np.ndarray, xy: np.ndarray) -> np.ndarray:
+    """``cv2.remap`` of a float32 picture by an ``(H, W, 2)`` backward map, bilinear,
+    transparent black outside."""
+    return cv2.remap(image, np.asarray(xy, dtype=np.float32), None, cv2.INTER_LINEAR,
+                     borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
 
 def warp_image(image: np.ndarray, backward: PointMap, *, out_shape: tuple[int, int] | None = None,
-               step: int = 8) -> tuple[np.ndarray, DenseMap]:
+               step: int = 8, check: bool = True) -> tuple[np.ndarray, DenseMap]:
     """Warp ``image`` by a backward map: output pixel ``(x, y)`` takes the input at
     ``backward((x, y))``, bilinearly; outside the input is transparent black.
 
     An ``(H, W, 4)`` image is RGBA: colours are premultiplied by alpha before resampling and
     divided after, so edges get no dark fringe. Returns the warped image (same dtype; uint8
-    is rounded) and the :class:`DenseMap` used (with its measured deviation).
+    is rounded) and the :class:`DenseMap` used (with its measured deviation, NaN without
+    ``check``).
     """
     img = np.asarray(image)
     out_shape = img.shape[:2] if out_shape is None else tuple(int(v) for v in out_shape)
-    dmap = dense_map(backward, out_shape, step=step)
-    src = img.astype(np.float32)
+    dmap = dense_map(backward, out_shape, step=step, check=check)
     rgba = img.ndim == 3 and img.shape[2] == 4
-    if rgba:
-        scale = 255.0 if img.dtype == np.uint8 else 1.0
-        a = src[..., 3:] / scale
-        src = np.concatenate([src[..., :3] * a, src[..., 3:]], axis=2)
-    out = cv2.remap(src, dmap.map_x, dmap.map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    src = premultiply(img) if rgba else img.astype(np.float32)
+    out = remap(src, dmap.xy)
     if out.ndim == 2 and img.ndim == 3:
         out = out[..., None]
     if rgba:
-        a = out[..., 3:] / scale
-        out = np.concatenate([np.where(a > 1e-6, out[..., :3] / np.maximum(a, 1e-6), 0.0), out[..., 3:]], axis=2)
+        return unpremultiply(out, img.dtype if img.dtype == np.uint8 else np.float32).astype(img.dtype, copy=False), dmap
     if img.dtype == np.uint8:
         return np.clip(np.round(out), 0, 255).astype(np.uint8), dmap
     return out.astype(img.dtype, copy=False), dmap

@@ -19,11 +19,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.shape import build_shape, correspondences, describe, mask_contour
-from zoopraxis.warp._grid import warp_image
+from zoopraxis.warp._grid import grid_map, premultiply, remap, unpremultiply
 from zoopraxis.warp._tps import ThinPlateSpline
 
 
@@ -45,27 +46,87 @@ def outline_pairs(src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, meth
     return contours[0].xy[pairs.index_a], contours[1].xy[pairs.index_b]
 
 
-def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points: int = 100,
-          smoothing: float = 100.0, step: int = 8, pairing: str = "ordered", names: tuple[str, str] = ("SRC", "DST")) -> list[np.ndarray]:
-    """In-between pictures of ``src`` and ``dst`` at each ``t`` of ``times`` (0 < t < 1).
+class Morph:
+    """A morph between two RGBA pictures, prepared once: :meth:`at` gives the in-between at
+    ``t`` in (0, 1).
+
+    The outline pairs, the frame anchors and both pictures in premultiplied colour are kept,
+    so an in-between costs one thin-plate-spline fit with both backward maps side by side,
+    one grid evaluation, two ``cv2.remap`` calls and the blend.
 
     Parameters
     ----------
     src, dst : (H, W, 4) uint8
         RGBA pictures of the same size; alpha is the silhouette.
-    times : sequence of float
-        Where to put the in-betweens, 0 being ``src`` and 1 ``dst``.
     n_points : int, keyword-only
         Outline points paired between the two.
     smoothing : float, keyword-only
         Thin-plate-spline smoothing (shape-context pairs are noisy; 1 gives 0.69 on the
         gallop test above, 10 to 1000 about 0.775).
+    step : int, keyword-only
+        Grid step of the dense warp (:func:`zoopraxis.warp.grid_map`).
     pairing : {"ordered", "cyclic"}, keyword-only
         How outline points are paired (:func:`zoopraxis.shape.correspondences`).
-    step : int, keyword-only
-        Grid step of the dense warp (:func:`zoopraxis.warp.dense_map`).
+    pairs : ((n, 2), (n, 2)) arrays, optional, keyword-only
+        Corresponding points ``(x, y)`` to use instead of pairing the outlines (e.g. the
+        chained correspondences of a refined sequence).
     names : (str, str), keyword-only
         How errors name the two pictures.
+
+    Raises
+    ------
+    ConfigError
+        Pictures that are not RGBA or differ in size.
+    MaskError
+        An empty silhouette.
+    """
+
+    def __init__(self, src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, smoothing: float = 100.0,
+                 step: int = 8, pairing: str = "ordered", pairs: tuple[np.ndarray, np.ndarray] | None = None,
+                 names: tuple[str, str] = ("SRC", "DST")):
+        for p, n in zip((src, dst), names):
+            if p.ndim != 3 or p.shape[2] != 4:
+                raise ConfigError(f"{n}: expected an RGBA picture (alpha = the animal), got shape {p.shape}")
+        if src.shape != dst.shape:
+            raise ConfigError(f"{names[0]} is {src.shape[1]}x{src.shape[0]} but {names[1]} is "
+                              f"{dst.shape[1]}x{dst.shape[0]}; morphing needs pictures of one size")
+        if pairs is None:
+            pairs = outline_pairs(src, dst, n_points=n_points, method=pairing, names=names)
+        self.pairs = (np.asarray(pairs[0], np.float64), np.asarray(pairs[1], np.float64))
+        self.shape = src.shape[:2]
+        self.smoothing = float(smoothing)
+        self.step = int(step)
+        self.dtype = src.dtype
+        anchors = frame_anchors(self.shape)
+        self._anchors = anchors
+        self._sources = np.hstack([np.vstack([self.pairs[0], anchors]), np.vstack([self.pairs[1], anchors])])
+        self._a, self._b = premultiply(src), premultiply(dst)
+
+    def at(self, t: float) -> np.ndarray:
+        """The in-between at ``t`` (0 < t < 1): both pictures warped so that their paired
+        points land on ``(1 - t) a + t b``, blended ``1 - t`` and ``t`` in premultiplied
+        colour. Same size and dtype as the pictures.
+
+        Raises
+        ------
+        ConfigError
+            ``t`` outside (0, 1).
+        """
+        if not 0 < t < 1:
+            raise ConfigError(f"morph: every t must lie in (0, 1), got {t}")
+        pa, pb = self.pairs
+        target = np.vstack([(1 - t) * pa + t * pb, self._anchors])
+        both = ThinPlateSpline.fit(target, self._sources, smoothing=self.smoothing)
+        (map_a, map_b), _ = grid_map(both, self.shape, step=self.step, check=False)
+        wa = remap(self._a, map_a)
+        wb = remap(self._b, map_b)
+        return unpremultiply(cv2.addWeighted(wa, 1 - t, wb, t, 0.0), self.dtype)
+
+
+def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points: int = 100,
+          smoothing: float = 100.0, step: int = 8, pairing: str = "ordered", names: tuple[str, str] = ("SRC", "DST")) -> list[np.ndarray]:
+    """In-between pictures of ``src`` and ``dst`` at each ``t`` of ``times`` (0 < t < 1):
+    :meth:`Morph.at` for each (see :class:`Morph` for the parameters).
 
     Raises
     ------
@@ -74,29 +135,12 @@ def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points:
     MaskError
         An empty silhouette.
     """
-    for p, n in zip((src, dst), names):
-        if p.ndim != 3 or p.shape[2] != 4:
-            raise ConfigError(f"{n}: expected an RGBA picture (alpha = the animal), got shape {p.shape}")
-    if src.shape != dst.shape:
-        raise ConfigError(f"{names[0]} is {src.shape[1]}x{src.shape[0]} but {names[1]} is "
-                          f"{dst.shape[1]}x{dst.shape[0]}; morphing needs pictures of one size")
     if any(not 0 < t < 1 for t in times):
         raise ConfigError(f"morph: every t must lie in (0, 1), got {list(times)}")
-    pa, pb = outline_pairs(src, dst, n_points=n_points, method=pairing, names=names)
-    anchors = frame_anchors(src.shape[:2])
-    out = []
-    for t in times:
-        target = np.vstack([(1 - t) * pa + t * pb, anchors])
-        wa, _ = warp_image(src, ThinPlateSpline.fit(target, np.vstack([pa, anchors]), smoothing=smoothing), step=step)
-        wb, _ = warp_image(dst, ThinPlateSpline.fit(target, np.vstack([pb, anchors]), smoothing=smoothing), step=step)
-        out.append(cross_dissolve(wa, wb, t))
-    return out
+    m = Morph(src, dst, n_points=n_points, smoothing=smoothing, step=step, pairing=pairing, names=names)
+    return [m.at(t) for t in times]
 
 
 def cross_dissolve(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
     """``(1 - t) a + t b`` of two RGBA ``uint8`` pictures in premultiplied colour."""
-    fa, fb = a.astype(np.float64) / 255.0, b.astype(np.float64) / 255.0
-    alpha = (1 - t) * fa[..., 3:] + t * fb[..., 3:]
-    colour = (1 - t) * fa[..., :3] * fa[..., 3:] + t * fb[..., :3] * fb[..., 3:]
-    colour = np.where(alpha > 1e-6, colour / np.maximum(alpha, 1e-6), 0.0)
-    return np.clip(np.round(np.concatenate([colour, alpha], axis=2) * 255.0), 0, 255).astype(np.uint8)
+    return unpremultiply(cv2.addWeighted(premultiply(a), 1 - t, premultiply(b), t, 0.0), a.dtype)

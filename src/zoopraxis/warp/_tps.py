@@ -28,20 +28,28 @@ BLOCK = 65536
 def tps_kernel(r2: np.ndarray) -> np.ndarray:
     """``U = r^2 log r`` from squared distances ``r2`` (``0`` at ``r = 0``)."""
     r2 = np.asarray(r2, dtype=np.float64)
-    return 0.5 * r2 * np.log(np.where(r2 > 0, r2, 1.0))
+    u = np.log(np.maximum(r2, 1e-300))  # 0 * log(1e-300) = 0 at r = 0
+    u *= r2
+    u *= 0.5
+    return u
 
 
 def _sq_dist(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    dx = a[:, 0:1] - b[None, :, 0]
-    dy = a[:, 1:2] - b[None, :, 1]
-    return dx * dx + dy * dy
+    d = np.subtract.outer(a[:, 0], b[:, 0])
+    d *= d
+    e = np.subtract.outer(a[:, 1], b[:, 1])
+    e *= e
+    d += e
+    return d
 
 
 class ThinPlateSpline:
     """A fitted thin-plate spline from control points to targets, both ``(x, y)``.
 
-    Build it with :meth:`fit`. ``weights`` is ``(N, 2)``, ``affine`` is ``(3, 2)``: rows
-    ``[1, x, y]`` of the affine part.
+    Build it with :meth:`fit`. ``weights`` is ``(N, D)``, ``affine`` is ``(3, D)``: rows
+    ``[1, x, y]`` of the affine part. ``D`` is 2 for a map of the plane; a larger ``D``
+    fits several maps with the same control points in one solve (e.g. the two backward maps
+    of a morph, side by side).
     """
 
     def __init__(self, centres: np.ndarray, weights: np.ndarray, affine: np.ndarray, smoothing: float):
@@ -56,22 +64,25 @@ class ThinPlateSpline:
 
         Parameters
         ----------
-        src, dst : (N, 2) array_like
-            Control points and their targets, ``(x, y)`` pixels; N >= 3.
+        src : (N, 2) array_like
+            Control points, ``(x, y)`` pixels; N >= 3.
+        dst : (N, D) array_like
+            Their targets: ``(x, y)`` pixels for ``D = 2``, or several maps side by side.
         smoothing : float, keyword-only
             ``0`` interpolates; larger values trade exactness for smoothness (noisy matches).
 
         Raises
         ------
         ConfigError
-            Shapes that differ or are not ``(N, 2)``, non-finite values, fewer than 3
+            ``src`` not ``(N, 2)``, ``dst`` not ``(N, D)``, non-finite values, fewer than 3
             points, all points on one line (the affine part is then undetermined), or
             duplicate control points without smoothing (two targets for one point).
         """
         src = np.asarray(src, dtype=np.float64)
         dst = np.asarray(dst, dtype=np.float64)
-        if src.ndim != 2 or src.shape[1] != 2 or src.shape != dst.shape:
-            raise ConfigError(f"thin-plate spline: expected two (N, 2) point arrays, got {src.shape} and {dst.shape}")
+        if src.ndim != 2 or src.shape[1] != 2 or dst.ndim != 2 or len(dst) != len(src) or dst.shape[1] < 1:
+            raise ConfigError(f"thin-plate spline: expected (N, 2) control points and (N, D) targets, "
+                              f"got {src.shape} and {dst.shape}")
         if not (np.isfinite(src).all() and np.isfinite(dst).all()):
             raise ConfigError("thin-plate spline: control points or targets are not finite")
         if smoothing < 0 or not np.isfinite(smoothing):
@@ -98,7 +109,7 @@ class ThinPlateSpline:
         L[:n, :n] = K
         L[:n, n:] = P
         L[n:, :n] = P.T
-        rhs = np.zeros((n + 3, 2))
+        rhs = np.zeros((n + 3, dst.shape[1]))
         rhs[:n] = dst
         try:
             sol = np.linalg.solve(L, rhs)
@@ -112,7 +123,7 @@ class ThinPlateSpline:
     def transform(self, points) -> np.ndarray:
         """The exact map of ``(M, 2)`` ``(x, y)`` points (in blocks of :data:`BLOCK`)."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        out = np.empty_like(pts)
+        out = np.empty((len(pts), self.weights.shape[1]))
         for s in range(0, len(pts), BLOCK):
             p = pts[s : s + BLOCK]
             out[s : s + BLOCK] = (self.affine[0] + p @ self.affine[1:]
@@ -120,6 +131,28 @@ class ThinPlateSpline:
         return out
 
     __call__ = transform
+
+    def grid(self, xs, ys) -> np.ndarray:
+        """The exact map at every ``(xs[j], ys[i])``: ``(len(ys), len(xs), D)``.
+
+        The same values as :meth:`transform` on the grid's points, computed with the
+        squared distances split as ``(x - cx)^2 + (y - cy)^2`` (one broadcast add).
+        """
+        xs = np.asarray(xs, dtype=np.float64).ravel()
+        ys = np.asarray(ys, dtype=np.float64).ravel()
+        dx = np.subtract.outer(xs, self.centres[:, 0])
+        dx *= dx
+        out = np.empty((len(ys), len(xs), self.weights.shape[1]))
+        rows = max(1, BLOCK // max(1, len(xs)))
+        for s in range(0, len(ys), rows):
+            dy = np.subtract.outer(ys[s : s + rows], self.centres[:, 1])
+            dy *= dy
+            u = tps_kernel(dy[:, None, :] + dx[None, :, :])
+            out[s : s + rows] = u @ self.weights
+        out += self.affine[0]
+        out += xs[None, :, None] * self.affine[1]
+        out += ys[:, None, None] * self.affine[2]
+        return out
 
     def bending_energy(self) -> float:
         """``trace(W^T K W)``: zero for an affine map, larger for a stronger bend."""

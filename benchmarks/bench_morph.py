@@ -1,0 +1,134 @@
+"""One morph in-between of two 500x500 RGBA snapshots, ours beside skimage and OpenCV.
+
+Target (issue 4): at most 15 ms median on one core for a 500x500 RGBA in-between (the
+paper: 0.76 s on a GPU). References in the same run, on the same control points (100
+outline pairs plus the 8 frame anchors, warped toward the halfway points and blended 1:1 in
+premultiplied colour): ``skimage.transform.ThinPlateSplineTransform`` with
+``skimage.transform.warp`` (bilinear), and OpenCV contrib's
+``ThinPlateSplineShapeTransformer.warpImage`` (bilinear). Each one's silhouette
+(alpha > 0.5) is compared with ours by IoU, so a fast wrong answer would show.
+
+Data: DAVIS ``camel`` frames 0 and 2 with their ground-truth masks, the 500x500 square around
+the animal, when ``../shared`` is there; otherwise the benchmark says so and is skipped.
+Speed is reported as ratios, never asserted.
+"""
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import statistics  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+
+NAME = "morph"
+SIZE = 500
+SEQUENCE = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "davis" / "camel"
+FRAMES = ("00000", "00002")
+REPEATS = 15
+
+
+def _time(fn, repeats=REPEATS):
+    fn()
+    runs = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        runs.append(time.perf_counter() - t0)
+    return statistics.median(runs)
+
+
+def _snapshots() -> list[np.ndarray]:
+    """The two frames as 500x500 RGBA (alpha = the ground-truth mask), cut around the
+    union of the two masks' boxes and resized."""
+    from zoopraxis.io import read_mask, read_picture
+    from zoopraxis.still import mask_box
+
+    pics = [read_picture(SEQUENCE / "frames" / f"{f}.jpg").rgb for f in FRAMES]
+    masks = [read_mask(SEQUENCE / "masks" / f"{f}.png") for f in FRAMES]
+    x0, y0, x1, y1 = mask_box(masks[0] | masks[1])
+    side = int(max(x1 - x0, y1 - y0) * 1.15)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    left, top = int(cx - side / 2), int(cy - side / 2)
+    out = []
+    for rgb, m in zip(pics, masks):
+        rgba = np.dstack([np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8), m.astype(np.uint8) * 255])
+        h, w = m.shape
+        canvas = np.zeros((side, side, 4), np.uint8)
+        sy0, sx0 = max(top, 0), max(left, 0)
+        sy1, sx1 = min(top + side, h), min(left + side, w)
+        canvas[sy0 - top : sy1 - top, sx0 - left : sx1 - left] = rgba[sy0:sy1, sx0:sx1]
+        out.append(cv2.resize(canvas, (SIZE, SIZE), interpolation=cv2.INTER_AREA))
+    return out
+
+
+def _iou(a: np.ndarray, b: np.ndarray) -> float:
+    a, b = a[..., 3] > 127, b[..., 3] > 127
+    return float((a & b).sum() / max(1, (a | b).sum()))
+
+
+def run() -> dict:
+    if not SEQUENCE.is_dir():
+        return {"skipped": f"{SEQUENCE} is not there (the benchmark needs ../shared/data/davis)"}
+    cv2.setNumThreads(1)
+    from skimage.transform import ThinPlateSplineTransform, warp
+
+    from zoopraxis.warp import Morph, frame_anchors, outline_pairs, premultiply, unpremultiply
+
+    src, dst = _snapshots()
+    t0 = time.perf_counter()
+    pa, pb = outline_pairs(src, dst)
+    pairing_s = time.perf_counter() - t0
+    anchors = frame_anchors(src.shape[:2])
+    mid = np.vstack([(pa + pb) / 2, anchors])
+    ca, cb = np.vstack([pa, anchors]), np.vstack([pb, anchors])
+    fa, fb = premultiply(src) / 255.0, premultiply(dst) / 255.0
+
+    ours = Morph(src, dst, pairs=(pa, pb), smoothing=0.0)
+
+    def skimage_inbetween():
+        wa = warp(fa, ThinPlateSplineTransform.from_estimate(mid, ca), order=1, mode="constant")
+        wb = warp(fb, ThinPlateSplineTransform.from_estimate(mid, cb), order=1, mode="constant")
+        return unpremultiply(255.0 * (0.5 * wa + 0.5 * wb).astype(np.float32))
+
+    def opencv_inbetween():
+        matches = [cv2.DMatch(i, i, 0) for i in range(len(mid))]
+        out = []
+        for img, ctrl in ((src, ca), (dst, cb)):
+            tps = cv2.createThinPlateSplineShapeTransformer(0)
+            # warpImage applies the backward map of the transformation estimated from the
+            # second shape to the first, so the targets go first
+            tps.estimateTransformation(mid.reshape(1, -1, 2).astype(np.float32),
+                                       ctrl.reshape(1, -1, 2).astype(np.float32), matches)
+            out.append(tps.warpImage(premultiply(img), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT))
+        return unpremultiply(cv2.addWeighted(out[0], 0.5, out[1], 0.5, 0.0))
+
+    ref = ours.at(0.5)
+    rows = {"ours (Morph.at, grid 8)": {"s": _time(lambda: ours.at(0.5)), "iou_vs_ours": 1.0}}
+    for name, fn, repeats in (("skimage TPS + warp", skimage_inbetween, 2),
+                              ("OpenCV TPS warpImage", opencv_inbetween, 3)):
+        img = fn()
+        rows[name] = {"s": _time(fn, repeats), "iou_vs_ours": _iou(img, ref)}
+    base = rows["ours (Morph.at, grid 8)"]["s"]
+    for r in rows.values():
+        r["ratio"] = r["s"] / base
+    return {"size": SIZE, "pairs": len(pa), "control_points": len(mid), "pairing_s": pairing_s,
+            "rows": rows, "paper_gpu_s": 0.76, "target_s": 0.015}
+
+
+def table(r: dict) -> str:
+    """The result as a plain text table."""
+    lines = [f"Morph in-between, {r['size']}x{r['size']} RGBA (DAVIS camel 0 and 2), {r['control_points']} "
+             "control points, one thread", "",
+             f"{'method':<28}{'ms':>9}{'x ours':>9}{'IoU vs ours':>13}"]
+    for name, x in r["rows"].items():
+        lines.append(f"{name:<28}{1000 * x['s']:>9.1f}{x['ratio']:>9.1f}{x['iou_vs_ours']:>13.3f}")
+    ours = r["rows"]["ours (Morph.at, grid 8)"]["s"]
+    lines += ["", f"pairing the outlines once per pair of snapshots: {1000 * r['pairing_s']:.0f} ms",
+              f"target {1000 * r['target_s']:.0f} ms: {'met' if ours <= r['target_s'] else 'NOT met'}; "
+              f"the paper's GPU in-between (0.76 s) is {r['paper_gpu_s'] / ours:.0f}x slower"]
+    return "\n".join(lines)
