@@ -42,15 +42,15 @@ def _time(fn, repeats=REPEATS):
     return statistics.median(runs)
 
 
-def _snapshots() -> list[np.ndarray]:
-    """The two frames as 500x500 RGBA (alpha = the ground-truth mask), cut around the
-    union of the two masks' boxes and resized."""
+def square_snapshots(frames=FRAMES, size=SIZE, sequence=SEQUENCE) -> list[np.ndarray]:
+    """DAVIS frames as ``size`` x ``size`` RGBA (alpha = the ground-truth mask), cut around
+    the union of the masks' boxes and resized."""
     from zoopraxis.io import read_mask, read_picture
     from zoopraxis.still import mask_box
 
-    pics = [read_picture(SEQUENCE / "frames" / f"{f}.jpg").rgb for f in FRAMES]
-    masks = [read_mask(SEQUENCE / "masks" / f"{f}.png") for f in FRAMES]
-    x0, y0, x1, y1 = mask_box(masks[0] | masks[1])
+    pics = [read_picture(sequence / "frames" / f"{f}.jpg").rgb for f in frames]
+    masks = [read_mask(sequence / "masks" / f"{f}.png") for f in frames]
+    x0, y0, x1, y1 = mask_box(np.logical_or.reduce(masks))
     side = int(max(x1 - x0, y1 - y0) * 1.15)
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     left, top = int(cx - side / 2), int(cy - side / 2)
@@ -62,7 +62,7 @@ def _snapshots() -> list[np.ndarray]:
         sy0, sx0 = max(top, 0), max(left, 0)
         sy1, sx1 = min(top + side, h), min(left + side, w)
         canvas[sy0 - top : sy1 - top, sx0 - left : sx1 - left] = rgba[sy0:sy1, sx0:sx1]
-        out.append(cv2.resize(canvas, (SIZE, SIZE), interpolation=cv2.INTER_AREA))
+        out.append(cv2.resize(canvas, (size, size), interpolation=cv2.INTER_AREA))
     return out
 
 
@@ -79,7 +79,7 @@ def run() -> dict:
 
     from zoopraxis.warp import Morph, frame_anchors, outline_pairs, premultiply, unpremultiply
 
-    src, dst = _snapshots()
+    src, dst = square_snapshots()
     t0 = time.perf_counter()
     pa, pb = outline_pairs(src, dst)
     pairing_s = time.perf_counter() - t0

@@ -5,6 +5,7 @@ Exit codes: 0 ok, 1 failed, 2 bad usage or bad input (one line on stderr naming 
 
 from __future__ import annotations
 
+import json
 import logging
 import sys
 from enum import Enum
@@ -289,6 +290,54 @@ def morph(
     for k, picture in enumerate(result, start=1):
         atomic_write_bytes(out / f"{src.stem}-{dst.stem}-{k:0{width}d}.png", encode_png(picture))
     typer.echo(f"wrote {frames} in-between(s) to {out}")
+
+
+class Pose(str, Enum):
+    auto = "auto"
+    affine = "affine"
+    similarity = "similarity"
+    none = "none"
+
+
+@app.command()
+def refine(
+    project: Path = typer.Argument(..., help="A project folder with extracted snapshots."),
+    pose: Pose = typer.Option(Pose.auto, help="Pose model fitted on the stable points: the paper's affine, a similarity, or none; auto = affine with a marked stable_region, similarity without."),
+    morphology: bool = typer.Option(True, help="Regress the outline trajectories onto a B-spline (paper 4.2)."),
+    control_points: Optional[int] = typer.Option(None, help="B-spline control points (default: min(15, n/2), at least 4)."),
+    points: int = typer.Option(100, help="Outline points carried along the path."),
+    feather: float = typer.Option(4.0, help="Seam softness of the appearance transfer, pixels."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Also write refined.json here."),
+) -> None:
+    """Make the snapshots on the motion path consistent in pose, morphology and appearance.
+
+    Uses PROJECT/out/motion.json (ordering first when it is missing or stale), the project's
+    stable_region and appearance_regions, and writes PROJECT/out/refined/: <id>.png on one
+    canvas, refined.json, sheet.png (as found, pose only, refined) and trajectories.png.
+
+    Example: zoopraxis refine examples/herd
+    """
+    from zoopraxis.refinement import refine_project
+    from zoopraxis.still import RefineConfig
+
+    config = RefineConfig(n_points=points, pose=pose.value, morphology=morphology, control_points=control_points,
+                          feather=feather)
+    result = refine_project(project, config=config)
+    r = result.refined
+    doc = json.loads((result.folder / "refined.json").read_text(encoding="utf-8"))
+    if json_out is not None:
+        _write_report(json_out, doc)
+    m = doc["morphology"]
+    if result.ordered:
+        typer.echo(f"ordered:    {project / 'out' / 'motion.json'} was missing or stale; wrote it")
+    typer.echo(f"path:       {' '.join(r.ids)}  (reference {r.ids[r.reference]})")
+    typer.echo(f"pose:       {r.pose} on {len(r.stable)} of {r.tracks.shape[1]} outline points ({r.stable_from})")
+    typer.echo(f"morphology: " + (f"B-spline m = {m['control_points']}, points moved {m['mean_shift_px']:.2f} px on "
+                                  f"average (at most {m['max_shift_px']:.1f})" if m["control_points"] else "off (too few snapshots or --no-morphology)"))
+    typer.echo(f"appearance: {len(r.appearance)} snapshot(s) took the reference's regions" if r.appearance
+               else "appearance: no regions marked")
+    typer.echo(f"canvas:     {r.pictures[0].shape[1]}x{r.pictures[0].shape[0]}, {r.seconds['total']:.2f} s")
+    typer.echo(f"wrote:      {result.folder}/ ({len(result.files)} files)")
 
 
 @app.command()

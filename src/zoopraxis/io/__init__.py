@@ -5,6 +5,7 @@ from zoopraxis.io._auxiliary import read_auxiliary
 from zoopraxis.io._project import (
     SCHEMA_VERSION,
     Project,
+    Region,
     SnapshotEntry,
     create_project,
     is_project,
@@ -21,6 +22,7 @@ __all__ = [
     "SCHEMA_VERSION",
     "Picture",
     "Project",
+    "Region",
     "SnapshotEntry",
     "atomic_write_bytes",
     "atomic_write_json",

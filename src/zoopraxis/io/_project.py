@@ -61,6 +61,26 @@ class SnapshotEntry:
 
 
 @dataclass(frozen=True)
+class Region:
+    """Polygons marked on one snapshot (consistency refinement, paper sections 4.1 and 4.3).
+
+    Attributes
+    ----------
+    snapshot : str
+        The snapshot they are drawn on: the reference of the refinement.
+    polygons : tuple of polygons
+        Each a tuple of at least 3 ``(x, y)`` vertices in the snapshot's source picture;
+        several disjoint polygons are allowed.
+    """
+
+    snapshot: str
+    polygons: tuple[tuple[tuple[float, float], ...], ...]
+
+    def to_json(self) -> dict:
+        return {"snapshot": self.snapshot, "polygons": [[list(p) for p in poly] for poly in self.polygons]}
+
+
+@dataclass(frozen=True)
 class Project:
     """A project folder's ``project.json``.
 
@@ -75,6 +95,12 @@ class Project:
     seed : int
     auxiliary : dict
         ``{snapshot id: [{"label": str, "xy": [[x, y], ...]}, ...]}`` (paper Fig. 5).
+    stable_region : Region or None
+        Stable parts of the reference snapshot's outline (pose consistency); None: chosen
+        from the data.
+    appearance_regions : Region or None
+        Parts of the reference whose appearance every other snapshot takes (appearance
+        consistency); on the same snapshot as ``stable_region`` when both are given.
     """
 
     root: Path
@@ -83,6 +109,8 @@ class Project:
     cycle: str = "auto"
     seed: int = 0
     auxiliary: dict = field(default_factory=dict)
+    stable_region: Region | None = None
+    appearance_regions: Region | None = None
 
     @property
     def file(self) -> Path:
@@ -105,6 +133,8 @@ class Project:
             "cycle": self.cycle,
             "seed": self.seed,
             "auxiliary": self.auxiliary,
+            "stable_region": None if self.stable_region is None else self.stable_region.to_json(),
+            "appearance_regions": None if self.appearance_regions is None else self.appearance_regions.to_json(),
         }
 
 
@@ -181,7 +211,8 @@ def parse_project(doc, root: Path) -> Project:
     """Validate a decoded ``project.json`` document and return the :class:`Project`."""
     file = Path(root) / PROJECT_FILE
     r = _Reader(file)
-    r.obj(doc, "", {"schema_version", "images", "snapshots"}, {"cycle", "seed", "auxiliary"})
+    r.obj(doc, "", {"schema_version", "images", "snapshots"},
+          {"cycle", "seed", "auxiliary", "stable_region", "appearance_regions"})
     doc = _upgrade(doc, file)
     images = tuple(r.typed(v, f"images[{k}]", str, "a file name")
                    for k, v in enumerate(r.typed(doc["images"], "images", list, "a list")))
@@ -232,8 +263,31 @@ def parse_project(doc, root: Path) -> Project:
             r.typed(item["label"], f"auxiliary.{sid}[{i}].label", str, "a string")
             if len(r.points(item["xy"], f"auxiliary.{sid}[{i}].xy")) < 2:
                 r.fail(f"auxiliary.{sid}[{i}].xy", "expected at least 2 points")
+    regions = {key: _region(r, doc.get(key), key, seen) for key in ("stable_region", "appearance_regions")}
+    marked = {reg.snapshot for reg in regions.values() if reg is not None}
+    if len(marked) > 1:
+        r.fail("appearance_regions.snapshot", "must be the snapshot of stable_region (both are marked on the "
+               f"reference), got {regions['appearance_regions'].snapshot!r} and {regions['stable_region'].snapshot!r}")
     return Project(root=Path(root), images=images, snapshots=tuple(snaps), cycle=cycle, seed=seed,
-                   auxiliary=aux)
+                   auxiliary=aux, **regions)
+
+
+def _region(r: _Reader, raw, where: str, ids: set[str]) -> Region | None:
+    if raw is None:
+        return None
+    r.obj(raw, where, {"snapshot", "polygons"})
+    sid = r.typed(raw["snapshot"], f"{where}.snapshot", str, "a snapshot id")
+    if sid not in ids:
+        r.fail(f"{where}.snapshot", f"no snapshot has the id {sid!r}")
+    polygons = []
+    for i, poly in enumerate(r.typed(raw["polygons"], f"{where}.polygons", list, "a list of polygons")):
+        pts = r.points(poly, f"{where}.polygons[{i}]")
+        if len(pts) < 3:
+            r.fail(f"{where}.polygons[{i}]", f"expected at least 3 [x, y] vertices, got {len(pts)}")
+        polygons.append(pts)
+    if not polygons:
+        r.fail(f"{where}.polygons", "expected at least one polygon")
+    return Region(sid, tuple(polygons))
 
 
 def load_project(root: str | os.PathLike) -> Project:

@@ -13,6 +13,7 @@ from zoopraxis.shape._contour import (
     resample_closed,
     resample_open,
 )
+from zoopraxis.shape._chain import carry, chain_outlines, outline_at, outline_map
 from zoopraxis.shape._context import ShapeContextConfig, shape_context
 from zoopraxis.shape._snapshots import describe_masks
 from zoopraxis.shape._matching import (
@@ -36,11 +37,15 @@ __all__ = [
     "Shape",
     "ShapeContextConfig",
     "build_shape",
+    "carry",
+    "chain_outlines",
     "correspondences",
     "describe",
     "describe_masks",
     "distance_matrix",
     "mask_contour",
+    "outline_at",
+    "outline_map",
     "resample_closed",
     "resample_open",
     "shape_context",

@@ -1,5 +1,5 @@
-"""The still-picture pipeline's image stages: box proposals, extraction (and, later,
-refinement, compositing, motion blur, anchoring, inpainting).
+"""The still-picture pipeline's image stages: box proposals, extraction, consistency
+refinement (and, later, compositing, motion blur, anchoring, inpainting).
 
 Conventions: pictures are RGB float32 in [0, 1] indexed ``[row, col]``; boxes and strokes
 are ``(x, y)`` pixels.
@@ -13,9 +13,14 @@ from zoopraxis.still._extract import (
     extract_many,
     soft_alpha,
 )
+from zoopraxis.still._appearance import region_mask, transfer
+from zoopraxis.still._morphology import Regression, regress, sequence_params
+from zoopraxis.still._pose import apply_affine, auto_stable, fit_affine, invert_affine, pose_affines
+from zoopraxis.still._refine import Refined, RefineConfig, SnapshotCrop, refine_sequence
 from zoopraxis.still._strokes import assign_strokes
 from zoopraxis.still._proposals import BackgroundModel, Proposal, ProposalConfig, mask_box, propose_boxes
 
-__all__ = ["BackgroundModel", "ExtractConfig", "Extraction", "Proposal", "ProposalConfig",
-           "assign_strokes", "check_box", "extract", "extract_many", "mask_box", "propose_boxes",
-           "soft_alpha"]
+__all__ = ["BackgroundModel", "ExtractConfig", "Extraction", "Proposal", "ProposalConfig", "RefineConfig",
+           "Refined", "Regression", "SnapshotCrop", "apply_affine", "assign_strokes", "auto_stable", "check_box",
+           "extract", "extract_many", "fit_affine", "invert_affine", "mask_box", "pose_affines", "propose_boxes",
+           "refine_sequence", "region_mask", "regress", "sequence_params", "soft_alpha", "transfer"]

@@ -1,5 +1,6 @@
-"""Pictures of results: the snapshot graph."""
+"""Pictures of results: the snapshot graph, consistency refinement."""
 
 from zoopraxis.viz._graph_plot import mds_layout, render_graph_png
+from zoopraxis.viz._refine_plot import as_found, pose_only, refine_sheet, trajectory_png
 
-__all__ = ["mds_layout", "render_graph_png"]
+__all__ = ["as_found", "mds_layout", "pose_only", "refine_sheet", "render_graph_png", "trajectory_png"]

@@ -1,0 +1,181 @@
+"""``zoopraxis refine PROJECT``: consistency refinement of a project's ordered snapshots.
+
+Reads the project, its masks and pictures and the motion path in ``out/motion.json``
+(ordering first when that file is missing or names snapshots the project no longer has),
+refines the snapshots on the path (:func:`zoopraxis.still.refine_sequence`) and writes
+``out/refined/``: one RGBA picture per snapshot on the common canvas, ``refined.json``
+(canvas, pose maps, morphology, timings), ``sheet.png`` (the snapshots as found, after the
+pose step and refined) and ``trajectories.png`` (paper Fig. 9). Every file is encoded
+before any is written, each is written atomically, and pictures of snapshots no longer on
+the path are removed after.
+
+Conventions: points, polygons and origins are ``(x, y)`` float64 pixels; an affine map is
+``(2, 3)`` acting on ``[x, y, 1]``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from zoopraxis.errors import ConfigError, InputFileError
+from zoopraxis.io import Project, atomic_write_bytes, atomic_write_json, load_project, read_mask, read_picture
+from zoopraxis.still import ExtractConfig, RefineConfig, Refined, SnapshotCrop, mask_box, refine_sequence, soft_alpha
+from zoopraxis.still.files import encode_png
+
+REFINED = Path("out") / "refined"
+#: Transparent pixels kept around each cut-out.
+CROP_MARGIN = 4
+
+
+@dataclass(frozen=True)
+class ProjectRefinement:
+    """What :func:`refine_project` did.
+
+    Attributes
+    ----------
+    refined : Refined
+    folder : Path
+        ``PROJECT/out/refined``.
+    ordered : bool
+        The motion path was computed first (``out/motion.json`` was missing or stale).
+    files : tuple of Path
+        Everything written.
+    """
+
+    refined: Refined
+    folder: Path
+    ordered: bool
+    files: tuple[Path, ...]
+
+
+def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
+    """A project snapshot cut out of its picture: RGBA with the edge-aware soft alpha of
+    extraction, cropped to the mask with a small margin, and where that crop sits."""
+    entry = project.snapshot(sid)
+    mask_path = project.root / entry.mask
+    if not mask_path.is_file():
+        raise InputFileError(f"{project.file}: snapshot {sid!r} has no mask ({entry.mask}); extract it first")
+    if entry.image not in pictures:
+        pictures[entry.image] = read_picture(project.root / "images" / entry.image).rgb
+    rgb = pictures[entry.image]
+    mask = read_mask(mask_path)
+    if mask.shape != rgb.shape[:2]:
+        raise InputFileError(f"{mask_path}: mask is {mask.shape[1]}x{mask.shape[0]} but {entry.image} is "
+                             f"{rgb.shape[1]}x{rgb.shape[0]}")
+    if not mask.any():
+        raise InputFileError(f"{mask_path}: snapshot {sid!r} has an empty mask")
+    x0, y0, x1, y1 = mask_box(mask)
+    h, w = mask.shape
+    x0, y0 = max(0, x0 - CROP_MARGIN), max(0, y0 - CROP_MARGIN)
+    x1, y1 = min(w - 1, x1 + CROP_MARGIN), min(h - 1, y1 + CROP_MARGIN)
+    rgb8 = np.clip(np.round(rgb[y0 : y1 + 1, x0 : x1 + 1] * 255), 0, 255).astype(np.uint8)
+    alpha = soft_alpha(rgb8, mask[y0 : y1 + 1, x0 : x1 + 1], ExtractConfig().feather)
+    rgba = np.dstack([rgb8, np.clip(np.round(alpha * 255), 0, 255).astype(np.uint8)])
+    return SnapshotCrop(sid, rgba, (float(x0), float(y0)))
+
+
+def _motion(project: Project) -> tuple[dict, bool]:
+    """The project's motion path: ``out/motion.json`` if it fits the project, else ordered
+    now (and written)."""
+    path = project.root / "out" / "motion.json"
+    usable = {s.id for s in project.snapshots if not s.excluded}
+    if path.is_file():
+        try:
+            motion = json.loads(path.read_text(encoding="utf-8"))
+            order = motion["order"]
+        except (UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
+            raise InputFileError(f"{path}: not a motion.json ({exc}); delete it to order again") from None
+        if isinstance(order, list) and order and set(order) <= usable:
+            return motion, False
+    from zoopraxis.pipeline import order_folder
+
+    result, _ = order_folder(project.root)
+    motion = result.to_json()
+    atomic_write_json(path, motion)
+    return motion, True
+
+
+def _reference(project: Project, order: list[str]) -> str:
+    marked = [r.snapshot for r in (project.stable_region, project.appearance_regions) if r is not None]
+    ref = marked[0] if marked else order[0]
+    if ref not in order:
+        entry = project.snapshot(ref)
+        why = "it is excluded" if entry.excluded else "it is not on the motion path (an outlier)"
+        raise ConfigError(f"{project.file}: the regions are marked on snapshot {ref!r}, but {why}; mark them "
+                          f"on one of {', '.join(order)}")
+    return ref
+
+
+def _polygons(region) -> list[np.ndarray] | None:
+    return None if region is None else [np.asarray(p, dtype=np.float64) for p in region.polygons]
+
+
+def refinement_json(r: Refined, motion: dict, config: RefineConfig) -> dict:
+    """The ``refined.json`` document."""
+    shift = np.linalg.norm(r.points - r.tracks, axis=2)
+    return {
+        "reference": r.ids[r.reference],
+        "order": list(r.ids),
+        "cycle": motion.get("cycle"),
+        "canvas": {"origin": list(r.origin), "size": [r.pictures[0].shape[1], r.pictures[0].shape[0]],
+                   "frame": "the reference's picture, (x, y) pixels; canvas pixel [0, 0] is at origin"},
+        "snapshots": {sid: {"file": f"{sid}.png", "pose": np.round(r.affines[k], 6).tolist(),
+                            "placement": np.round(r.placements[k], 6).tolist()}
+                      for k, sid in enumerate(r.ids)},
+        "pose": r.pose,
+        "stable": {"from": r.stable_from, "points": int(len(r.stable)), "of": int(r.tracks.shape[1])},
+        "morphology": {"control_points": r.regression.control_points,
+                       "params": np.round(r.regression.params, 6).tolist(),
+                       "iterations": r.regression.iterations,
+                       "mean_shift_px": round(float(shift.mean()), 3), "max_shift_px": round(float(shift.max()), 3),
+                       "outlier_share": round(float((r.regression.weights < 0.5).mean()), 4)},
+        "appearance": list(r.appearance),
+        "settings": asdict(config),
+        "seconds": {k: round(v, 4) for k, v in r.seconds.items()},
+    }
+
+
+def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConfig()) -> ProjectRefinement:
+    """Refine a project's snapshots on its motion path and write ``out/refined/``.
+
+    Raises
+    ------
+    InputFileError
+        A broken project, a missing or empty mask, a mask of the wrong size.
+    ConfigError
+        Regions marked on a snapshot that is not on the path, a stable region holding too
+        few outline points, a pose fit that distorts a snapshot.
+    """
+    from zoopraxis.viz import as_found, pose_only, refine_sheet, trajectory_png
+
+    project = load_project(root)
+    motion, ordered = _motion(project)
+    order = list(motion["order"])
+    if len(order) < 2:
+        raise ConfigError(f"{project.file}: the motion path has {len(order)} snapshot(s); refinement needs 2")
+    ref = _reference(project, order)
+    pictures: dict = {}
+    crops = [snapshot_crop(project, sid, pictures) for sid in order]
+    refined = refine_sequence(crops, reference=order.index(ref), stable=_polygons(project.stable_region),
+                              appearance=_polygons(project.appearance_regions), config=config)
+    folder = project.root / REFINED
+    files = {folder / f"{sid}.png": encode_png(pic) for sid, pic in zip(refined.ids, refined.pictures)}
+    raw = [c.rgba for c in crops]
+    posed = pose_only(raw, refined)
+    sheet = refine_sheet({"found": as_found(raw, refined), "pose": posed, "refined": refined.pictures}, refined.ids)
+    files[folder / "sheet.png"] = encode_png(sheet)
+    files[folder / "trajectories.png"] = trajectory_png(posed, refined)
+    doc = refinement_json(refined, motion, config)
+    for path, data in files.items():
+        atomic_write_bytes(path, data)
+    atomic_write_json(folder / "refined.json", doc)
+    keep = set(files) | {folder / "refined.json"}
+    for old in folder.glob("*.png"):
+        if old not in keep:
+            old.unlink()
+    return ProjectRefinement(refined, folder, ordered, tuple(sorted(keep)))

@@ -1,0 +1,113 @@
+"""Pose consistency (Xu et al. section 4.1): affine maps that bring every snapshot onto the
+reference's pose, fitted by least squares on stable outline points.
+
+The user circles stable parts of the outline (a bird's head and tail, an elephant's head
+and back) on the reference snapshot; those points, carried to every snapshot by chained
+correspondences, decide each affine map. Without a region, the stable points are chosen
+from the data: after a first fit on every point, the fraction of points whose positions
+agree best with the reference across the whole sequence.
+
+Conventions: points are ``(x, y)`` float64 pixels; an affine map is a ``(2, 3)`` matrix
+``A`` acting as ``A @ [x, y, 1]``; polygons are ``(k, 2)`` ``(x, y)`` vertex arrays.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from matplotlib.path import Path as PolygonPath
+
+from zoopraxis.errors import ConfigError
+
+POSE_MODELS = ("affine", "similarity", "none")
+
+
+def apply_affine(a: np.ndarray, xy: np.ndarray) -> np.ndarray:
+    """``a`` (2, 3) applied to ``(..., 2)`` points ``(x, y)``."""
+    xy = np.asarray(xy, dtype=np.float64)
+    return xy @ a[:, :2].T + a[:, 2]
+
+
+def invert_affine(a: np.ndarray) -> np.ndarray:
+    """The inverse of an invertible ``(2, 3)`` affine map."""
+    lin = np.linalg.inv(a[:, :2])
+    return np.hstack([lin, -(lin @ a[:, 2])[:, None]])
+
+
+def fit_affine(src: np.ndarray, dst: np.ndarray, *, model: str = "affine", weights: np.ndarray | None = None,
+               name: str = "pose") -> np.ndarray:
+    """The least-squares map of ``src`` onto ``dst`` (both ``(k, 2)`` ``(x, y)``).
+
+    ``model`` is ``"affine"`` (6 parameters, the paper's), ``"similarity"`` (rotation,
+    uniform scale and shift, without reflection: Umeyama 1991) or ``"none"`` (identity).
+
+    Raises
+    ------
+    ConfigError
+        Fewer than 3 points, points on one line (for ``"affine"``), or a degenerate fit.
+    """
+    src = np.asarray(src, dtype=np.float64)
+    dst = np.asarray(dst, dtype=np.float64)
+    if model not in POSE_MODELS:
+        raise ConfigError(f"{name}: pose model must be one of {', '.join(POSE_MODELS)}, got {model!r}")
+    if model == "none":
+        return np.hstack([np.eye(2), np.zeros((2, 1))])
+    if len(src) < 3:
+        raise ConfigError(f"{name}: needs at least 3 stable points, got {len(src)}")
+    w = np.ones(len(src)) if weights is None else np.asarray(weights, dtype=np.float64)
+    w = w / w.sum()
+    ms, md = w @ src, w @ dst
+    cs, cd = src - ms, dst - md
+    if model == "similarity":
+        cov = (cd * w[:, None]).T @ cs
+        u, sv, vt = np.linalg.svd(cov)
+        d = np.diag([1.0, np.sign(np.linalg.det(u @ vt)) or 1.0])
+        var = float(w @ (cs**2).sum(1))
+        if var <= 1e-12:
+            raise ConfigError(f"{name}: the stable points coincide")
+        lin = (u @ d @ vt) * (np.trace(np.diag(sv) @ d) / var)
+    else:
+        gram = (cs * w[:, None]).T @ cs
+        if np.linalg.svd(gram, compute_uv=False)[-1] <= 1e-9 * max(1.0, np.trace(gram)):
+            raise ConfigError(f"{name}: the stable points lie on one line; circle a region that "
+                              "spans the animal in two directions")
+        lin = np.linalg.solve(gram, (cs * w[:, None]).T @ cd).T
+    return np.hstack([lin, (md - lin @ ms)[:, None]])
+
+
+def points_in_polygons(xy: np.ndarray, polygons: Sequence[np.ndarray]) -> np.ndarray:
+    """``bool`` per point: inside any of the polygons."""
+    xy = np.asarray(xy, dtype=np.float64)
+    inside = np.zeros(len(xy), bool)
+    for poly in polygons:
+        inside |= PolygonPath(np.asarray(poly, dtype=np.float64)).contains_points(xy)
+    return inside
+
+
+def auto_stable(tracks: np.ndarray, reference: int, *, fraction: float = 0.4, model: str = "affine") -> np.ndarray:
+    """Indices of the most stable tracked points.
+
+    ``tracks`` is ``(snapshots, points, 2)``: each point's position on each snapshot. Every
+    snapshot is fitted to the reference on all points, then the points are ranked by their
+    mean distance from the reference position after the fit, and the best ``fraction`` kept.
+    """
+    ref = tracks[reference]
+    residual = np.zeros(tracks.shape[1])
+    for k, pts in enumerate(tracks):
+        if k != reference:
+            residual += np.linalg.norm(apply_affine(fit_affine(pts, ref, model=model), pts) - ref, axis=1)
+    keep = max(3, int(round(fraction * tracks.shape[1])))
+    return np.sort(np.argsort(residual, kind="stable")[:keep])
+
+
+def pose_affines(tracks: np.ndarray, reference: int, stable: np.ndarray, *, model: str = "affine",
+                 names: Sequence[str] | None = None) -> np.ndarray:
+    """``(snapshots, 2, 3)`` affine maps taking each snapshot's picture coordinates onto the
+    reference's, fitted on the ``stable`` tracked points (the reference's own is identity)."""
+    out = np.empty((len(tracks), 2, 3))
+    for k, pts in enumerate(tracks):
+        label = f"pose of {names[k]}" if names else f"pose of snapshot {k}"
+        out[k] = (np.hstack([np.eye(2), np.zeros((2, 1))]) if k == reference
+                  else fit_affine(pts[stable], tracks[reference][stable], model=model, name=label))
+    return out

@@ -1,0 +1,99 @@
+"""Consistency refinement of real snapshots (DAVIS camel) and of snapshots whose poses are known."""
+
+import cv2
+import numpy as np
+import pytest
+
+from zoopraxis.errors import ConfigError
+from zoopraxis.eval.metrics import mask_iou
+from zoopraxis.io import read_mask, read_picture
+from zoopraxis.still import RefineConfig, SnapshotCrop, apply_affine, mask_box, refine_sequence
+
+
+def _crop(rgb, mask, sid, pad=6):
+    x0, y0, x1, y1 = mask_box(mask)
+    x0, y0 = max(0, x0 - pad), max(0, y0 - pad)
+    rgba = np.dstack([np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8), mask.astype(np.uint8) * 255])
+    return SnapshotCrop(sid, rgba[y0 : y1 + pad + 1, x0 : x1 + pad + 1].copy(), (float(x0), float(y0)))
+
+
+@pytest.fixture(scope="module")
+def camel(data_dir):
+    d = data_dir / "davis" / "camel"
+    return [_crop(read_picture(d / "frames" / f"{f:05d}.jpg").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
+            for f in range(0, 24, 3)]
+
+
+def test_known_poses_are_undone(camel):
+    # one real cut-out under 5 known affine maps (scale 0.75-1.25, rotation, shear, shift):
+    # after the pose step every snapshot must lie on the reference again
+    base = camel[0]
+    rng = np.random.default_rng(0)
+    h, w = base.rgba.shape[:2]
+    snaps = [SnapshotCrop("ref", base.rgba, (100.0, 50.0))]
+    for k in range(5):
+        a = rng.uniform(-0.2, 0.2)
+        s = rng.uniform(0.75, 1.25)
+        lin = s * np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]]) @ np.array([[1, rng.uniform(-0.1, 0.1)], [0, 1]])
+        corners = np.array([[0, 0], [w, 0], [0, h], [w, h]], float) @ lin.T
+        m = np.hstack([lin, (-corners.min(0) + 5)[:, None]])
+        size = tuple(int(v) for v in np.ceil(corners.max(0) - corners.min(0) + 10))
+        snaps.append(SnapshotCrop(f"s{k}", cv2.warpAffine(base.rgba, m, size, flags=cv2.INTER_LINEAR), (300.0 * k, 20.0)))
+    r = refine_sequence(snaps, config=RefineConfig(pose="affine", morphology=False))
+    ref = r.pictures[0][..., 3] > 127
+    for k in range(1, 6):
+        assert mask_iou(r.pictures[k][..., 3] > 127, ref) > 0.93, snaps[k].id  # 0.83-0.92 without rotation invariance
+    # the reference is only shifted onto the canvas
+    assert np.allclose(r.affines[0], [[1, 0, 0], [0, 1, 0]])
+    # with the morphology step as well the silhouettes still agree
+    r2 = refine_sequence(snaps, config=RefineConfig(pose="affine"))
+    assert min(mask_iou(p[..., 3] > 127, r2.pictures[0][..., 3] > 127) for p in r2.pictures[1:]) > 0.93
+
+
+def test_real_sequence_gets_smoother_and_keeps_its_animals(camel):
+    r = refine_sequence(camel)
+    n = len(camel)
+    assert len(r.pictures) == n and len({p.shape for p in r.pictures}) == 1
+    assert r.pose == "similarity" and r.stable_from == "auto" and r.regression.control_points == 4
+
+    def bumpiness(tracks):  # mean second difference of the trajectories
+        return float(np.linalg.norm(np.diff(tracks, 2, axis=0), axis=2).mean())
+
+    assert bumpiness(r.points) < 0.7 * bumpiness(r.tracks)
+    # the refined pictures put the carried points where the regression says: the outline
+    # of each refined silhouette passes within 2 px of its smoothed points (median)
+    for k, pic in enumerate(r.pictures):
+        edge = cv2.Canny((pic[..., 3] > 127).astype(np.uint8) * 255, 50, 150) > 0
+        dist = cv2.distanceTransform((~edge).astype(np.uint8), cv2.DIST_L2, 5)
+        xy = np.clip(np.round(r.points[k]).astype(int), 0, [pic.shape[1] - 1, pic.shape[0] - 1])
+        assert np.median(dist[xy[:, 1], xy[:, 0]]) < 2.0, r.ids[k]
+    # every animal keeps its size within 15% (the pose step only evens out small differences)
+    areas = np.array([(p[..., 3] > 127).sum() for p in r.pictures])
+    originals = np.array([(c.rgba[..., 3] > 127).sum() for c in camel])
+    assert np.all(np.abs(areas / originals - 1) < 0.15)
+    # the placements put the reference's cut-out on the canvas unchanged
+    back = cv2.warpAffine(camel[0].rgba, r.placements[0], r.pictures[0].shape[1::-1])
+    assert mask_iou(back[..., 3] > 127, r.pictures[0][..., 3] > 127) > 0.9
+
+
+def test_stable_region_and_its_errors(camel):
+    ref = camel[2]
+    # a region around the camel's back and head, in the reference's picture coordinates
+    x0, y0 = ref.origin
+    h, w = ref.rgba.shape[:2]
+    top = np.array([[x0 - 5, y0 - 5], [x0 + w + 5, y0 - 5], [x0 + w + 5, y0 + 0.35 * h], [x0 - 5, y0 + 0.35 * h]])
+    r = refine_sequence(camel, reference=2, stable=[top])
+    assert r.stable_from == "region" and r.pose == "affine" and len(r.stable) >= 10
+    assert np.all(r.tracks[2][r.stable][:, 1] + r.origin[1] <= y0 + 0.35 * h + 1)
+    nowhere = np.array([[0.0, 0.0], [3, 0], [3, 3]])
+    with pytest.raises(ConfigError, match="holds 0 outline points"):
+        refine_sequence(camel, reference=2, stable=[nowhere])
+    with pytest.raises(ConfigError, match="at least 2"):
+        refine_sequence(camel[:1])
+    with pytest.raises(ConfigError, match="pose"):
+        RefineConfig(pose="projective")
+
+
+def test_apply_affine_is_row_vector_convention():
+    a = np.array([[2.0, 0.0, 1.0], [0.0, 3.0, -1.0]])
+    assert np.allclose(apply_affine(a, [[1.0, 1.0], [0.0, 2.0]]), [[3, 2], [1, 5]])
