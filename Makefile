@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= demo-out
 
-.PHONY: setup demo test bench herd clean
+.PHONY: setup demo test bench herd flock clean
 
 setup: $(STAMP)
 
@@ -32,6 +32,14 @@ herd: setup
 	mkdir -p examples/herd/images
 	cp ../shared/data/groups/darknet_horses.jpg examples/herd/images/
 	$(BIN)/zoopraxis extract examples/herd --sheet examples/herd/out/sheet.png
+
+# The example project of a flock illustration (examples/flock/README.md); needs ../shared.
+flock: setup
+	mkdir -p examples/flock/images
+	cp ../shared/data/groups/flock_of_birds_illustration.jpg examples/flock/images/
+	$(BIN)/zoopraxis extract examples/flock --sheet examples/flock/out/sheet.png
+	$(BIN)/zoopraxis order examples/flock --plot examples/flock/out/graph.png
+	$(BIN)/zoopraxis refine examples/flock
 
 clean:
 	rm -rf $(VENV) $(OUT) build dist src/*.egg-info

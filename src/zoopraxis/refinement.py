@@ -127,7 +127,7 @@ def refinement_json(r: Refined, motion: dict, config: RefineConfig) -> dict:
         "snapshots": {sid: {"file": f"{sid}.png", "pose": np.round(r.affines[k], 6).tolist(),
                             "placement": np.round(r.placements[k], 6).tolist()}
                       for k, sid in enumerate(r.ids)},
-        "pose": r.pose,
+        "pose": {"model": config.pose, "used": dict(zip(r.ids, r.pose))},
         "stable": {"from": r.stable_from, "points": int(len(r.stable)), "of": int(r.tracks.shape[1])},
         "morphology": {"control_points": r.regression.control_points,
                        "params": np.round(r.regression.params, 6).tolist(),

@@ -35,7 +35,7 @@ def _files(folder):
 def test_refine_writes_the_refined_snapshots_and_refuses_bad_regions(gallop, capsys):
     assert main(["refine", str(gallop)]) == 0
     out = capsys.readouterr().out
-    assert "was missing or stale" in out and "pose:       similarity" in out
+    assert "was missing or stale" in out and "pose:       auto: affine" in out and "chosen from the data" in out
     folder = gallop / "out" / "refined"
     doc = json.loads((folder / "refined.json").read_text())
     order = json.loads((gallop / "out" / "motion.json").read_text())["order"]
@@ -67,7 +67,8 @@ def test_refine_writes_the_refined_snapshots_and_refuses_bad_regions(gallop, cap
     save_project(replace(project, stable_region=Region(ref, (upper,)), appearance_regions=Region(ref, (upper,))))
     assert main(["refine", str(gallop), "--json", str(gallop / "r.json")]) == 0
     doc = json.loads((gallop / "r.json").read_text())
-    assert doc["pose"] == "affine" and doc["stable"]["from"] == "region"
+    assert doc["pose"]["model"] == "auto" and doc["stable"]["from"] == "region"
+    assert doc["pose"]["used"][ref] == "identity" and set(doc["pose"]["used"].values()) <= {"identity", "affine", "similarity"}
     assert sorted(doc["appearance"]) == sorted(s for s in order if s != ref)
 
     # excluding a snapshot makes motion.json stale: ordered again, its refined picture removed

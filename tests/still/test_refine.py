@@ -54,7 +54,8 @@ def test_real_sequence_gets_smoother_and_keeps_its_animals(camel):
     r = refine_sequence(camel)
     n = len(camel)
     assert len(r.pictures) == n and len({p.shape for p in r.pictures}) == 1
-    assert r.pose == "similarity" and r.stable_from == "auto" and r.regression.control_points == 4
+    assert r.pose[0] == "identity" and set(r.pose[1:]) <= {"affine", "similarity"}
+    assert r.stable_from == "auto" and r.regression.control_points == 4
 
     def bumpiness(tracks):  # mean second difference of the trajectories
         return float(np.linalg.norm(np.diff(tracks, 2, axis=0), axis=2).mean())
@@ -83,7 +84,7 @@ def test_stable_region_and_its_errors(camel):
     h, w = ref.rgba.shape[:2]
     top = np.array([[x0 - 5, y0 - 5], [x0 + w + 5, y0 - 5], [x0 + w + 5, y0 + 0.35 * h], [x0 - 5, y0 + 0.35 * h]])
     r = refine_sequence(camel, reference=2, stable=[top])
-    assert r.stable_from == "region" and r.pose == "affine" and len(r.stable) >= 10
+    assert r.stable_from == "region" and "affine" in r.pose and len(r.stable) >= 10
     assert np.all(r.tracks[2][r.stable][:, 1] + r.origin[1] <= y0 + 0.35 * h + 1)
     nowhere = np.array([[0.0, 0.0], [3, 0], [3, 3]])
     with pytest.raises(ConfigError, match="holds 0 outline points"):

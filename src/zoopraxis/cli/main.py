@@ -296,13 +296,14 @@ class Pose(str, Enum):
     auto = "auto"
     affine = "affine"
     similarity = "similarity"
+    scale = "scale"
     none = "none"
 
 
 @app.command()
 def refine(
     project: Path = typer.Argument(..., help="A project folder with extracted snapshots."),
-    pose: Pose = typer.Option(Pose.auto, help="Pose model fitted on the stable points: the paper's affine, a similarity, or none; auto = affine with a marked stable_region, similarity without."),
+    pose: Pose = typer.Option(Pose.auto, help="Pose model fitted on the stable points: the paper's affine, a similarity, a uniform scale, or none; auto = per snapshot the richest of affine, similarity and scale that neither stretches it (1.25x) nor turns it (15 degrees)."),
     morphology: bool = typer.Option(True, help="Regress the outline trajectories onto a B-spline (paper 4.2)."),
     control_points: Optional[int] = typer.Option(None, help="B-spline control points (default: min(15, n/2), at least 4)."),
     points: int = typer.Option(100, help="Outline points carried along the path."),
@@ -331,7 +332,11 @@ def refine(
     if result.ordered:
         typer.echo(f"ordered:    {project / 'out' / 'motion.json'} was missing or stale; wrote it")
     typer.echo(f"path:       {' '.join(r.ids)}  (reference {r.ids[r.reference]})")
-    typer.echo(f"pose:       {r.pose} on {len(r.stable)} of {r.tracks.shape[1]} outline points ({r.stable_from})")
+    from collections import Counter
+
+    used = ", ".join(f"{how} {n}x" for how, n in sorted(Counter(r.pose[:r.reference] + r.pose[r.reference + 1:]).items()))
+    typer.echo(f"pose:       {config.pose}: {used or '-'}; fitted on {len(r.stable)} of {r.tracks.shape[1]} outline points "
+               f"({'the stable region' if r.stable_from == 'region' else 'chosen from the data'})")
     typer.echo(f"morphology: " + (f"B-spline m = {m['control_points']}, points moved {m['mean_shift_px']:.2f} px on "
                                   f"average (at most {m['max_shift_px']:.1f})" if m["control_points"] else "off (too few snapshots or --no-morphology)"))
     typer.echo(f"appearance: {len(r.appearance)} snapshot(s) took the reference's regions" if r.appearance

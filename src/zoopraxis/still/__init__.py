@@ -15,12 +15,12 @@ from zoopraxis.still._extract import (
 )
 from zoopraxis.still._appearance import region_mask, transfer
 from zoopraxis.still._morphology import Regression, regress, sequence_params
-from zoopraxis.still._pose import apply_affine, auto_stable, fit_affine, invert_affine, pose_affines
+from zoopraxis.still._pose import anisotropy, apply_affine, auto_stable, fit_affine, invert_affine, pose_affines, turn
 from zoopraxis.still._refine import Refined, RefineConfig, SnapshotCrop, refine_sequence
 from zoopraxis.still._strokes import assign_strokes
 from zoopraxis.still._proposals import BackgroundModel, Proposal, ProposalConfig, mask_box, propose_boxes
 
 __all__ = ["BackgroundModel", "ExtractConfig", "Extraction", "Proposal", "ProposalConfig", "RefineConfig",
-           "Refined", "Regression", "SnapshotCrop", "apply_affine", "assign_strokes", "auto_stable", "check_box",
+           "Refined", "Regression", "SnapshotCrop", "anisotropy", "apply_affine", "assign_strokes", "auto_stable", "check_box",
            "extract", "extract_many", "fit_affine", "invert_affine", "mask_box", "pose_affines", "propose_boxes",
-           "refine_sequence", "region_mask", "regress", "sequence_params", "soft_alpha", "transfer"]
+           "refine_sequence", "region_mask", "regress", "sequence_params", "soft_alpha", "transfer", "turn"]

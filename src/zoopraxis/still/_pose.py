@@ -20,7 +20,9 @@ from matplotlib.path import Path as PolygonPath
 
 from zoopraxis.errors import ConfigError
 
-POSE_MODELS = ("affine", "similarity", "none")
+POSE_MODELS = ("affine", "similarity", "scale", "none")
+#: What :func:`pose_affines` takes: the models, or ``"auto"``.
+POSE_CHOICES = ("auto",) + POSE_MODELS
 
 
 def apply_affine(a: np.ndarray, xy: np.ndarray) -> np.ndarray:
@@ -40,7 +42,8 @@ def fit_affine(src: np.ndarray, dst: np.ndarray, *, model: str = "affine", weigh
     """The least-squares map of ``src`` onto ``dst`` (both ``(k, 2)`` ``(x, y)``).
 
     ``model`` is ``"affine"`` (6 parameters, the paper's), ``"similarity"`` (rotation,
-    uniform scale and shift, without reflection: Umeyama 1991) or ``"none"`` (identity).
+    uniform scale and shift, without reflection: Umeyama 1991), ``"scale"`` (uniform scale
+    and shift, no turn) or ``"none"`` (identity).
 
     Raises
     ------
@@ -59,7 +62,12 @@ def fit_affine(src: np.ndarray, dst: np.ndarray, *, model: str = "affine", weigh
     w = w / w.sum()
     ms, md = w @ src, w @ dst
     cs, cd = src - ms, dst - md
-    if model == "similarity":
+    if model == "scale":
+        var = float(w @ (cs**2).sum(1))
+        if var <= 1e-12:
+            raise ConfigError(f"{name}: the stable points coincide")
+        lin = np.eye(2) * max(float(w @ (cs * cd).sum(1)) / var, 1e-6)
+    elif model == "similarity":
         cov = (cd * w[:, None]).T @ cs
         u, sv, vt = np.linalg.svd(cov)
         d = np.diag([1.0, np.sign(np.linalg.det(u @ vt)) or 1.0])
@@ -101,13 +109,52 @@ def auto_stable(tracks: np.ndarray, reference: int, *, fraction: float = 0.4, mo
     return np.sort(np.argsort(residual, kind="stable")[:keep])
 
 
+#: ``"auto"`` pose: a fit that stretches one direction more than this against the other, or
+#: turns the snapshot by more than :data:`MAX_TURN` degrees, is taken for a fit to
+#: mismatched points, and the next simpler model is tried.
+MAX_ANISOTROPY = 1.25
+MAX_TURN = 15.0
+
+
+def anisotropy(a: np.ndarray) -> float:
+    """Ratio of the largest to the smallest singular value of an affine map's linear part."""
+    sv = np.linalg.svd(a[:, :2], compute_uv=False)
+    return float(sv[0] / max(sv[1], 1e-12))
+
+
+def turn(a: np.ndarray) -> float:
+    """The rotation of an affine map's linear part, degrees (its polar decomposition's)."""
+    u, _, vt = np.linalg.svd(a[:, :2])
+    r = u @ vt
+    return float(np.degrees(np.arctan2(r[1, 0], r[0, 0])))
+
+
 def pose_affines(tracks: np.ndarray, reference: int, stable: np.ndarray, *, model: str = "affine",
-                 names: Sequence[str] | None = None) -> np.ndarray:
+                 names: Sequence[str] | None = None) -> tuple[np.ndarray, tuple[str, ...]]:
     """``(snapshots, 2, 3)`` affine maps taking each snapshot's picture coordinates onto the
-    reference's, fitted on the ``stable`` tracked points (the reference's own is identity)."""
+    reference's, fitted on the ``stable`` tracked points (the reference's own is identity),
+    and the model each one used.
+
+    ``model="auto"`` tries an affine map, then a similarity, then a uniform scale, and keeps
+    the first that stretches one direction at most :data:`MAX_ANISOTROPY` times the other
+    and turns the snapshot by at most :data:`MAX_TURN` degrees. On a flock of birds in
+    different wing phases (a real illustration), the affine fits stretched some birds 2 to
+    7 times more in one direction than the other and the similarities turned the last ones
+    by 30 degrees, though every bird in the picture flies level: correspondences between
+    very different poses are poor, and a rich model fits their errors.
+    """
     out = np.empty((len(tracks), 2, 3))
+    used = []
     for k, pts in enumerate(tracks):
         label = f"pose of {names[k]}" if names else f"pose of snapshot {k}"
-        out[k] = (np.hstack([np.eye(2), np.zeros((2, 1))]) if k == reference
-                  else fit_affine(pts[stable], tracks[reference][stable], model=model, name=label))
-    return out
+        if k == reference:
+            out[k], how = np.hstack([np.eye(2), np.zeros((2, 1))]), "identity"
+        elif model == "auto":
+            for how in ("affine", "similarity", "scale"):
+                out[k] = fit_affine(pts[stable], tracks[reference][stable], model=how, name=label)
+                if anisotropy(out[k]) <= MAX_ANISOTROPY and abs(turn(out[k])) <= MAX_TURN:
+                    break
+        else:
+            out[k], how = fit_affine(pts[stable], tracks[reference][stable], model=model, name=label), model
+        used.append(how)
+    return out, tuple(used)

@@ -32,7 +32,7 @@ from zoopraxis.shape import ShapeContextConfig, build_shape, chain_outlines, des
 from zoopraxis.still._appearance import region_mask, transfer
 from zoopraxis.still._morphology import Regression, regress
 from zoopraxis.still._pose import (
-    POSE_MODELS,
+    POSE_CHOICES,
     apply_affine,
     auto_stable,
     invert_affine,
@@ -71,11 +71,13 @@ class RefineConfig:
     ----------
     n_points : int
         Outline points carried along the sequence.
-    pose : {"auto", "affine", "similarity", "none"}
-        The pose model. The paper's is affine, fitted on a stable region the user circles;
-        ``"auto"`` is affine with such a region and a similarity (rotation, uniform scale,
-        shift) without one, since points chosen from the data can lie nearly on a line (a
-        bird's body between flapping wings) and an affine fit then shears the snapshot.
+    pose : {"auto", "affine", "similarity", "scale", "none"}
+        The pose model. The paper's is affine, fitted on a stable region the user circles.
+        ``"auto"`` takes per snapshot the richest of affine, similarity and uniform scale
+        that neither stretches it more than 1.25 times in one direction than the other nor
+        turns it more than 15 degrees (:func:`zoopraxis.still.pose_affines`):
+        correspondences between very different poses (a bird's wings up and down) are
+        poor, and a rich model fitted to them shears or turns the snapshot.
     stable_fraction : float
         Without a stable region, the share of outline points taken as stable.
     morphology : bool
@@ -109,8 +111,8 @@ class RefineConfig:
     rotation_invariant: bool = True
 
     def __post_init__(self) -> None:
-        if self.pose not in ("auto",) + POSE_MODELS:
-            raise ConfigError(f"refine: pose must be one of auto, {', '.join(POSE_MODELS)}, got {self.pose!r}")
+        if self.pose not in POSE_CHOICES:
+            raise ConfigError(f"refine: pose must be one of {', '.join(POSE_CHOICES)}, got {self.pose!r}")
         if not 0 < self.stable_fraction <= 1:
             raise ConfigError(f"refine: stable_fraction must lie in (0, 1], got {self.stable_fraction}")
         if self.n_points < 8 or self.margin < 0 or self.step < 1 or self.feather < 0 or self.smoothing < 0:
@@ -138,8 +140,8 @@ class Refined:
     stable : (s,) intp
         The reference's outline points the pose was fitted on.
     stable_from : {"region", "auto"}
-    pose : {"affine", "similarity", "none"}
-        The pose model used.
+    pose : tuple of str
+        The model each snapshot's pose map used (``"identity"`` for the reference).
     tracks : (n, k, 2) float64
         Every carried outline point on every snapshot after the pose step, canvas ``(x, y)``.
     regression : Regression
@@ -159,7 +161,7 @@ class Refined:
     placements: np.ndarray
     stable: np.ndarray
     stable_from: str
-    pose: str
+    pose: tuple[str, ...]
     tracks: np.ndarray
     regression: Regression
     appearance: tuple[str, ...] = ()
@@ -254,7 +256,7 @@ def refine_sequence(
     tracks = np.stack([outline_at(xy, u) for xy, u in zip(outlines, positions)])  # picture coordinates
     lap("correspondences")
 
-    model = config.pose if config.pose != "auto" else ("affine" if stable else "similarity")
+    model = config.pose
     if stable:
         chosen = np.flatnonzero(points_in_polygons(tracks[reference], stable))
         if len(chosen) < 3:
@@ -262,10 +264,11 @@ def refine_sequence(
                               "outline points; circle at least 3 points of its outline")
         stable_from = "region"
     else:
-        chosen = auto_stable(tracks, reference, fraction=config.stable_fraction, model=model) \
+        chosen = auto_stable(tracks, reference, fraction=config.stable_fraction,
+                             model="similarity" if model == "auto" else model) \
             if model != "none" else np.arange(tracks.shape[1])
         stable_from = "auto"
-    affines = pose_affines(tracks, reference, chosen, model=model, names=ids)
+    affines, used = pose_affines(tracks, reference, chosen, model=model, names=ids)
     _check_scale(affines, ids)
     origin, shape = _canvas(snapshots, affines, config.margin)
     posed = np.stack([apply_affine(a, t) for a, t in zip(affines, tracks)]) - origin
@@ -301,4 +304,4 @@ def refine_sequence(
     clock.pop("last", None)
     clock["total"] = time.perf_counter() - clock.pop("start")
     return Refined(ids, reference, (float(origin[0]), float(origin[1])), pictures, affines, placements,
-                   chosen, stable_from, model, posed, regression, changed, clock)
+                   chosen, stable_from, used, posed, regression, changed, clock)
