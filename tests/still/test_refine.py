@@ -98,3 +98,34 @@ def test_stable_region_and_its_errors(camel):
 def test_apply_affine_is_row_vector_convention():
     a = np.array([[2.0, 0.0, 1.0], [0.0, 3.0, -1.0]])
     assert np.allclose(apply_affine(a, [[1.0, 1.0], [0.0, 2.0]]), [[3, 2], [1, 5]])
+
+
+def test_appearance_regions_carry_the_reference_coat(camel):
+    # every other camel gets a redder, darker coat (another individual); the reference's
+    # hump and back, marked as the appearance region, must come back on them
+    snaps = [s if k % 2 == 0 else SnapshotCrop(s.id, np.dstack([np.clip(s.rgba[..., :3] * [1.1, 0.75, 0.6], 0, 255)
+                                                                 .astype(np.uint8), s.rgba[..., 3]]), s.origin)
+             for k, s in enumerate(camel)]
+    ref = snaps[0]
+    x0, y0 = ref.origin
+    h, w = ref.rgba.shape[:2]
+    hump = np.array([[x0 + 0.25 * w, y0], [x0 + 0.75 * w, y0], [x0 + 0.75 * w, y0 + 0.45 * h], [x0 + 0.25 * w, y0 + 0.45 * h]])
+    plain = refine_sequence(snaps)
+    r = refine_sequence(snaps, appearance=[hump])
+    assert r.appearance == tuple(s.id for s in snaps[1:])
+    canvas_hump = hump - r.origin
+    cx0, cy0 = canvas_hump.min(0).astype(int) + 10
+    cx1, cy1 = canvas_hump.max(0).astype(int) - 10
+    for k in range(1, len(snaps), 2):
+        inside = r.pictures[k][..., 3] > 200
+        box = np.zeros_like(inside)
+        box[cy0:cy1, cx0:cx1] = True
+        sel = inside & box
+        # red/blue ratio inside the region: the reference's coat (about 1.2), not the red one (about 2)
+        rb = lambda pic: pic[..., 0][sel].mean() / max(1.0, pic[..., 2][sel].mean())
+        assert rb(r.pictures[k]) < 0.5 * (rb(plain.pictures[k]) + rb(plain.pictures[0])), r.ids[k]
+        # the silhouette is the snapshot's own, and the legs (below the region) keep their coat
+        assert np.array_equal(r.pictures[k][..., 3], plain.pictures[k][..., 3])
+        legs = np.zeros_like(inside)
+        legs[int(cy1 + 0.3 * h):] = True
+        assert np.array_equal(r.pictures[k][legs], plain.pictures[k][legs])
