@@ -18,12 +18,13 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import statistics  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
+
+from timing import median_seconds  # noqa: E402
 
 NAME = "morph"
 SIZE = 500
@@ -33,13 +34,7 @@ REPEATS = 15
 
 
 def _time(fn, repeats=REPEATS):
-    fn()
-    runs = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        runs.append(time.perf_counter() - t0)
-    return statistics.median(runs)
+    return median_seconds(fn, repeats)
 
 
 def square_snapshots(frames=FRAMES, size=SIZE, sequence=SEQUENCE) -> list[np.ndarray]:

@@ -13,13 +13,12 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import statistics  # noqa: E402
 import time  # noqa: E402
 
 import cv2  # noqa: E402
-import numpy as np  # noqa: E402
 
 from bench_morph import SEQUENCE, SIZE, square_snapshots  # noqa: E402
+from timing import median_seconds  # noqa: E402
 
 NAME = "refine"
 FRAMES = tuple(f"{k:05d}" for k in range(0, 30, 2))
@@ -34,16 +33,12 @@ def run() -> dict:
     from zoopraxis.still import RefineConfig, SnapshotCrop, refine_sequence
 
     snaps = [SnapshotCrop(f, rgba) for f, rgba in zip(FRAMES, square_snapshots(FRAMES))]
-    runs, result = [], None
-    for _ in range(REPEATS):
-        t0 = time.perf_counter()
-        result = refine_sequence(snaps)
-        runs.append(time.perf_counter() - t0)
+    ours = median_seconds(lambda: refine_sequence(snaps), REPEATS)
+    result = refine_sequence(snaps)
     t0 = time.perf_counter()
     exact = refine_sequence(snaps, config=RefineConfig(step=1))
     exact_s = time.perf_counter() - t0
     agreement = min(mask_iou(a[..., 3] > 127, b[..., 3] > 127) for a, b in zip(result.pictures, exact.pictures))
-    ours = statistics.median(runs)
     return {"snapshots": len(snaps), "size": SIZE, "s": ours, "stages": result.seconds,
             "canvas": list(result.pictures[0].shape[1::-1]), "exact_s": exact_s, "exact_ratio": exact_s / ours,
             "min_iou_vs_exact": agreement, "target_s": 2.0, "paper_s": [5, 158]}

@@ -13,11 +13,11 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import statistics  # noqa: E402
-import time  # noqa: E402
 
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
+
+from timing import median_seconds  # noqa: E402
 
 NAME = "warp"
 SIZE = 500
@@ -26,13 +26,7 @@ REPEATS = 5
 
 
 def _time(fn, repeats=REPEATS):
-    fn()
-    runs = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        runs.append(time.perf_counter() - t0)
-    return statistics.median(runs)
+    return median_seconds(fn, repeats)
 
 
 def run() -> dict:
