@@ -72,6 +72,15 @@ def test_real_sequence_gets_smoother_and_keeps_its_animals(camel):
     areas = np.array([(p[..., 3] > 127).sum() for p in r.pictures])
     originals = np.array([(c.rgba[..., 3] > 127).sum() for c in camel])
     assert np.all(np.abs(areas / originals - 1) < 0.15)
+    # rest() puts every refined snapshot back where its individual stands in its picture
+    for k in (1, n - 1):
+        crop = camel[k]
+        x0, y0 = (int(v) for v in crop.origin)
+        size = (x0 + crop.rgba.shape[1] + 20, y0 + crop.rgba.shape[0] + 20)
+        placed = cv2.warpAffine(r.pictures[k], r.rest(k), size)[..., 3] > 127
+        truth = np.zeros(size[::-1], bool)
+        truth[y0 : y0 + crop.rgba.shape[0], x0 : x0 + crop.rgba.shape[1]] = crop.rgba[..., 3] > 127
+        assert mask_iou(placed, truth) > 0.85, r.ids[k]
     # the placements put the reference's cut-out on the canvas unchanged
     back = cv2.warpAffine(camel[0].rgba, r.placements[0], r.pictures[0].shape[1::-1])
     assert mask_iou(back[..., 3] > 127, r.pictures[0][..., 3] > 127) > 0.9

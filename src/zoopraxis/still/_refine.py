@@ -167,6 +167,14 @@ class Refined:
     appearance: tuple[str, ...] = ()
     seconds: dict = field(default_factory=dict)
 
+    def rest(self, k: int) -> np.ndarray:
+        """Canvas to snapshot ``k``'s own picture: where that individual stands, at its own
+        scale and orientation (the inverse of its pose map, after the canvas shift)."""
+        inv = invert_affine(self.affines[k])
+        out = inv.copy()
+        out[:, 2] = inv[:, :2] @ np.asarray(self.origin) + inv[:, 2]
+        return out
+
     @property
     def points(self) -> np.ndarray:
         """``(n, k, 2)`` canvas positions of the carried outline points on the refined pictures."""

@@ -1,0 +1,232 @@
+"""Animating individuals (Xu et al. section 5): each one plays its motion sequence by
+morphing between the refined snapshots, from its own pose, moves along its trajectory and
+is composited over the background, farther ones first, with motion blur.
+
+- :class:`PoseLibrary`: the refined snapshots on one canvas with their corresponding points
+  (the chained correspondences of refinement), so any in-between of two neighbours is one
+  :class:`zoopraxis.warp.Morph` call, the morphs prepared once and kept.
+- :class:`Individual`: its motion sequence (lead-in through the spanning tree, then the
+  loop; ``motion.json``'s ``sequences``), cycle rate, where it stands in the picture, its
+  trajectory and speed.
+- :func:`render_frame`: one frame at a time ``t``.
+
+Motion blur follows Brostow and Essa (2001): each individual's sprite is accumulated over
+several positions within the shutter interval, in premultiplied colour, before it is laid
+over the frame.
+
+Conventions: pictures RGBA ``uint8`` ``(H, W, 4)`` indexed ``[row, col]``; backgrounds RGB
+float32 in [0, 1]; points ``(x, y)`` float64 pixels; an affine map is ``(2, 3)`` acting on
+``[x, y, 1]``, here from the canvas of the refined snapshots to the picture; times in
+seconds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from zoopraxis.errors import ConfigError
+from zoopraxis.still._pose import apply_affine
+from zoopraxis.still._refine import Refined
+from zoopraxis.still._trajectory import Trajectory
+from zoopraxis.warp import Morph, premultiply
+
+
+class PoseLibrary:
+    """Refined snapshots and their corresponding points; in-betweens on demand.
+
+    Parameters
+    ----------
+    pictures : mapping of id to (H, W, 4) uint8
+        The refined snapshots, all on one canvas.
+    points : mapping of id to (k, 2) float
+        Corresponding points of every snapshot on that canvas (the same k everywhere).
+    smoothing : float
+        Thin-plate-spline smoothing of the in-between warps.
+    """
+
+    def __init__(self, pictures: Mapping[str, np.ndarray], points: Mapping[str, np.ndarray], *,
+                 smoothing: float = 10.0, step: int = 8):
+        shapes = {p.shape for p in pictures.values()}
+        if len(shapes) != 1:
+            raise ConfigError(f"pose library: the snapshots must share one canvas, got sizes {sorted(shapes)}")
+        missing = sorted(set(pictures) - set(points))
+        if missing:
+            raise ConfigError(f"pose library: no corresponding points for {', '.join(missing)}")
+        self.pictures = dict(pictures)
+        self.points = {k: np.asarray(v, dtype=np.float64) for k, v in points.items()}
+        self.smoothing = smoothing
+        self.step = step
+        self._morphs: dict[tuple[str, str], Morph] = {}
+
+    @classmethod
+    def from_refined(cls, refined: Refined, **options) -> "PoseLibrary":
+        return cls(dict(zip(refined.ids, refined.pictures)), dict(zip(refined.ids, refined.points)), **options)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return next(iter(self.pictures.values())).shape[:2]
+
+    def pose(self, a: str, b: str, t: float) -> np.ndarray:
+        """The in-between of snapshots ``a`` and ``b`` at ``t`` in [0, 1)."""
+        for sid in (a, b):
+            if sid not in self.pictures:
+                raise ConfigError(f"pose library: no refined snapshot {sid!r}")
+        if t <= 1e-6 or a == b:
+            return self.pictures[a]
+        if t >= 1 - 1e-6:
+            return self.pictures[b]
+        key = (a, b)
+        if key not in self._morphs:
+            self._morphs[key] = Morph(self.pictures[a], self.pictures[b], pairs=(self.points[a], self.points[b]),
+                                      smoothing=self.smoothing, step=self.step, names=(a, b))
+        return self._morphs[key].at(t)
+
+
+@dataclass(frozen=True)
+class Individual:
+    """One animal of the picture, animated.
+
+    Attributes
+    ----------
+    id : str
+        Its snapshot.
+    loop : tuple of str
+        Snapshot ids played over and over (``motion.json`` ``sequences[id].loop``).
+    lead_in : tuple of str
+        Played once first, from its own pose to the motion path.
+    placement : (2, 3) float
+        Canvas to picture, at rest: where the individual stands in the picture.
+    rate : float
+        Cycles per second (one pass through ``loop``).
+    trajectory : Trajectory or None
+        None: it animates in place.
+    speed : float
+        Pixels per second along the trajectory.
+    follow : bool
+        Turn with the trajectory's heading (relative to the heading at its start).
+    start : float
+        Seconds already played at ``t = 0`` (a phase offset).
+    """
+
+    id: str
+    loop: tuple[str, ...]
+    placement: np.ndarray
+    lead_in: tuple[str, ...] = ()
+    rate: float = 1.0
+    trajectory: Trajectory | None = None
+    speed: float = 0.0
+    follow: bool = False
+    start: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not self.loop:
+            raise ConfigError(f"individual {self.id}: an empty motion loop")
+        if not np.isfinite(self.rate) or self.rate < 0:
+            raise ConfigError(f"individual {self.id}: rate must be >= 0 cycles a second, got {self.rate}")
+
+    def pose_at(self, t: float) -> tuple[str, str, float]:
+        """``(a, b, s)``: the individual shows the in-between of ``a`` and ``b`` at ``s``."""
+        steps = (t + self.start) * self.rate * len(self.loop)
+        seq = list(self.lead_in) + list(self.loop)
+        if steps < len(self.lead_in):
+            i = int(np.floor(max(steps, 0.0)))
+            return seq[i], seq[i + 1], float(max(steps, 0.0) - i)
+        u = (steps - len(self.lead_in)) % len(self.loop)
+        i = int(np.floor(u))
+        return self.loop[i], self.loop[(i + 1) % len(self.loop)], float(u - i)
+
+    def transform_at(self, t: float) -> np.ndarray:
+        """Canvas to picture at time ``t``: the rest placement, moved along the trajectory by
+        the distance travelled (and turned with it when ``follow``)."""
+        m = np.asarray(self.placement, dtype=np.float64).copy()
+        if self.trajectory is None or self.speed == 0:
+            return m
+        d = self.speed * (t + self.start)
+        shift = self.trajectory.position(d) - self.trajectory.position(0.0)
+        if self.follow:
+            angle = float(self.trajectory.heading(d) - self.trajectory.heading(0.0))
+            pivot = self.trajectory.position(0.0)
+            c, s = np.cos(angle), np.sin(angle)
+            rot = np.array([[c, -s], [s, c]])
+            m = np.hstack([rot @ m[:, :2], (rot @ (m[:, 2] - pivot) + pivot)[:, None]])
+        m[:, 2] += shift
+        return m
+
+
+def _sprite_box(rgba: np.ndarray) -> np.ndarray:
+    alpha = rgba[..., 3] > 0
+    rows, cols = np.flatnonzero(alpha.any(1)), np.flatnonzero(alpha.any(0))
+    if not len(rows):
+        return np.zeros((0, 2))
+    return np.array([[cols[0], rows[0]], [cols[-1] + 1, rows[0]], [cols[0], rows[-1] + 1], [cols[-1] + 1, rows[-1] + 1]],
+                    float)
+
+
+def feet_y(rgba: np.ndarray, transform: np.ndarray) -> float:
+    """The lowest picture row the placed sprite reaches: its depth key (lower is nearer)."""
+    box = _sprite_box(rgba)
+    return float(apply_affine(transform, box)[:, 1].max()) if len(box) else -np.inf
+
+
+def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray]) -> None:
+    """Lay a premultiplied float32 sprite over ``frame`` (premultiplied RGBA float32, in
+    place), averaged over the transforms (one, or several for motion blur)."""
+    h, w = frame.shape[:2]
+    box = _sprite_box(sprite)
+    if not len(box):
+        return
+    corners = np.vstack([apply_affine(m, box) for m in transforms])
+    x0, y0 = np.floor(corners.min(0)).astype(int) - 1
+    x1, y1 = np.ceil(corners.max(0)).astype(int) + 1
+    x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+    if x1 <= x0 or y1 <= y0:
+        return
+    acc = np.zeros((y1 - y0, x1 - x0, 4), np.float32)
+    for m in transforms:
+        local = m.copy()
+        local[:, 2] -= (x0, y0)
+        acc += cv2.warpAffine(sprite, local, (x1 - x0, y1 - y0), flags=cv2.INTER_LINEAR,
+                              borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    acc /= len(transforms)
+    roi = frame[y0:y1, x0:x1]
+    roi *= 1.0 - acc[..., 3:4] / 255.0
+    roi += acc
+
+
+def render_frame(background: np.ndarray, individuals: Sequence[Individual], library: PoseLibrary, t: float, *,
+                 fps: float = 25.0, blur_samples: int = 1, shutter: float = 0.5) -> np.ndarray:
+    """One frame at time ``t``: RGB ``uint8`` the size of ``background``.
+
+    Parameters
+    ----------
+    background : (H, W, 3) float32 in [0, 1]
+        The picture with the animals removed (inpainted) or any backdrop.
+    individuals : sequence of Individual
+    library : PoseLibrary
+    fps : float
+        Frame rate, for the shutter interval.
+    blur_samples : int
+        Positions accumulated per individual within the shutter (1: no motion blur).
+    shutter : float
+        Shutter interval as a fraction of the frame interval (0.5: a 180-degree shutter).
+    """
+    if blur_samples < 1 or not 0 <= shutter <= 1 or fps <= 0:
+        raise ConfigError(f"render: expected blur_samples >= 1, shutter in [0, 1] and fps > 0, "
+                          f"got {blur_samples}, {shutter}, {fps}")
+    frame = np.dstack([np.asarray(background, np.float32) * 255.0, np.full(background.shape[:2], 255.0, np.float32)])
+    laid = []
+    for ind in individuals:
+        sprite = library.pose(*ind.pose_at(t))
+        if blur_samples == 1 or shutter == 0:
+            transforms = [ind.transform_at(t)]
+        else:
+            offsets = (np.linspace(0.0, 1.0, blur_samples) - 0.5) * shutter / fps
+            transforms = [ind.transform_at(t + dt) for dt in offsets]
+        laid.append((feet_y(sprite, transforms[len(transforms) // 2]), sprite, transforms))
+    for _, sprite, transforms in sorted(laid, key=lambda item: item[0]):
+        _lay(frame, premultiply(sprite), transforms)
+    return np.clip(np.round(frame[..., :3]), 0, 255).astype(np.uint8)
