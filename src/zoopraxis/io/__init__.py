@@ -1,5 +1,12 @@
-"""Reading and writing files: images, masks, JSON, atomic writes."""
+"""Reading and writing files: images, masks, JSON, animations, atomic writes."""
 
+from zoopraxis.io._animation import (
+    ANIMATION_FORMATS,
+    ANIMATION_SUFFIXES,
+    GIF_MAX_FPS,
+    read_animation,
+    write_animation,
+)
 from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
 from zoopraxis.io._auxiliary import read_auxiliary
 from zoopraxis.io._project import (
@@ -17,7 +24,10 @@ from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, rea
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
 
 __all__ = [
+    "ANIMATION_FORMATS",
+    "ANIMATION_SUFFIXES",
     "DEFAULT_MAX_PIXELS",
+    "GIF_MAX_FPS",
     "PICTURE_FORMATS",
     "SCHEMA_VERSION",
     "Picture",
@@ -33,9 +43,11 @@ __all__ = [
     "list_mask_files",
     "load_project",
     "parse_project",
+    "read_animation",
     "read_auxiliary",
     "read_mask",
     "read_masks_folder",
     "read_picture",
     "save_project",
+    "write_animation",
 ]

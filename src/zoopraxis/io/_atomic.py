@@ -7,7 +7,10 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -56,3 +59,80 @@ def encode_json(obj: Any) -> bytes:
 def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:
     """Write ``obj`` as deterministic JSON to ``path`` atomically."""
     return atomic_write_bytes(path, encode_json(obj))
+
+
+def _fsync_folder(folder: Path) -> None:
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+@contextmanager
+def atomic_output(path: str | os.PathLike, *, suffix: str = "") -> Iterator[Path]:
+    """Give a temporary path beside ``path`` to write to; rename it over ``path`` on success.
+
+    For encoders that write a file themselves (ffmpeg) rather than hand back bytes. The
+    temporary name ends with ``suffix`` (say ``".mp4"``) for tools that pick the container
+    from the name. When the block raises, the temporary file is removed and ``path`` is left
+    as it was; otherwise the file is fsynced and renamed over ``path`` in one step.
+
+    Examples
+    --------
+    >>> with atomic_output("out/clip.mp4", suffix=".mp4") as tmp:  # doctest: +SKIP
+    ...     encode_to(tmp)
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".tmp{suffix}", dir=path.parent)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        os.chmod(tmp, 0o666 & ~_umask())
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+@contextmanager
+def atomic_folder(path: str | os.PathLike) -> Iterator[Path]:
+    """Give a temporary folder beside ``path`` to fill; move it to ``path`` on success.
+
+    When the block raises, the temporary folder is removed and ``path`` is left as it was.
+    Otherwise every file in it is fsynced and it is renamed to ``path``. An existing folder at
+    ``path`` is replaced in two renames (old one aside, new one in) and then deleted, so at
+    every moment ``path`` holds either the whole old folder, nothing, or the whole new one;
+    callers check beforehand that the old folder is theirs to replace.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent))
+    try:
+        yield tmp
+        os.chmod(tmp, 0o777 & ~_umask())
+        for item in tmp.rglob("*"):
+            if item.is_file():
+                with open(item, "rb") as fh:
+                    os.fsync(fh.fileno())
+        _fsync_folder(tmp)
+        if path.is_dir():
+            old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=path.parent))
+            os.replace(path, old / path.name)
+            try:
+                os.replace(tmp, path)
+            except BaseException:
+                os.replace(old / path.name, path)  # put the old folder back
+                old.rmdir()
+                raise
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, path)
+        _fsync_folder(path.parent)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
