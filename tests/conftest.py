@@ -49,3 +49,23 @@ def sky(seed=0, discs=DISCS, shape=(240, 360), noise=0.02):
         rgb[m] = colour
         masks.append(m)
     return np.clip(rgb, 0, 1).astype(np.float32), masks
+
+
+GALLOP_FRAMES = ["00000", "00002", "00004", "00006", "00008", "00010"]
+
+
+@pytest.fixture
+def gallop(data_dir, tmp_path):
+    """A project of six Muybridge gallop frames, one a picture, with their masks."""
+    from zoopraxis.io import SnapshotEntry, atomic_write_bytes, create_project, read_mask, save_project
+    from zoopraxis.still import mask_box
+    from zoopraxis.still.files import encode_png
+
+    d = data_dir / "muybridge" / "horse_gallop"
+    p = create_project(tmp_path / "gallop", [d / "frames" / f"{f}.png" for f in GALLOP_FRAMES])
+    snaps = []
+    for f in GALLOP_FRAMES:
+        mask = read_mask(d / "masks" / f"{f}.png")
+        atomic_write_bytes(p.root / "masks" / f"h{f}.png", encode_png(mask))
+        snaps.append(SnapshotEntry(f"h{f}", f"{f}.png", tuple(float(v) for v in mask_box(mask))))
+    return save_project(p.with_snapshots(snaps)).parent

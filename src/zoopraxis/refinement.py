@@ -125,7 +125,9 @@ def refinement_json(r: Refined, motion: dict, config: RefineConfig) -> dict:
         "canvas": {"origin": list(r.origin), "size": [r.pictures[0].shape[1], r.pictures[0].shape[0]],
                    "frame": "the reference's picture, (x, y) pixels; canvas pixel [0, 0] is at origin"},
         "snapshots": {sid: {"file": f"{sid}.png", "pose": np.round(r.affines[k], 6).tolist(),
-                            "placement": np.round(r.placements[k], 6).tolist()}
+                            "placement": np.round(r.placements[k], 6).tolist(),
+                            "rest": np.round(r.rest(k), 6).tolist(),
+                            "points": np.round(r.points[k], 2).tolist()}
                       for k, sid in enumerate(r.ids)},
         "pose": {"model": config.pose, "used": dict(zip(r.ids, r.pose))},
         "stable": {"from": r.stable_from, "points": int(len(r.stable)), "of": int(r.tracks.shape[1])},

@@ -1,32 +1,15 @@
 """zoopraxis refine PROJECT on real pictures (Muybridge's gallop, one frame a picture)."""
 
 import json
-import shutil
 from dataclasses import replace
 
-import numpy as np
 import pytest
 from PIL import Image
 
+from conftest import GALLOP_FRAMES
+
 from zoopraxis.cli.main import main
-from zoopraxis.io import Region, SnapshotEntry, atomic_write_bytes, create_project, load_project, read_mask, save_project
-from zoopraxis.still import mask_box
-from zoopraxis.still.files import encode_png
-
-FRAMES = ["00000", "00002", "00004", "00006", "00008", "00010"]
-
-
-@pytest.fixture
-def gallop(data_dir, tmp_path):
-    d = data_dir / "muybridge" / "horse_gallop"
-    p = create_project(tmp_path / "gallop", [d / "frames" / f"{f}.png" for f in FRAMES])
-    snaps = []
-    for f in FRAMES:
-        mask = read_mask(d / "masks" / f"{f}.png")
-        atomic_write_bytes(p.root / "masks" / f"h{f}.png", encode_png(mask))
-        snaps.append(SnapshotEntry(f"h{f}", f"{f}.png", tuple(float(v) for v in mask_box(mask))))
-    return save_project(p.with_snapshots(snaps)).parent
-
+from zoopraxis.io import Region, load_project, save_project
 
 def _files(folder):
     return {q.name: q.read_bytes() for q in sorted(folder.glob("*"))}
@@ -39,7 +22,7 @@ def test_refine_writes_the_refined_snapshots_and_refuses_bad_regions(gallop, cap
     folder = gallop / "out" / "refined"
     doc = json.loads((folder / "refined.json").read_text())
     order = json.loads((gallop / "out" / "motion.json").read_text())["order"]
-    assert doc["order"] == order and set(order) <= {f"h{f}" for f in FRAMES}
+    assert doc["order"] == order and set(order) <= {f"h{f}" for f in GALLOP_FRAMES}
     def look(path):
         with Image.open(path) as im:
             return im.size, im.mode

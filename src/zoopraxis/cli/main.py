@@ -337,12 +337,45 @@ def refine(
     used = ", ".join(f"{how} {n}x" for how, n in sorted(Counter(r.pose[:r.reference] + r.pose[r.reference + 1:]).items()))
     typer.echo(f"pose:       {config.pose}: {used or '-'}; fitted on {len(r.stable)} of {r.tracks.shape[1]} outline points "
                f"({'the stable region' if r.stable_from == 'region' else 'chosen from the data'})")
-    typer.echo(f"morphology: " + (f"B-spline m = {m['control_points']}, points moved {m['mean_shift_px']:.2f} px on "
+    typer.echo("morphology: " + (f"B-spline m = {m['control_points']}, points moved {m['mean_shift_px']:.2f} px on "
                                   f"average (at most {m['max_shift_px']:.1f})" if m["control_points"] else "off (too few snapshots or --no-morphology)"))
     typer.echo(f"appearance: {len(r.appearance)} snapshot(s) took the reference's regions" if r.appearance
                else "appearance: no regions marked")
     typer.echo(f"canvas:     {r.pictures[0].shape[1]}x{r.pictures[0].shape[0]}, {r.seconds['total']:.2f} s")
     typer.echo(f"wrote:      {result.folder}/ ({len(result.files)} files)")
+
+
+@app.command()
+def render(
+    project: Path = typer.Argument(..., help="A project folder (refined first when out/refined/ is missing)."),
+    format: str = typer.Option("gif,mp4", "--format", help="Comma-separated: gif, mp4, webp, apng, png (a frame folder), sheet."),
+    fps: float = typer.Option(25.0, help="Frames per second."),
+    seconds: float = typer.Option(4.0, help="Length of the clip."),
+    rate: float = typer.Option(1.0, help="Motion cycles per second (seconds x rate whole: a seamless loop)."),
+    blur: int = typer.Option(5, help="Motion-blur samples per individual and frame (1: none)."),
+    size: Optional[str] = typer.Option(None, help="Output size WxH (default: the picture's)."),
+    out: Optional[Path] = typer.Option(None, help="Folder for the clips (default PROJECT/out)."),
+) -> None:
+    """Animate every refined individual of the project's picture where it stands, over the
+    picture with the animals removed, and write animation.<format> files.
+
+    Example: zoopraxis render examples/flock --format gif,mp4,webp --seconds 2 --rate 1.5
+    """
+    from zoopraxis.rendering import RenderSettings, render_project
+
+    formats = [f.strip() for f in format.split(",") if f.strip()]
+    wh = None
+    if size is not None:
+        try:
+            wh = tuple(int(v) for v in size.lower().split("x"))
+            assert len(wh) == 2 and min(wh) > 0
+        except (ValueError, AssertionError):
+            raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}") from None
+    settings = RenderSettings(fps=fps, seconds=seconds, rate=rate, blur_samples=blur, size=wh)
+    with typer.progressbar(length=max(1, int(round(seconds * fps))), label="rendering", file=sys.stderr) as bar:
+        written = render_project(project, formats, settings=settings, out=out, progress=lambda done, n: bar.update(1))
+    for path in written:
+        typer.echo(f"wrote: {path}")
 
 
 @app.command()
