@@ -1,0 +1,162 @@
+"""Filling the holes the animals leave: our exemplar-based inpainting beside OpenCV's.
+
+Target (issue 5): at most 5 s on one core for a 1000x700 picture with a 10% hole (the PyPI
+package ``exemplar-based-inpainting`` takes about 1.4 s for 200x200, by the issue). References
+in the same run, on the same picture and hole: OpenCV's Telea (``cv2.inpaint``, fast
+marching) and ``cv2.xphoto.inpaint`` with ``INPAINT_FSR_FAST``; ``INPAINT_FSR_BEST`` only on the
+same picture at 200x140 (it would take many minutes on the large one).
+
+Data: the herd photo (``groups/darknet_horses.jpg``, 773x512) resized to 1000x700. The holes
+are the horses cut out by ``zoopraxis.still.extract`` with the boxes and strokes of
+``examples/herd/project.json`` (not timed), scaled up and dilated by 9 px: the two
+horses that get animated (12% of the picture) and all five (a clean plate, 18%). Our
+exemplar method copies only from pixels outside every horse (``source``), so that the
+horses left standing are not copied into the grass.
+
+Quality, where a ground truth exists: the grey horse's hole shape (3/4 size) moved onto
+background (right of the herd across the horizon and the hills; in the grass below), filled
+and compared with the real pixels: PSNR over the hole (it rewards a smooth guess: a blur
+scores well, a sharp texture shifted by a few pixels scores badly) and the detail ratio,
+mean gradient magnitude of the filled hole over that of the true background (1: as much
+texture as the real thing; a smooth fill is far below 1). Speed is reported, never asserted.
+"""
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import json  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+from timing import median_seconds  # noqa: E402
+
+NAME = "inpaint"
+SIZE = (1000, 700)  # (width, height)
+ROOT = Path(__file__).resolve().parents[1]
+PHOTO = ROOT / ".." / "shared" / "data" / "groups" / "darknet_horses.jpg"
+PROJECT = ROOT / "examples" / "herd" / "project.json"
+DILATE = 9
+SMALL = (200, 140)
+#: Top-left (x, y) of the quality holes at 1000x700: right of the herd across the horizon
+#: and the hills, and in the grass below it.
+QUALITY_AT = {"horizon and hills": (805, 190), "grass": (600, 510)}
+REPEATS = 3
+METHODS = {"ours exemplar (patch 9)": "exemplar", "cv2.inpaint TELEA": "telea", "cv2.xphoto FSR_FAST": "fsr"}
+
+
+def _seconds(fn, method):
+    """Median of REPEATS after a warm-up; FSR (seconds to minutes a call) is timed once."""
+    if method.startswith("fsr"):
+        t0 = time.perf_counter()
+        fn()
+        return time.perf_counter() - t0
+    return median_seconds(fn, REPEATS)
+
+
+def herd_holes() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The 1000x700 herd picture and three masks: the animated horses, every horse (each
+    dilated), and the grey horse's own silhouette (undilated) at that size."""
+    from zoopraxis.io import read_picture
+    from zoopraxis.still import extract
+
+    rgb = read_picture(PHOTO).rgb
+    project = json.loads(PROJECT.read_text())
+    masks = {}
+    for snap in project["snapshots"]:
+        cut = extract(rgb, snap["box"], fg=snap["fg"], bg=snap["bg"], brush=snap["brush"], name=snap["id"])
+        masks[snap["id"]] = (cut.mask, snap["excluded"])
+    big = cv2.resize(rgb, SIZE, interpolation=cv2.INTER_CUBIC).clip(0, 1).astype(np.float32)
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * DILATE + 1, 2 * DILATE + 1))
+
+    def scaled(m, dilate=True):
+        m = cv2.resize(m.astype(np.uint8), SIZE, interpolation=cv2.INTER_NEAREST)
+        return (cv2.dilate(m, disc) if dilate else m).astype(bool)
+
+    animated = np.logical_or.reduce([scaled(m) for m, excluded in masks.values() if not excluded])
+    every = np.logical_or.reduce([scaled(m) for m, _ in masks.values()])
+    return big, animated, every, scaled(masks["grey-right"][0])
+
+
+def _detail(rgb, region):
+    grey = rgb @ np.array([0.299, 0.587, 0.114], np.float32)
+    gx, gy = cv2.Sobel(grey, cv2.CV_32F, 1, 0), cv2.Sobel(grey, cv2.CV_32F, 0, 1)
+    return float(np.hypot(gx, gy)[region].mean())
+
+
+def _fill(inpaint, rgb, hole, method, source):
+    """``inpaint``; the exemplar method copies only from ``source`` (no horse at all)."""
+    return inpaint(rgb, hole, method=method, **({"source": source} if method == "exemplar" else {}))
+
+
+def _quality(rgb, hole, source, inpaint):
+    truth_detail = _detail(rgb, hole)
+    rows = {}
+    for name, method in METHODS.items():
+        out = _fill(inpaint, rgb, hole, method, source)
+        mse = float(((out - rgb)[hole] ** 2).mean())
+        rows[name] = {"psnr_db": 10 * np.log10(1 / mse), "detail": _detail(out, hole) / truth_detail}
+    return rows
+
+
+def run() -> dict:
+    cv2.setNumThreads(1)
+    if not PHOTO.is_file():
+        return {"skipped": f"the herd photo is not at {PHOTO}"}
+    from zoopraxis.still import inpaint
+
+    rgb, animated, every, grey = herd_holes()
+    cases = {}
+    for label, hole in (("animated horses", animated), ("all five horses", every)):
+        times = {}
+        for name, method in METHODS.items():
+            times[name] = _seconds(lambda: _fill(inpaint, rgb, hole, method, ~every), method)
+        cases[label] = {"hole_fraction": float(hole.mean()), "s": times}
+    # the same picture and hole at 200x140 (the issue's PyPI figure is for 200x200)
+    small = cv2.resize(rgb, SMALL, interpolation=cv2.INTER_AREA)
+    small_hole = cv2.resize(animated.astype(np.uint8), SMALL, interpolation=cv2.INTER_NEAREST).astype(bool)
+    small_source = ~cv2.resize(every.astype(np.uint8), SMALL, interpolation=cv2.INTER_NEAREST).astype(bool)
+    small_times = {name: _seconds(lambda: _fill(inpaint, small, small_hole, m, small_source), m)
+                   for name, m in dict(METHODS, **{"cv2.xphoto FSR_BEST": "fsr_best"}).items()}
+    cases[f"animated horses at {SMALL[0]}x{SMALL[1]}"] = {"hole_fraction": float(small_hole.mean()),
+                                                          "s": small_times}
+    # quality: the grey horse's silhouette (dilated, 3/4 size) on background it does not touch
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * DILATE + 1, 2 * DILATE + 1))
+    rr, cc = np.nonzero(grey)
+    shape = cv2.dilate(grey.astype(np.uint8), disc)[rr.min() - DILATE: rr.max() + DILATE + 1,
+                                                     cc.min() - DILATE: cc.max() + DILATE + 1]
+    shape = cv2.resize(shape, None, fx=0.75, fy=0.75, interpolation=cv2.INTER_NEAREST).astype(bool)
+    quality = {}
+    for label, (x, y) in QUALITY_AT.items():
+        moved = np.zeros(every.shape, bool)
+        moved[y: y + shape.shape[0], x: x + shape.shape[1]] = shape[: SIZE[1] - y, : SIZE[0] - x]
+        if (moved & every).any():
+            raise RuntimeError(f"the {label} hole overlaps a horse; move it")
+        quality[label] = {"hole_fraction": float(moved.mean()), "rows": _quality(rgb, moved, ~every & ~moved, inpaint)}
+    ours = "ours exemplar (patch 9)"
+    ten = cases["animated horses"]["s"]
+    return {"size": list(SIZE), "cases": cases, "quality": quality,
+            "ratios_animated": {name: s / ten[ours] for name, s in ten.items()}}
+
+
+def table(r: dict) -> str:
+    """The result as a plain text table."""
+    if "skipped" in r:
+        return f"inpaint benchmark SKIPPED, nothing measured: {r['skipped']}"
+    w, h = r["size"]
+    lines = [f"Inpainting the herd photo at {w}x{h}, one thread (seconds; x: time over ours)", ""]
+    for label, case in r["cases"].items():
+        ours = case["s"]["ours exemplar (patch 9)"]
+        lines.append(f"{label}, hole {100 * case['hole_fraction']:.1f}%")
+        for name, s in case["s"].items():
+            lines.append(f"  {name:<28}{s:>9.3f} s{s / ours:>9.2f}x")
+    lines += ["", "Quality on a hole of horse shape moved onto background (PSNR dB / detail ratio, 1 = as textured "
+              "as the truth)"]
+    for label, q in r["quality"].items():
+        lines.append(f"{label}, hole {100 * q['hole_fraction']:.1f}%")
+        for name, x in q["rows"].items():
+            lines.append(f"  {name:<28}{x['psnr_db']:>8.2f} dB{x['detail']:>8.2f}")
+    return "\n".join(lines)

@@ -1,0 +1,456 @@
+"""Filling the holes the extracted animals leave in the background: exemplar-based inpainting.
+
+Criminisi, Perez and Toyama (2004) fill a hole from its boundary inwards, one square patch at a
+time: the boundary pixel of highest priority ``P = C * D`` (confidence times data term) goes
+first, its patch is completed by copying the best-matching patch of the known picture (least
+sum of squared differences over the patch's known pixels), and the copied pixels inherit the
+patch's confidence. The data term favours boundary pixels that a strong edge (an isophote)
+runs into, so straight edges are continued through the hole before flat regions are filled.
+
+What makes it fast here:
+
+- a pyramid, coarse to fine: the search over every patch of the picture (the paper's global
+  search, as a masked SSD in correlation form with :func:`cv2.matchTemplate`) runs only on a
+  small copy of the picture (``coarse_pixels``); each finer level runs the same
+  fill-front algorithm with its own priorities but searches only small windows (``search``
+  pixels) around the sources the coarser level chose, scaled up, and around the sources of
+  the neighbours already filled at this level (coherence);
+- the candidate patches of a window are compared at once, gathered as one array;
+- source patches come only from pixels known in the input (never from pixels filled
+  before; optionally only from a ``source`` region), so every filled pixel is a copy of one
+  input pixel: the result is exact in the input's dtype and the pixels outside the hole
+  are never touched;
+- after a fill only the priorities of the boundary pixels near it are recomputed; a heap
+  with stale-entry stamps gives the next pixel.
+
+OpenCV's Telea (fast marching, :func:`cv2.inpaint`) and the frequency-selective
+reconstruction of ``cv2.xphoto.inpaint`` (FSR) are offered as quick fallbacks: they smear
+colours into the hole instead of continuing texture.
+
+Conventions: pictures are RGB float32 or float64 in [0, 1], shape ``(H, W, 3)``, indexed
+``[row, col]``; the hole is an ``(H, W)`` bool mask, True where the picture must be filled.
+Offsets are ``(d_row, d_col)`` from a filled pixel to the input pixel it copies.
+"""
+
+from __future__ import annotations
+
+import heapq
+import logging
+
+import cv2
+import numpy as np
+
+from zoopraxis.errors import ConfigError, MaskError
+
+log = logging.getLogger(__name__)
+
+#: The methods :func:`inpaint` offers.
+METHODS = ("exemplar", "telea", "fsr", "fsr_best")
+
+_LUMA = np.array([0.299, 0.587, 0.114], np.float32)
+#: Added to the data term so that flat regions are still ordered by confidence (onion peel).
+_DATA_FLOOR = 1e-3
+#: Most distinct source offsets a guided search looks around.
+_MAX_OFFSETS = 12
+#: Squared difference per known value within which a coherent source ties with the best one.
+_TIE = 1e-4
+
+
+def inpaint(rgb: np.ndarray, hole: np.ndarray, *, method: str = "exemplar", source: np.ndarray | None = None,
+            patch: int = 9, search: int = 2, coarse_pixels: int = 50_000, radius: float = 3.0) -> np.ndarray:
+    """Fill the hole of a picture.
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) float32 or float64 array
+        The picture, RGB in [0, 1]. Values inside the hole are ignored (they may be anything,
+        NaN included).
+    hole : (H, W) bool array
+        True where the picture must be filled (the animals, dilated a little so that no
+        fringe of fur is copied around).
+    method : {"exemplar", "telea", "fsr", "fsr_best"}
+        ``"exemplar"``: Criminisi et al. (2004), continues texture and straight edges.
+        ``"telea"``: OpenCV's fast marching (Telea 2004), per channel in float32 (0-255).
+        ``"fsr"`` / ``"fsr_best"``: ``cv2.xphoto.inpaint`` with ``INPAINT_FSR_FAST`` /
+        ``INPAINT_FSR_BEST`` (Seiler and Kaup; Genser et al.), computed on 8-bit BGR.
+    source : (H, W) bool array, optional
+        ``"exemplar"``: the pixels that may be copied into the hole (the paper's source
+        region); default everything outside the hole. Leave out the animals that stay in
+        the picture, or their fur is copied into the grass. Pixels outside ``source`` are
+        still matched against where they border the hole.
+    patch : int
+        Side of the square patches of ``"exemplar"``, odd, at least 3 (the paper: 9).
+    search : int
+        ``"exemplar"``: half-width in pixels of the windows searched at the finer pyramid
+        levels, around the sources the coarser level chose.
+    coarse_pixels : int
+        ``"exemplar"``: the picture is halved until it has at most this many pixels; that
+        level searches every patch of the picture. ``0`` or a huge value: no pyramid below,
+        or above, the full size respectively (a huge value searches the whole full-size
+        picture for every patch, the paper's own algorithm; slow on large pictures).
+    radius : float
+        ``"telea"``: the neighbourhood radius in pixels.
+
+    Returns
+    -------
+    (H, W, 3) array
+        A new picture of the input's dtype: equal to ``rgb`` outside the hole (exactly), the
+        hole filled. An empty hole gives an unchanged copy: nothing to fill is not an error
+        (every animal of a picture may be excluded).
+
+    Raises
+    ------
+    ConfigError
+        ``rgb`` not an ``(H, W, 3)`` float picture with finite values outside the hole, an
+        unknown ``method``, a ``patch`` that is even or below 3, a negative ``search``.
+    MaskError
+        ``hole`` or ``source`` not a bool mask of shape ``(H, W)``; a hole covering the whole
+        picture (nothing to copy from); for ``"exemplar"``, no ``patch`` x ``patch`` square of
+        known ``source`` pixels anywhere (use a smaller patch, a smaller hole or
+        ``method="telea"``).
+
+    Conventions
+    -----------
+    Images are indexed ``[row, col]``; the hole is True where unknown. The exemplar method's
+    priority is ``P = C * (D + 0.001)``: ``C`` the mean confidence over the patch (the
+    patch's pixels inside the picture), ``D`` the largest ``|isophote . normal|`` over the
+    patch's known pixels whose four neighbours are known (central differences of the luma;
+    the normal from a Sobel of the unknown mask). Sources are patches whose every pixel is
+    known in the input.
+
+    References
+    ----------
+    A. Criminisi, P. Perez and K. Toyama, "Region filling and object removal by
+    exemplar-based image inpainting", IEEE Trans. Image Processing 13(9), 2004, Eq. 1-2 and
+    Table 1. A. Telea, "An image inpainting technique based on the fast marching method",
+    J. Graphics Tools 9(1), 2004.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rgb = np.zeros((40, 40, 3), np.float32)
+    >>> rgb[:, ::4] = 1.0                               # vertical stripes
+    >>> hole = np.zeros((40, 40), bool)
+    >>> hole[15:25, 15:25] = True
+    >>> out = inpaint(rgb, hole, patch=7)
+    >>> bool(np.array_equal(out, rgb))                  # the stripes continue through the hole
+    True
+    """
+    img = _check_rgb(rgb)
+    hole = _check_hole(hole, img.shape[:2])
+    if source is not None:
+        source = _check_hole(source, img.shape[:2], name="source", meaning="True = may be copied")
+    if method not in METHODS:
+        raise ConfigError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    if not isinstance(patch, (int, np.integer)) or patch < 3 or patch % 2 == 0:
+        raise ConfigError(f"patch: expected an odd integer >= 3, got {patch!r}")
+    if not isinstance(search, (int, np.integer)) or search < 0:
+        raise ConfigError(f"search: expected an integer >= 0, got {search!r}")
+    if radius <= 0:
+        raise ConfigError(f"radius: expected a positive number of pixels, got {radius!r}")
+    if not np.isfinite(img[~hole]).all():
+        raise ConfigError("rgb: has NaN or infinite values outside the hole; expected a finite picture in [0, 1]")
+    out = img.copy()
+    if not hole.any():
+        return out
+    if hole.all():
+        raise MaskError("hole: covers the whole picture, so there is nothing to fill it from; "
+                        "expected some known pixels")
+    if method == "exemplar":
+        d_row, d_col = exemplar_offsets(img, hole, source=source, patch=int(patch), search=int(search),
+                                        coarse_pixels=int(coarse_pixels))
+        rr, cc = np.nonzero(hole)
+        out[rr, cc] = img[rr + d_row[rr, cc], cc + d_col[rr, cc]]
+        return out
+    if method == "telea":
+        mask8 = hole.astype(np.uint8)
+        # float32 on the 0-255 scale: on [0, 1] OpenCV's Telea overshoots to -1 and 2
+        src = (np.where(hole[..., None], 0, img) * 255).astype(np.float32)
+        filled = np.dstack([cv2.inpaint(np.ascontiguousarray(src[..., c]), mask8, float(radius), cv2.INPAINT_TELEA)
+                            for c in range(3)]) / 255.0
+    else:
+        kind = cv2.xphoto.INPAINT_FSR_FAST if method == "fsr" else cv2.xphoto.INPAINT_FSR_BEST
+        src = np.where(hole[..., None], 0, img)
+        bgr8 = np.ascontiguousarray(np.clip(np.round(src[..., ::-1] * 255), 0, 255).astype(np.uint8))
+        dst = np.zeros_like(bgr8)
+        cv2.xphoto.inpaint(bgr8, (~hole).astype(np.uint8), dst, kind)  # mask: non-zero = valid
+        filled = dst[..., ::-1].astype(np.float32) / 255.0
+    out[hole] = filled[hole]
+    return out
+
+
+def exemplar_offsets(rgb: np.ndarray, hole: np.ndarray, *, source: np.ndarray | None = None, patch: int = 9,
+                     search: int = 2, coarse_pixels: int = 50_000) -> tuple[np.ndarray, np.ndarray]:
+    """Where each hole pixel copies from: the exemplar fill of :func:`inpaint` as offsets.
+
+    Parameters are those of :func:`inpaint` (``rgb`` float, values in the hole ignored,
+    ``hole`` a non-empty bool mask that leaves known pixels; not validated here).
+
+    Returns
+    -------
+    d_row, d_col : (H, W) int32 arrays
+        For a hole pixel ``(r, c)``, the input pixel ``(r + d_row, c + d_col)`` it copies,
+        always outside the hole and inside ``source``; zero outside the hole.
+
+    Raises
+    ------
+    MaskError
+        No ``patch`` x ``patch`` square of known ``source`` pixels in the picture.
+    """
+    img = np.where(hole[..., None], 0.0, rgb).astype(np.float32)
+    copyable = ~hole if source is None else source & ~hole
+    levels = [(img, hole, copyable)]
+    min_side = 4 * patch
+    while coarse_pixels > 0 and levels[-1][1].size > coarse_pixels and min(levels[-1][1].shape) >= 2 * min_side:
+        im, ho, co = levels[-1]
+        h2, w2 = (ho.shape[0] + 1) // 2, (ho.shape[1] + 1) // 2
+        im2 = cv2.pyrDown(im, dstsize=(w2, h2))
+        ho2, co2 = _halve_any(ho, h2, w2), ~_halve_any(~co, h2, w2)
+        if ho2.all() or not _sources(co2, patch).any():
+            break
+        levels.append((im2, ho2, co2))
+    guide = None
+    for k, (im, ho, co) in enumerate(reversed(levels)):
+        if guide is not None:
+            d_row, d_col = guide
+            up = np.s_[: ho.shape[0], : ho.shape[1]]
+            guide = (2 * np.repeat(np.repeat(d_row, 2, 0), 2, 1)[up], 2 * np.repeat(np.repeat(d_col, 2, 0), 2, 1)[up])
+        log.debug("exemplar level %d of %d: %dx%d, %d hole pixels", k + 1, len(levels), ho.shape[1], ho.shape[0],
+                  int(ho.sum()))
+        guide = _Level(im, ho, co, patch).fill(guide, search)
+    return guide
+
+
+def _check_rgb(rgb) -> np.ndarray:
+    img = np.asarray(rgb)
+    if img.ndim != 3 or img.shape[2] != 3 or img.dtype not in (np.float32, np.float64):
+        raise ConfigError(f"rgb: expected an (H, W, 3) float32 or float64 RGB picture in [0, 1], got "
+                          f"shape {img.shape} of {img.dtype}")
+    return img
+
+
+def _check_hole(hole, shape: tuple[int, int], *, name: str = "hole", meaning: str = "True = to fill") -> np.ndarray:
+    m = np.asarray(hole)
+    if m.dtype != bool:
+        raise MaskError(f"{name}: expected a bool mask ({meaning}), got {m.dtype}; convert it with mask != 0")
+    if m.shape != tuple(shape):
+        raise MaskError(f"{name}: expected shape {tuple(shape)} (the picture's rows, cols), got {m.shape}")
+    return m
+
+
+def _halve_any(mask: np.ndarray, h2: int, w2: int) -> np.ndarray:
+    """The mask at the next pyramid level: a coarse pixel is set where any of its 2x2 block is,
+    and one pixel around (pyrDown's 5x5 kernel spreads each pixel that far)."""
+    block = np.zeros((2 * h2, 2 * w2), bool)
+    block[: mask.shape[0], : mask.shape[1]] = mask
+    half = block.reshape(h2, 2, w2, 2).any(axis=(1, 3))
+    return cv2.dilate(half.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+
+
+def _sources(known: np.ndarray, patch: int) -> np.ndarray:
+    """Centres of the patches that lie inside the picture with every pixel known."""
+    k = cv2.erode(known.astype(np.uint8), np.ones((patch, patch), np.uint8), borderType=cv2.BORDER_CONSTANT,
+                  borderValue=0)
+    return k.astype(bool)
+
+
+class _Level:
+    """The fill-front state of one pyramid level, on arrays padded by ``patch // 2 + 2``.
+
+    Flat indices address the padded arrays; a patch is ``centre + self.off``.
+    """
+
+    def __init__(self, img: np.ndarray, hole: np.ndarray, copyable: np.ndarray, patch: int):
+        h = patch // 2
+        self.h = h
+        self.pad = pad = h + 2
+        self.shape = hole.shape
+        H, W = hole.shape
+        self.Wp = Wp = W + 2 * pad
+        inner = np.s_[pad: pad + H, pad: pad + W]
+        self.inner = inner
+        self.img = np.zeros((H + 2 * pad, Wp, 3), np.float32)
+        self.img[inner] = img
+        self.inside = np.zeros(self.img.shape[:2], bool)
+        self.inside[inner] = True
+        self.unknown = np.zeros_like(self.inside)
+        self.unknown[inner] = hole
+        self.known = self.inside & ~self.unknown
+        self.src_ok = np.zeros_like(self.inside)
+        self.src_ok[inner] = _sources(copyable, patch)
+        if not self.src_ok.any():
+            raise MaskError(f"hole: leaves no {patch}x{patch} square of known source pixels to copy from; "
+                            "use a smaller patch, a smaller hole, a larger source or method='telea'")
+        self.src_img = self.img.copy()  # known input pixels, zero elsewhere: what matching reads
+        self.grey = self.img @ _LUMA
+        self.conf = self.known.astype(np.float32)
+        self.gx = np.zeros_like(self.grey)
+        self.gy = np.zeros_like(self.grey)
+        self._gradients(pad, pad + H, pad, pad + W)
+        dr, dc = np.mgrid[-h: h + 1, -h: h + 1]
+        self.off = (dr * Wp + dc).ravel()
+        self.patch = patch
+        self.d_row = np.zeros(self.inside.shape, np.int32)
+        self.d_col = np.zeros(self.inside.shape, np.int32)
+        self.flat_off = np.zeros(self.inside.size, np.int64)
+        self.here = np.zeros_like(self.inside)  # filled at this level (its offsets are coherent guesses)
+        self.stamp = np.zeros(self.inside.size, np.int64)
+        self.cur_conf = np.zeros(self.inside.size, np.float32)
+        self.tick = 0
+        self.heap: list = []
+
+    # --- priorities -------------------------------------------------------------------------
+    def _gradients(self, r0, r1, c0, c1):
+        g, k = self.grey, self.known
+        self.gx[r0:r1, c0:c1] = 0.5 * (g[r0:r1, c0 + 1: c1 + 1] - g[r0:r1, c0 - 1: c1 - 1])
+        self.gy[r0:r1, c0:c1] = 0.5 * (g[r0 + 1: r1 + 1, c0:c1] - g[r0 - 1: r1 - 1, c0:c1])
+        valid = (k[r0:r1, c0:c1] & k[r0:r1, c0 + 1: c1 + 1] & k[r0:r1, c0 - 1: c1 - 1]
+                 & k[r0 + 1: r1 + 1, c0:c1] & k[r0 - 1: r1 - 1, c0:c1])
+        self.gx[r0:r1, c0:c1][~valid] = 0.0
+        self.gy[r0:r1, c0:c1][~valid] = 0.0
+
+    def _front(self, r0, r1, c0, c1) -> np.ndarray:
+        """Flat indices of the unknown pixels with a known 4-neighbour in rows r0:r1, cols c0:c1."""
+        k = self.known
+        front = self.unknown[r0:r1, c0:c1] & (k[r0 - 1: r1 - 1, c0:c1] | k[r0 + 1: r1 + 1, c0:c1]
+                                               | k[r0:r1, c0 - 1: c1 - 1] | k[r0:r1, c0 + 1: c1 + 1])
+        rr, cc = np.nonzero(front)
+        return (rr + r0) * self.Wp + (cc + c0)
+
+    def _push(self, front: np.ndarray) -> None:
+        if front.size == 0:
+            return
+        Wp = self.Wp
+        idx = front[:, None] + self.off
+        conf = self.conf.ravel()[idx].sum(1) / self.inside.ravel()[idx].sum(1)
+        kn = self.known.ravel()
+        f = front
+
+        def nkv(o):
+            return (~kn[f + o]).astype(np.float32)
+
+        nx = (nkv(-Wp + 1) + 2 * nkv(1) + nkv(Wp + 1)) - (nkv(-Wp - 1) + 2 * nkv(-1) + nkv(Wp - 1))
+        ny = (nkv(Wp - 1) + 2 * nkv(Wp) + nkv(Wp + 1)) - (nkv(-Wp - 1) + 2 * nkv(-Wp) + nkv(-Wp + 1))
+        norm = np.hypot(nx, ny)
+        norm[norm == 0] = 1.0
+        nx, ny = nx / norm, ny / norm
+        # isophote (-gy, gx) . normal (nx, ny)
+        data = np.abs(self.gx.ravel()[idx] * ny[:, None] - self.gy.ravel()[idx] * nx[:, None]).max(1)
+        prio = conf * (data + _DATA_FLOOR)
+        ticks = np.arange(self.tick + 1, self.tick + 1 + f.size)
+        self.tick += f.size
+        self.stamp[f] = ticks
+        self.cur_conf[f] = conf
+        heap = self.heap
+        for p, t, i in zip((-prio).tolist(), ticks.tolist(), f.tolist()):
+            heapq.heappush(heap, (p, t, i))
+
+    # --- search -----------------------------------------------------------------------------
+    def _coherent(self, idx: np.ndarray, known_in_patch: np.ndarray) -> np.ndarray:
+        """Flat source offsets of the patch's pixels filled at this level, commonest first."""
+        offs = self.flat_off[idx[known_in_patch & self.here.ravel()[idx]]]
+        if offs.size == 0:
+            return offs
+        offs, counts = np.unique(offs, return_counts=True)
+        return offs[np.argsort(-counts, kind="stable")]
+
+    def _global(self, f: int, known_in_patch: np.ndarray, coherent: np.ndarray) -> int:
+        """Best source centre over every source patch of the level (masked SSD, correlation
+        form). A coherent source (one a filled neighbour used) within ``_TIE`` per known
+        value of the best is preferred: with flat known pixels many patches tie."""
+        if not hasattr(self, "_i2"):
+            self._i2 = (self.src_img ** 2).sum(2)
+            h = self.h
+            self._valid = self.src_ok[h: self.src_ok.shape[0] - h, h: self.Wp - h]
+        p, h, Wp = self.patch, self.h, self.Wp
+        mask = known_in_patch.reshape(p, p).astype(np.float32)
+        tmpl = self.img.reshape(-1, 3)[f + self.off].reshape(p, p, 3) * mask[..., None]
+        ssd = (cv2.matchTemplate(self._i2, mask, cv2.TM_CCORR)
+               - 2 * cv2.matchTemplate(self.src_img, tmpl, cv2.TM_CCORR))
+        ssd[~self._valid] = np.inf
+        best = int(np.argmin(ssd))
+        if coherent.size:
+            q = f + coherent
+            q = q[(q >= 0) & (q < self.src_ok.size)]
+            q = q[self.src_ok.ravel()[q]]
+            if q.size:
+                r, c = np.divmod(q, Wp)
+                near = ssd[r - h, c - h] <= ssd.ravel()[best] + _TIE * 3 * known_in_patch.sum()
+                if near.any():
+                    return int(q[np.argmax(near)])
+        r, c = divmod(best, ssd.shape[1])
+        return (r + h) * Wp + (c + h)
+
+    def _guided(self, f: int, idx: np.ndarray, known_in_patch: np.ndarray, fill: np.ndarray,
+                coherent: np.ndarray, goff: np.ndarray, window: np.ndarray) -> int | None:
+        guided = goff[idx[fill]]
+        guided, counts = np.unique(guided, return_counts=True)
+        offs = np.concatenate([coherent, guided[np.argsort(-counts, kind="stable")]])[:_MAX_OFFSETS]
+        # window-major, nearest window positions first and the commonest offsets first: on a
+        # tie (flat known pixels) argmin keeps the coherent or guided source itself
+        cand = ((f + offs)[None, :] + window[:, None]).ravel()
+        cand = cand[(cand >= 0) & (cand < self.src_ok.size)]
+        cand = cand[self.src_ok.ravel()[cand]]
+        if cand.size == 0:
+            return None
+        known_off = self.off[known_in_patch]
+        flat = self.img.reshape(-1, 3)
+        target = flat[f + known_off]
+        diff = flat[cand[:, None] + known_off] - target
+        ssd = np.einsum("nkc,nkc->n", diff, diff)
+        return int(cand[int(np.argmin(ssd))])
+
+    # --- the fill ---------------------------------------------------------------------------
+    def fill(self, guide: tuple[np.ndarray, np.ndarray] | None, search: int) -> tuple[np.ndarray, np.ndarray]:
+        """Fill the level's hole; ``guide`` holds (d_row, d_col) at this level's size or None
+        (then every source patch is searched). Returns (d_row, d_col) at this level's size."""
+        pad, H, W, Wp = self.pad, *self.shape, self.Wp
+        goff = None
+        if guide is not None:
+            goff = np.zeros(self.inside.shape, np.int64)
+            goff[self.inner] = guide[0].astype(np.int64) * Wp + guide[1]
+            goff = goff.ravel()
+        wr, wc = np.mgrid[-search: search + 1, -search: search + 1]
+        near = np.argsort((wr ** 2 + wc ** 2).ravel(), kind="stable")
+        window = (wr * Wp + wc).ravel()[near]
+        self._push(self._front(pad, pad + H, pad, pad + W))
+        flat_img, flat_grey = self.img.reshape(-1, 3), self.grey.ravel()
+        unknown, known, conf = self.unknown.ravel(), self.known.ravel(), self.conf.ravel()
+        here, d_row, d_col = self.here.ravel(), self.d_row.ravel(), self.d_col.ravel()
+        h, reach, fallbacks, steps = self.h, 2 * self.h + 1, 0, 0
+        while self.heap:
+            _, t, f = heapq.heappop(self.heap)
+            if self.stamp[f] != t or not unknown[f]:
+                continue
+            steps += 1
+            idx = f + self.off
+            known_in = known[idx]
+            fill = unknown[idx]
+            coherent = self._coherent(idx, known_in)
+            q = None if goff is None else self._guided(f, idx, known_in, fill, coherent, goff, window)
+            if q is None:
+                fallbacks += goff is not None
+                q = self._global(f, known_in, coherent)
+            tgt = idx[fill]
+            src = q + self.off[fill]
+            flat_img[tgt] = flat_img[src]
+            flat_grey[tgt] = flat_grey[src]
+            conf[tgt] = self.cur_conf[f]
+            unknown[tgt] = False
+            known[tgt] = True
+            here[tgt] = True
+            fr, fc = divmod(f, Wp)
+            qr, qc = divmod(q, Wp)
+            d_row[tgt] = qr - fr
+            d_col[tgt] = qc - fc
+            self.flat_off[tgt] = q - f
+            r0, r1 = max(fr - h - 1, pad), min(fr + h + 2, pad + H)
+            c0, c1 = max(fc - h - 1, pad), min(fc + h + 2, pad + W)
+            self._gradients(r0, r1, c0, c1)
+            r0, r1 = max(fr - reach, pad), min(fr + reach + 1, pad + H)
+            c0, c1 = max(fc - reach, pad), min(fc + reach + 1, pad + W)
+            self._push(self._front(r0, r1, c0, c1))
+        if self.unknown.any():  # cannot happen: every hole component touches a known pixel
+            raise MaskError("hole: some pixels could not be reached from the known region")
+        log.debug("exemplar level %dx%d: %d patches, %d global fallbacks", W, H, steps, fallbacks)
+        return self.d_row[self.inner].copy(), self.d_col[self.inner].copy()
