@@ -84,10 +84,13 @@ def inpaint(rgb: np.ndarray, hole: np.ndarray, *, method: str = "exemplar", sour
         ``"exemplar"``: half-width in pixels of the windows searched at the finer pyramid
         levels, around the sources the coarser level chose.
     coarse_pixels : int
-        ``"exemplar"``: the picture is halved until it has at most this many pixels; that
-        level searches every patch of the picture. ``0`` or a huge value: no pyramid below,
-        or above, the full size respectively (a huge value searches the whole full-size
-        picture for every patch, the paper's own algorithm; slow on large pictures).
+        ``"exemplar"``: the picture is halved (its shorter side not below ``4 * patch``)
+        until it has at most this many pixels; that level searches every patch of the
+        picture, the finer ones only around the sources it chose. ``0``, or at least the
+        picture's size: one level, the paper's own global search at full size (slow: 36 s
+        for 400x300 with half of it missing, against 1.4 s on the pyramid). Besides
+        speed, the coarse level sees structure larger than a patch: a checkerboard of
+        16 px squares comes back whole on the pyramid, not with one 9x9 level.
     radius : float
         ``"telea"``: the neighbourhood radius in pixels.
 
