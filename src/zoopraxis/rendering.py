@@ -3,8 +3,9 @@
 Reads ``out/refined/`` (refining first when it is missing), ``out/motion.json`` and the
 picture the reference snapshot comes from. Every refined individual of that picture plays
 its motion sequence where it stands (trajectories come from the project in a later
-release), over the picture with those animals removed and the holes filled
-(``cv2.inpaint``, Telea, until the exemplar-based inpainting lands), with motion blur, and
+release), over the picture with those animals removed and the holes filled by exemplar-based
+inpainting (:func:`zoopraxis.still.inpaint`, copying only from outside every snapshot of the
+picture, so no fur is copied into the grass), with motion blur, and
 the clip is written in each asked format (:func:`zoopraxis.io.write_animation`).
 
 Conventions: points ``(x, y)`` float64 pixels; pictures indexed ``[row, col]``.
@@ -22,7 +23,7 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io import load_project, read_mask, read_picture, write_animation
-from zoopraxis.still import Individual, PoseLibrary, render_frame
+from zoopraxis.still import Individual, PoseLibrary, inpaint, render_frame
 
 FORMATS = ("gif", "mp4", "webp", "apng", "png", "sheet")
 SUFFIX = {"gif": ".gif", "mp4": ".mp4", "webp": ".webp", "apng": ".apng", "png": "", "sheet": "-sheet.png"}
@@ -67,17 +68,24 @@ def _library(root: Path) -> tuple[dict, PoseLibrary]:
     return doc, PoseLibrary(pictures, points)
 
 
-def background_of(rgb: np.ndarray, masks: list[np.ndarray], *, grow: int = 4) -> np.ndarray:
-    """The picture with the masked animals removed (each mask grown by ``grow`` pixels) and
-    the holes filled by ``cv2.inpaint`` (Telea): RGB float32 in [0, 1]."""
-    hole = np.zeros(rgb.shape[:2], np.uint8)
-    for m in masks:
-        hole |= m.astype(np.uint8)
-    if grow > 0:
-        hole = cv2.dilate(hole, np.ones((2 * grow + 1, 2 * grow + 1), np.uint8))
-    img8 = np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8)
-    filled = cv2.inpaint(img8, hole * 255, 5, cv2.INPAINT_TELEA)
-    return filled.astype(np.float32) / 255.0
+def background_of(rgb: np.ndarray, animated: list[np.ndarray], others: list[np.ndarray] = (), *, grow: int = 4,
+                  method: str = "exemplar") -> np.ndarray:
+    """The picture with the ``animated`` animals removed (each mask grown by ``grow``
+    pixels) and the holes filled (:func:`zoopraxis.still.inpaint`), copying from neither
+    them nor the ``others`` (animals that stay): RGB float32 in [0, 1]."""
+    kernel = np.ones((2 * grow + 1, 2 * grow + 1), np.uint8)
+
+    def union(masks):
+        out = np.zeros(rgb.shape[:2], np.uint8)
+        for m in masks:
+            out |= m.astype(np.uint8)
+        return cv2.dilate(out, kernel).astype(bool) if grow > 0 else out.astype(bool)
+
+    hole = union(animated)
+    source = ~(hole | union(others))
+    if not source.any():
+        source = ~hole
+    return inpaint(np.asarray(rgb, np.float32), hole, method=method, source=source).astype(np.float32)
 
 
 def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings: RenderSettings = RenderSettings(),
@@ -107,7 +115,9 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
         lead = tuple(s for s in seq["lead_in"] if s in library.pictures)
         individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=settings.rate,
                                       placement=np.asarray(doc["snapshots"][sid]["rest"], np.float64)))
-    background = background_of(picture, [read_mask(project.root / project.snapshot(s).mask) for s in here])
+    masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
+             if s.image == ref.image and (project.root / s.mask).is_file()}
+    background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])
     n = max(1, int(round(settings.seconds * settings.fps)))
     frames = []
     for k in range(n):

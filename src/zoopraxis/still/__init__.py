@@ -1,5 +1,6 @@
 """The still-picture pipeline's image stages: box proposals, extraction, consistency
-refinement (and, later, compositing, motion blur, anchoring, inpainting).
+refinement, background inpainting, trajectories, animation (compositing, depth, motion
+blur) and, later, foot anchoring.
 
 Conventions: pictures are RGB float32 in [0, 1] indexed ``[row, col]``; boxes and strokes
 are ``(x, y)`` pixels.
