@@ -2,8 +2,8 @@
 
 Reads ``out/refined/`` (refining first when it is missing), ``out/motion.json`` and the
 picture the reference snapshot comes from. Every refined individual of that picture plays
-its motion sequence where it stands (trajectories come from the project in a later
-release), over the picture with those animals removed and the holes filled by exemplar-based
+its motion sequence from where it stands, along its trajectory (the project's
+``animation.individuals``; none: in place), over the picture with those animals removed and the holes filled by exemplar-based
 inpainting (:func:`zoopraxis.still.inpaint`, copying only from outside every snapshot of the
 picture, so no fur is copied into the grass), with motion blur, and
 the clip is written in each asked format (:func:`zoopraxis.io.write_animation`).
@@ -22,8 +22,8 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
-from zoopraxis.io import load_project, read_mask, read_picture, write_animation
-from zoopraxis.still import Individual, PoseLibrary, inpaint, render_frame
+from zoopraxis.io import Animation, load_project, read_mask, read_picture, write_animation
+from zoopraxis.still import Individual, PoseLibrary, Trajectory, inpaint, render_frame
 
 FORMATS = ("gif", "mp4", "webp", "apng", "png", "sheet")
 SUFFIX = {"gif": ".gif", "mp4": ".mp4", "webp": ".webp", "apng": ".apng", "png": "", "sheet": "-sheet.png"}
@@ -31,19 +31,30 @@ SUFFIX = {"gif": ".gif", "mp4": ".mp4", "webp": ".webp", "apng": ".apng", "png":
 
 @dataclass(frozen=True)
 class RenderSettings:
-    """How to render. ``seconds`` and ``rate`` (cycles a second) together decide whether the
-    clip loops seamlessly: it does when ``seconds * rate`` is a whole number."""
+    """Overrides of the project's ``animation`` settings (None: the project's). ``seconds``
+    and ``rate`` (cycles a second) together decide whether the clip loops seamlessly: it
+    does when ``seconds * rate`` is a whole number (and every trajectory comes round)."""
 
-    fps: float = 25.0
-    seconds: float = 4.0
-    rate: float = 1.0
-    blur_samples: int = 5
-    shutter: float = 0.5
+    fps: float | None = None
+    seconds: float | None = None
+    rate: float | None = None
+    blur_samples: int | None = None
+    shutter: float | None = None
     size: tuple[int, int] | None = None
 
     def __post_init__(self) -> None:
-        if not (self.fps > 0 and self.seconds > 0 and self.rate >= 0 and self.blur_samples >= 1):
-            raise ConfigError(f"render: expected fps > 0, seconds > 0, rate >= 0, blur >= 1, got {self}")
+        bad = [(k, v) for k, v in (("fps", self.fps), ("seconds", self.seconds)) if v is not None and not v > 0]
+        bad += [("rate", self.rate)] if self.rate is not None and not self.rate >= 0 else []
+        bad += [("blur", self.blur_samples)] if self.blur_samples is not None and self.blur_samples < 1 else []
+        if bad:
+            raise ConfigError(f"render: {bad[0][0]} must be positive, got {bad[0][1]}")
+
+    def over(self, animation: Animation) -> Animation:
+        """The project's settings with these overrides."""
+        pick = lambda mine, theirs: theirs if mine is None else mine  # noqa: E731
+        return Animation(fps=pick(self.fps, animation.fps), seconds=pick(self.seconds, animation.seconds),
+                         rate=pick(self.rate, animation.rate), blur=pick(self.blur_samples, animation.blur),
+                         shutter=pick(self.shutter, animation.shutter), individuals=animation.individuals)
 
 
 def _library(root: Path) -> tuple[dict, PoseLibrary]:
@@ -103,6 +114,7 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
     if unknown:
         raise ConfigError(f"render: unknown format {unknown[0]!r} (expected {', '.join(FORMATS)})")
     project = load_project(root)
+    anim = settings.over(project.animation)
     doc, library = _library(project.root)
     motion = json.loads((project.root / "out" / "motion.json").read_text(encoding="utf-8"))
     ref = project.snapshot(doc["reference"])
@@ -113,16 +125,22 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
         seq = motion["sequences"][sid]
         loop = tuple(s for s in seq["loop"] if s in library.pictures)
         lead = tuple(s for s in seq["lead_in"] if s in library.pictures)
-        individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=settings.rate,
+        m = anim.individuals.get(sid)
+        path = None if m is None or m.trajectory is None else Trajectory.from_points(
+            m.trajectory, smooth=m.smooth, closed=m.closed, end=m.end, name=f"{project.file}: animation.individuals.{sid}")
+        rate = anim.rate if m is None or m.rate is None or settings.rate is not None else m.rate
+        individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=rate, trajectory=path,
+                                      speed=0.0 if m is None else m.speed, offset=0.0 if m is None else m.offset,
+                                      follow=False if m is None else m.follow,
                                       placement=np.asarray(doc["snapshots"][sid]["rest"], np.float64)))
     masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
              if s.image == ref.image and (project.root / s.mask).is_file()}
     background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])
-    n = max(1, int(round(settings.seconds * settings.fps)))
+    n = max(1, int(round(anim.seconds * anim.fps)))
     frames = []
     for k in range(n):
-        frame = render_frame(background, individuals, library, k / settings.fps, fps=settings.fps,
-                             blur_samples=settings.blur_samples, shutter=settings.shutter)
+        frame = render_frame(background, individuals, library, k / anim.fps, fps=anim.fps,
+                             blur_samples=anim.blur, shutter=anim.shutter)
         if settings.size is not None:
             frame = cv2.resize(frame, settings.size, interpolation=cv2.INTER_AREA)
         frames.append(frame)
@@ -132,5 +150,5 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
     written = []
     for fmt in formats:
         path = folder / f"animation{SUFFIX[fmt]}" if fmt != "png" else folder / "frames"
-        written.append(write_animation(frames, path, fps=settings.fps, format=fmt))
+        written.append(write_animation(frames, path, fps=anim.fps, format=fmt))
     return written

@@ -32,3 +32,35 @@ def test_render_refuses_an_unknown_format(gallop, capsys):
     assert main(["render", str(gallop), "--format", "avi"]) == 2
     assert "unknown format 'avi'" in capsys.readouterr().err
     assert not (gallop / "out" / "animation.avi").exists()
+
+
+def test_render_follows_the_project_trajectory(gallop, capsys):
+    import json
+    from dataclasses import replace
+
+    from zoopraxis.io import Animation, Motion, load_project, parse_project, save_project
+
+    project = load_project(gallop)
+    assert main(["refine", str(gallop)]) == 0
+    ref = json.loads((gallop / "out" / "refined" / "refined.json").read_text())["reference"]
+    walk = Motion(trajectory=((0.0, 150.0), (400.0, 150.0)), end="wrap", speed=40.0, offset=100.0)
+    save_project(replace(project, animation=Animation(fps=10, seconds=1.1, rate=1.0, blur=1, individuals={ref: walk})))
+    assert main(["render", str(gallop), "--format", "apng"]) == 0
+    frames, _ = read_animation(gallop / "out" / "animation.apng")
+    assert len(frames) == 11
+
+    def tail_x(f):  # the tail's end: the horse is dark on the (white, inpainted) background
+        return np.flatnonzero((f[..., :3].mean(-1) < 128).sum(0) > 3)[0]  # (its head leaves the frame)
+
+    # one whole cycle later the pose is the same again, 40 px further along
+    assert abs(tail_x(frames[10]) - tail_x(frames[0]) - 40.0) <= 1.0
+    # a bad key in the animation settings names itself
+    doc = json.loads((gallop / "project.json").read_text())
+    doc["animation"]["individuals"][ref]["end"] = "bounce"
+    import pytest
+
+    with pytest.raises(Exception, match=f"animation.individuals.{ref}.end"):
+        parse_project(doc, gallop)
+    doc["animation"]["individuals"] = {"nobody": {}}
+    with pytest.raises(Exception, match="no snapshot has this id"):
+        parse_project(doc, gallop)

@@ -349,15 +349,16 @@ def refine(
 def render(
     project: Path = typer.Argument(..., help="A project folder (refined first when out/refined/ is missing)."),
     format: str = typer.Option("gif,mp4", "--format", help="Comma-separated: gif, mp4, webp, apng, png (a frame folder), sheet."),
-    fps: float = typer.Option(25.0, help="Frames per second."),
-    seconds: float = typer.Option(4.0, help="Length of the clip."),
-    rate: float = typer.Option(1.0, help="Motion cycles per second (seconds x rate whole: a seamless loop)."),
-    blur: int = typer.Option(5, help="Motion-blur samples per individual and frame (1: none)."),
+    fps: Optional[float] = typer.Option(None, help="Frames per second (default: the project's animation.fps, 25)."),
+    seconds: Optional[float] = typer.Option(None, help="Length of the clip (default: the project's, 4)."),
+    rate: Optional[float] = typer.Option(None, help="Motion cycles per second of every individual (seconds x rate whole: a seamless loop)."),
+    blur: Optional[int] = typer.Option(None, help="Motion-blur samples per individual and frame (1: none; default the project's, 5)."),
     size: Optional[str] = typer.Option(None, help="Output size WxH (default: the picture's)."),
     out: Optional[Path] = typer.Option(None, help="Folder for the clips (default PROJECT/out)."),
 ) -> None:
-    """Animate every refined individual of the project's picture where it stands, over the
-    picture with the animals removed, and write animation.<format> files.
+    """Animate every refined individual of the project's picture from where it stands, along
+    its trajectory (project.json animation.individuals), over the picture with the animals
+    removed, and write animation.<format> files.
 
     Example: zoopraxis render examples/flock --format gif,mp4,webp --seconds 2 --rate 1.5
     """
@@ -372,8 +373,15 @@ def render(
         except (ValueError, AssertionError):
             raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}") from None
     settings = RenderSettings(fps=fps, seconds=seconds, rate=rate, blur_samples=blur, size=wh)
-    with typer.progressbar(length=max(1, int(round(seconds * fps))), label="rendering", file=sys.stderr) as bar:
-        written = render_project(project, formats, settings=settings, out=out, progress=lambda done, n: bar.update(1))
+    with typer.progressbar(length=100, label="rendering", file=sys.stderr) as bar:
+        state = {"shown": 0}
+
+        def progress(done, n):
+            now = int(100 * done / n)
+            bar.update(now - state["shown"])
+            state["shown"] = now
+
+        written = render_project(project, formats, settings=settings, out=out, progress=progress)
     for path in written:
         typer.echo(f"wrote: {path}")
 

@@ -11,6 +11,8 @@ from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_w
 from zoopraxis.io._auxiliary import read_auxiliary
 from zoopraxis.io._project import (
     SCHEMA_VERSION,
+    Animation,
+    Motion,
     Project,
     Region,
     SnapshotEntry,
@@ -31,6 +33,8 @@ __all__ = [
     "PICTURE_FORMATS",
     "SCHEMA_VERSION",
     "Picture",
+    "Animation",
+    "Motion",
     "Project",
     "Region",
     "SnapshotEntry",

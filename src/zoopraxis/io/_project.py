@@ -81,6 +81,76 @@ class Region:
 
 
 @dataclass(frozen=True)
+class Motion:
+    """How one individual moves (``animation.individuals.<id>``).
+
+    Attributes
+    ----------
+    trajectory : tuple of (x, y), or None
+        The path in its picture, as the user drew it (at least 2 points); None: in place.
+    smooth : bool
+        A spline through the points instead of the polyline.
+    closed : bool
+        The path is a loop.
+    end : {"stop", "return", "wrap"}
+        Past the end of an open path.
+    speed : float
+        Pixels per second along the path.
+    offset : float
+        Pixels along the path where the individual stands at the start.
+    rate : float or None
+        Motion cycles per second; None: the animation's.
+    follow : bool
+        Turn with the path's heading.
+    """
+
+    trajectory: tuple[tuple[float, float], ...] | None = None
+    smooth: bool = False
+    closed: bool = False
+    end: str = "stop"
+    speed: float = 0.0
+    offset: float = 0.0
+    rate: float | None = None
+    follow: bool = False
+
+    def to_json(self) -> dict:
+        return {"trajectory": None if self.trajectory is None else [list(p) for p in self.trajectory],
+                "smooth": self.smooth, "closed": self.closed, "end": self.end, "speed": self.speed,
+                "offset": self.offset, "rate": self.rate, "follow": self.follow}
+
+
+@dataclass(frozen=True)
+class Animation:
+    """Timing and render settings (``animation``); every key optional in ``project.json``.
+
+    Attributes
+    ----------
+    fps, seconds : float
+    rate : float
+        Motion cycles per second of every individual without its own.
+    blur : int
+        Motion-blur samples per individual and frame (1: none).
+    shutter : float
+        Shutter interval as a fraction of the frame interval.
+    individuals : dict of id to Motion
+    """
+
+    fps: float = 25.0
+    seconds: float = 4.0
+    rate: float = 1.0
+    blur: int = 5
+    shutter: float = 0.5
+    individuals: dict = field(default_factory=dict)
+
+    def to_json(self) -> dict:
+        return {"fps": self.fps, "seconds": self.seconds, "rate": self.rate, "blur": self.blur, "shutter": self.shutter,
+                "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
+
+
+ENDS = ("stop", "return", "wrap")
+
+
+@dataclass(frozen=True)
 class Project:
     """A project folder's ``project.json``.
 
@@ -101,6 +171,8 @@ class Project:
     appearance_regions : Region or None
         Parts of the reference whose appearance every other snapshot takes (appearance
         consistency); on the same snapshot as ``stable_region`` when both are given.
+    animation : Animation
+        Trajectories, timing and render settings.
     """
 
     root: Path
@@ -111,6 +183,7 @@ class Project:
     auxiliary: dict = field(default_factory=dict)
     stable_region: Region | None = None
     appearance_regions: Region | None = None
+    animation: Animation = field(default_factory=Animation)
 
     @property
     def file(self) -> Path:
@@ -135,6 +208,7 @@ class Project:
             "auxiliary": self.auxiliary,
             "stable_region": None if self.stable_region is None else self.stable_region.to_json(),
             "appearance_regions": None if self.appearance_regions is None else self.appearance_regions.to_json(),
+            "animation": self.animation.to_json(),
         }
 
 
@@ -212,7 +286,7 @@ def parse_project(doc, root: Path) -> Project:
     file = Path(root) / PROJECT_FILE
     r = _Reader(file)
     r.obj(doc, "", {"schema_version", "images", "snapshots"},
-          {"cycle", "seed", "auxiliary", "stable_region", "appearance_regions"})
+          {"cycle", "seed", "auxiliary", "stable_region", "appearance_regions", "animation"})
     doc = _upgrade(doc, file)
     images = tuple(r.typed(v, f"images[{k}]", str, "a file name")
                    for k, v in enumerate(r.typed(doc["images"], "images", list, "a list")))
@@ -268,8 +342,57 @@ def parse_project(doc, root: Path) -> Project:
     if len(marked) > 1:
         r.fail("appearance_regions.snapshot", "must be the snapshot of stable_region (both are marked on the "
                f"reference), got {regions['appearance_regions'].snapshot!r} and {regions['stable_region'].snapshot!r}")
+    animation = _animation(r, doc.get("animation", {}), seen)
     return Project(root=Path(root), images=images, snapshots=tuple(snaps), cycle=cycle, seed=seed,
-                   auxiliary=aux, **regions)
+                   auxiliary=aux, animation=animation, **regions)
+
+
+def _positive(r: _Reader, value, where: str, *, zero: bool = False) -> float:
+    v = r.number(value, where)
+    if not (v >= 0 if zero else v > 0) or v != v or v == float("inf"):
+        r.fail(where, f"expected a number {'>=' if zero else '>'} 0, got {v}")
+    return v
+
+
+def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
+    w = "animation"
+    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "individuals"})
+    base = Animation()
+    blur = r.typed(raw.get("blur", base.blur), f"{w}.blur", int, "an integer")
+    if blur < 1:
+        r.fail(f"{w}.blur", f"expected at least 1 sample, got {blur}")
+    shutter = r.number(raw.get("shutter", base.shutter), f"{w}.shutter")
+    if not 0 <= shutter <= 1:
+        r.fail(f"{w}.shutter", f"expected a fraction of the frame interval in [0, 1], got {shutter}")
+    individuals = {}
+    for sid, m in r.typed(raw.get("individuals", {}), f"{w}.individuals", dict, "an object").items():
+        where = f"{w}.individuals.{sid}"
+        if sid not in ids:
+            r.fail(where, "no snapshot has this id")
+        r.obj(m, where, set(), {"trajectory", "smooth", "closed", "end", "speed", "offset", "rate", "follow"})
+        traj = m.get("trajectory")
+        if traj is not None:
+            traj = r.points(traj, f"{where}.trajectory")
+            if len(set(traj)) < 2:
+                r.fail(f"{where}.trajectory", "expected at least 2 distinct points")
+        end = r.typed(m.get("end", "stop"), f"{where}.end", str, "a string")
+        if end not in ENDS:
+            r.fail(f"{where}.end", f"expected one of {', '.join(ENDS)}, got {end!r}")
+        rate = m.get("rate")
+        individuals[sid] = Motion(
+            trajectory=traj,
+            smooth=r.typed(m.get("smooth", False), f"{where}.smooth", bool, "true or false"),
+            closed=r.typed(m.get("closed", False), f"{where}.closed", bool, "true or false"),
+            end=end,
+            speed=_positive(r, m.get("speed", 0.0), f"{where}.speed", zero=True),
+            offset=r.number(m.get("offset", 0.0), f"{where}.offset"),
+            rate=None if rate is None else _positive(r, rate, f"{where}.rate", zero=True),
+            follow=r.typed(m.get("follow", False), f"{where}.follow", bool, "true or false"),
+        )
+    return Animation(fps=_positive(r, raw.get("fps", base.fps), f"{w}.fps"),
+                     seconds=_positive(r, raw.get("seconds", base.seconds), f"{w}.seconds"),
+                     rate=_positive(r, raw.get("rate", base.rate), f"{w}.rate", zero=True),
+                     blur=blur, shutter=shutter, individuals=individuals)
 
 
 def _region(r: _Reader, raw, where: str, ids: set[str]) -> Region | None:

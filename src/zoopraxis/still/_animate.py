@@ -110,6 +110,9 @@ class Individual:
         Turn with the trajectory's heading (relative to the heading at its start).
     start : float
         Seconds already played at ``t = 0`` (a phase offset).
+    offset : float
+        Pixels along the trajectory where the individual stands at rest (its placement); it
+        moves on from there.
     """
 
     id: str
@@ -121,6 +124,7 @@ class Individual:
     speed: float = 0.0
     follow: bool = False
     start: float = 0.0
+    offset: float = 0.0
 
     def __post_init__(self) -> None:
         if not self.loop:
@@ -145,11 +149,11 @@ class Individual:
         m = np.asarray(self.placement, dtype=np.float64).copy()
         if self.trajectory is None or self.speed == 0:
             return m
-        d = self.speed * (t + self.start)
-        shift = self.trajectory.position(d) - self.trajectory.position(0.0)
+        d = self.offset + self.speed * (t + self.start)
+        shift = self.trajectory.position(d) - self.trajectory.position(self.offset)
         if self.follow:
-            angle = float(self.trajectory.heading(d) - self.trajectory.heading(0.0))
-            pivot = self.trajectory.position(0.0)
+            angle = float(self.trajectory.heading(d) - self.trajectory.heading(self.offset))
+            pivot = self.trajectory.position(self.offset)
             c, s = np.cos(angle), np.sin(angle)
             rot = np.array([[c, -s], [s, c]])
             m = np.hstack([rot @ m[:, :2], (rot @ (m[:, 2] - pivot) + pivot)[:, None]])
