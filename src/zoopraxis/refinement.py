@@ -100,6 +100,23 @@ def _motion(project: Project) -> tuple[dict, bool]:
     return motion, True
 
 
+def _branches(motion: dict, order: list[str], usable: set[str]) -> list[tuple[str, str]]:
+    """``(id, parent)`` of the snapshots off the motion path, parents first (they walk the
+    spanning tree of ``motion.json`` to the path)."""
+    tree = motion.get("tree", {})
+    placed, out = set(order), []
+    pending = [s for s in motion.get("snapshots", []) if s in usable and s not in placed and s in tree]
+    while pending:
+        ready = [s for s in pending if tree[s] in placed]
+        if not ready:
+            break  # a parent excluded since ordering: such snapshots wait for the next order
+        for s in ready:
+            out.append((s, tree[s]))
+            placed.add(s)
+        pending = [s for s in pending if s not in placed]
+    return out
+
+
 def _reference(project: Project, order: list[str]) -> str:
     marked = [r.snapshot for r in (project.stable_region, project.appearance_regions) if r is not None]
     ref = marked[0] if marked else order[0]
@@ -117,13 +134,15 @@ def _polygons(region) -> list[np.ndarray] | None:
 
 def refinement_json(r: Refined, motion: dict, config: RefineConfig) -> dict:
     """The ``refined.json`` document."""
-    shift = np.linalg.norm(r.points - r.tracks, axis=2)
+    shift = np.linalg.norm(r.points[: r.path] - r.tracks[: r.path], axis=2)
     return {
         "reference": r.ids[r.reference],
-        "order": list(r.ids),
+        "order": list(r.ids[: r.path]),
+        "branches": dict(r.branches),
         "cycle": motion.get("cycle"),
-        "canvas": {"origin": list(r.origin), "size": [r.pictures[0].shape[1], r.pictures[0].shape[0]],
-                   "frame": "the reference's picture, (x, y) pixels; canvas pixel [0, 0] is at origin"},
+        "canvas": {"origin": list(r.origin), "scale": r.scale,
+                   "size": [r.pictures[0].shape[1], r.pictures[0].shape[0]],
+                   "frame": "the reference's picture times scale, (x, y) pixels; canvas pixel [0, 0] is at origin"},
         "snapshots": {sid: {"file": f"{sid}.png", "pose": np.round(r.affines[k], 6).tolist(),
                             "placement": np.round(r.placements[k], 6).tolist(),
                             "rest": np.round(r.rest(k), 6).tolist(),
@@ -162,9 +181,12 @@ def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConf
         raise ConfigError(f"{project.file}: the motion path has {len(order)} snapshot(s); refinement needs 2")
     ref = _reference(project, order)
     pictures: dict = {}
-    crops = [snapshot_crop(project, sid, pictures) for sid in order]
+    extra = _branches(motion, order, {s.id for s in project.snapshots if not s.excluded})
+    ids = order + [sid for sid, _ in extra]
+    crops = [snapshot_crop(project, sid, pictures) for sid in ids]
+    branches = {ids.index(sid): ids.index(parent) for sid, parent in extra}
     refined = refine_sequence(crops, reference=order.index(ref), stable=_polygons(project.stable_region),
-                              appearance=_polygons(project.appearance_regions), config=config)
+                              appearance=_polygons(project.appearance_regions), branches=branches, config=config)
     folder = project.root / REFINED
     files = {folder / f"{sid}.png": encode_png(pic) for sid, pic in zip(refined.ids, refined.pictures)}
     raw = [c.rgba for c in crops]

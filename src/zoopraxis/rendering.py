@@ -119,7 +119,7 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
     motion = json.loads((project.root / "out" / "motion.json").read_text(encoding="utf-8"))
     ref = project.snapshot(doc["reference"])
     picture = read_picture(project.root / "images" / ref.image).rgb
-    here = [sid for sid in doc["order"] if project.snapshot(sid).image == ref.image]
+    here = [sid for sid in doc["snapshots"] if project.snapshot(sid).image == ref.image]
     individuals = []
     for sid in here:
         seq = motion["sequences"][sid]

@@ -52,7 +52,7 @@ def test_refine_writes_the_refined_snapshots_and_refuses_bad_regions(gallop, cap
     doc = json.loads((gallop / "r.json").read_text())
     assert doc["pose"]["model"] == "auto" and doc["stable"]["from"] == "region"
     assert doc["pose"]["used"][ref] == "identity" and set(doc["pose"]["used"].values()) <= {"identity", "affine", "similarity"}
-    assert sorted(doc["appearance"]) == sorted(s for s in order if s != ref)
+    assert sorted(doc["appearance"]) == sorted(s for s in doc["snapshots"] if s != ref)  # branches too
 
     # excluding a snapshot makes motion.json stale: ordered again, its refined picture removed
     gone = order[-1]

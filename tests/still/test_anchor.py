@@ -9,7 +9,7 @@ import pytest
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.io import read_mask, read_picture
-from zoopraxis.still import PoseLibrary, SnapshotCrop, apply_affine, invert_affine, mask_box, refine_sequence
+from zoopraxis.still import PoseLibrary, RefineConfig, SnapshotCrop, apply_affine, invert_affine, mask_box, refine_sequence
 from zoopraxis.still._anchor import AnchorTrack, find_feet, foot_tip
 
 
@@ -26,7 +26,8 @@ def gallop(data_dir):
     d = data_dir / "muybridge" / "horse_gallop"
     snaps = [_crop(read_picture(d / "frames" / f"{f:05d}.png").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
              for f in range(13)]
-    r = refine_sequence(snaps)
+    # on the reference's scale: the tolerances below are pixels of the pictures
+    r = refine_sequence(snaps, config=RefineConfig(full_resolution=False))
     lib = PoseLibrary.from_refined(r)
     return r.ids, lib, AnchorTrack.from_library(lib, r.ids)
 
@@ -222,7 +223,7 @@ def test_camel_support_feet_are_planted_badja_paws(data_dir):
               for e in json.loads((d / "badja_joints.json").read_text())}
     snaps = [_crop(read_picture(d / "frames" / f"{f:05d}.jpg").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
              for f in CAMEL_FRAMES]
-    r = refine_sequence(snaps)
+    r = refine_sequence(snaps, config=RefineConfig(full_resolution=False))
     h, w = r.pictures[0].shape[:2]
     lib = PoseLibrary({s.id: cv2.warpAffine(s.rgba, r.placements[k], (w, h)) for k, s in enumerate(snaps)},
                       {s.id: r.tracks[k] for k, s in enumerate(snaps)})

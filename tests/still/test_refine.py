@@ -43,8 +43,12 @@ def test_known_poses_are_undone(camel):
     ref = r.pictures[0][..., 3] > 127
     for k in range(1, 6):
         assert mask_iou(r.pictures[k][..., 3] > 127, ref) > 0.93, snaps[k].id  # 0.83-0.92 without rotation invariance
-    # the reference is only shifted onto the canvas
+    # the reference's pose map is the identity; the canvas is drawn at the scale of the
+    # largest snapshot (the smallest random scale was 0.75, so up to 1 / 0.75 larger)
     assert np.allclose(r.affines[0], [[1, 0, 0], [0, 1, 0]])
+    assert 1.1 < r.scale < 1.0 / 0.75 + 0.1
+    small = refine_sequence(snaps, config=RefineConfig(pose="affine", morphology=False, full_resolution=False))
+    assert small.scale == 1.0 and small.pictures[0].shape[0] < r.pictures[0].shape[0]
     # with the morphology step as well the silhouettes still agree
     r2 = refine_sequence(snaps, config=RefineConfig(pose="affine"))
     assert min(mask_iou(p[..., 3] > 127, r2.pictures[0][..., 3] > 127) for p in r2.pictures[1:]) > 0.93
@@ -94,7 +98,7 @@ def test_stable_region_and_its_errors(camel):
     top = np.array([[x0 - 5, y0 - 5], [x0 + w + 5, y0 - 5], [x0 + w + 5, y0 + 0.35 * h], [x0 - 5, y0 + 0.35 * h]])
     r = refine_sequence(camel, reference=2, stable=[top])
     assert r.stable_from == "region" and "affine" in r.pose and len(r.stable) >= 10
-    assert np.all(r.tracks[2][r.stable][:, 1] + r.origin[1] <= y0 + 0.35 * h + 1)
+    assert np.all((r.tracks[2][r.stable][:, 1] + r.origin[1]) / r.scale <= y0 + 0.35 * h + 1)
     nowhere = np.array([[0.0, 0.0], [3, 0], [3, 3]])
     with pytest.raises(ConfigError, match="holds 0 outline points"):
         refine_sequence(camel, reference=2, stable=[nowhere])
@@ -138,3 +142,22 @@ def test_appearance_regions_carry_the_reference_coat(camel):
         legs = np.zeros_like(inside)
         legs[int(cy1 + 0.3 * h):] = True
         assert np.array_equal(r.pictures[k][legs], plain.pictures[k][legs])
+
+
+def test_branches_off_the_path_are_refined_from_their_parent(camel):
+    # the last two camels as snapshots off the path, hanging from the path's 3rd and from each other
+    n = len(camel)
+    r = refine_sequence(camel, branches={n - 2: 2, n - 1: n - 2})
+    assert r.path == n - 2 and r.branches == {camel[n - 2].id: camel[2].id, camel[n - 1].id: camel[n - 2].id}
+    assert r.points.shape == r.tracks.shape == (n, 100, 2) and r.regression.smoothed.shape[0] == n - 2
+    assert np.array_equal(r.points[n - 2 :], r.tracks[n - 2 :])  # posed, not regressed
+    for k in (n - 2, n - 1):
+        crop = camel[k]
+        x0, y0 = (int(v) for v in crop.origin)
+        size = (x0 + crop.rgba.shape[1] + 20, y0 + crop.rgba.shape[0] + 20)
+        placed = cv2.warpAffine(r.pictures[k], r.rest(k), size)[..., 3] > 127
+        truth = np.zeros(size[::-1], bool)
+        truth[y0 : y0 + crop.rgba.shape[0], x0 : x0 + crop.rgba.shape[1]] = crop.rgba[..., 3] > 127
+        assert mask_iou(placed, truth) > 0.9, r.ids[k]
+    with pytest.raises(ConfigError, match="branches"):
+        refine_sequence(camel, branches={1: 0})

@@ -331,7 +331,9 @@ def refine(
     m = doc["morphology"]
     if result.ordered:
         typer.echo(f"ordered:    {project / 'out' / 'motion.json'} was missing or stale; wrote it")
-    typer.echo(f"path:       {' '.join(r.ids)}  (reference {r.ids[r.reference]})")
+    typer.echo(f"path:       {' '.join(r.ids[:r.path])}  (reference {r.ids[r.reference]})")
+    if r.branches:
+        typer.echo(f"off path:   {' '.join(f'{c} (from {p})' for c, p in r.branches.items())}")
     from collections import Counter
 
     used = ", ".join(f"{how} {n}x" for how, n in sorted(Counter(r.pose[:r.reference] + r.pose[r.reference + 1:]).items()))
@@ -387,23 +389,29 @@ def render(
 
 
 @app.command()
-def demo(out: Path = typer.Option(Path("demo-out"), help="Folder for the results.")) -> None:
-    """Run the pipeline on the sample shipped inside the package (Muybridge's gallop).
+def demo(
+    out: Path = typer.Option(Path("demo-out"), help="Folder for the results."),
+    seconds: float = typer.Option(4.0, help="Length of the clip."),
+) -> None:
+    """The still-picture pipeline end to end on the sample inside the package: a herd
+    composed from Muybridge's gallop photographs (public domain) over a painted landscape,
+    extracted, ordered, refined and rendered galloping across.
 
-    Until rendering lands this orders the 13 silhouettes and writes motion.json and graph.png.
+    Writes OUT/animation.gif, OUT/animation.mp4, OUT/motion.json, OUT/graph.png, OUT/herd.png
+    (the still) and OUT/project/ (the project folder, to open and change).
     """
-    from importlib.resources import as_file, files
+    import time
 
-    from zoopraxis.io import atomic_write_bytes, atomic_write_json
-    from zoopraxis.pipeline import order_folder
-    from zoopraxis.viz import render_graph_png
+    from zoopraxis.demo import run_demo
 
-    with as_file(files("zoopraxis") / "data" / "horse_gallop") as sample:
-        result, masks = order_folder(sample, cycle="auto", seed=0)
-    png = render_graph_png(result, masks)
-    atomic_write_json(out / "motion.json", result.to_json())
-    atomic_write_bytes(out / "graph.png", png)
+    t0 = time.perf_counter()
+    made = run_demo(out, seconds=seconds)
+    result = made["cycle"]
+    typer.echo(f"herd:      {len(made['herd'].ids)} horses composed from the gallop photographs into {out / 'herd.png'}")
     _summary(result, out / "motion.json", out / "graph.png")
+    for path in made["files"][:-3]:
+        typer.echo(f"wrote:     {path}")
+    typer.echo(f"took:      {time.perf_counter() - t0:.1f} s")
 
 
 @eval_app.command("order")

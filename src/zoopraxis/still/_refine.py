@@ -28,7 +28,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from zoopraxis.errors import ConfigError
-from zoopraxis.shape import ShapeContextConfig, build_shape, chain_outlines, describe, mask_contour, outline_at, snapshot_distance
+from zoopraxis.shape import (
+    ShapeContextConfig,
+    build_shape,
+    carry,
+    chain_outlines,
+    describe,
+    mask_contour,
+    outline_at,
+    outline_map,
+    snapshot_distance,
+)
 from zoopraxis.still._appearance import region_mask, transfer
 from zoopraxis.still._morphology import Regression, regress
 from zoopraxis.still._pose import (
@@ -97,6 +107,10 @@ class RefineConfig:
         Snapshots of different individuals are turned differently: on one real cut-out
         under 5 known affine maps (up to 11 degrees), the pose step brought the silhouettes
         back onto the reference with IoU 0.94-0.99 with it, 0.83-0.92 without.
+    full_resolution : bool
+        Draw the canvas at the scale of the largest snapshot, not the reference's, so no
+        individual is enlarged from a smaller one when it is put back in its picture (in a
+        herd at several depths the reference may be a far, small animal).
     """
 
     n_points: int = 100
@@ -109,6 +123,7 @@ class RefineConfig:
     margin: int = 8
     step: int = 8
     rotation_invariant: bool = True
+    full_resolution: bool = True
 
     def __post_init__(self) -> None:
         if self.pose not in POSE_CHOICES:
@@ -129,13 +144,17 @@ class Refined:
     reference : int
         Index of the reference snapshot in ``ids``.
     origin : (float, float)
-        Canvas pixel ``[0, 0]`` in the reference's picture coordinates ``(x, y)``.
+        Canvas pixel ``[0, 0]`` in the reference's picture coordinates ``(x, y)`` times
+        ``scale``.
+    scale : float
+        Canvas pixels per pixel of the reference's picture (at least 1, see
+        ``RefineConfig.full_resolution``).
     pictures : list of (H, W, 4) uint8
         The refined snapshots.
     affines : (n, 2, 3) float64
         Pose maps: each snapshot's picture coordinates onto the reference's.
     placements : (n, 2, 3) float64
-        Each cut-out's pixel coordinates onto the canvas (its pose map, shifted), e.g. for
+        Each cut-out's pixel coordinates onto the canvas (its pose map, scaled and shifted), e.g. for
         ``cv2.warpAffine`` to show the pose-normalised snapshot before the morphology step.
     stable : (s,) intp
         The reference's outline points the pose was fitted on.
@@ -145,8 +164,14 @@ class Refined:
     tracks : (n, k, 2) float64
         Every carried outline point on every snapshot after the pose step, canvas ``(x, y)``.
     regression : Regression
-        The morphology step; ``regression.smoothed`` is where the points are on the refined
-        pictures.
+        The morphology step, over the path's snapshots (the first ``path``).
+    points : (n, k, 2) float64
+        Where the carried points are on the refined pictures: the regression's for the
+        path, the posed ones for the branches.
+    path : int
+        How many of ``ids`` are the motion path (in order); the rest are branches.
+    branches : dict
+        ``{id: parent id}`` of the snapshots off the path.
     appearance : tuple of str
         Ids of the snapshots that received the reference's regions.
     seconds : dict
@@ -156,6 +181,7 @@ class Refined:
     ids: tuple[str, ...]
     reference: int
     origin: tuple[float, float]
+    scale: float
     pictures: list[np.ndarray]
     affines: np.ndarray
     placements: np.ndarray
@@ -164,6 +190,9 @@ class Refined:
     pose: tuple[str, ...]
     tracks: np.ndarray
     regression: Regression
+    points: np.ndarray
+    path: int
+    branches: dict = field(default_factory=dict)
     appearance: tuple[str, ...] = ()
     seconds: dict = field(default_factory=dict)
 
@@ -172,13 +201,9 @@ class Refined:
         scale and orientation (the inverse of its pose map, after the canvas shift)."""
         inv = invert_affine(self.affines[k])
         out = inv.copy()
-        out[:, 2] = inv[:, :2] @ np.asarray(self.origin) + inv[:, 2]
+        out[:, :2] = inv[:, :2] / self.scale
+        out[:, 2] = inv[:, :2] @ (np.asarray(self.origin) / self.scale) + inv[:, 2]
         return out
-
-    @property
-    def points(self) -> np.ndarray:
-        """``(n, k, 2)`` canvas positions of the carried outline points on the refined pictures."""
-        return self.regression.smoothed
 
 
 def _canvas(snapshots: Sequence[SnapshotCrop], affines: np.ndarray, margin: int) -> tuple[np.ndarray, tuple[int, int]]:
@@ -212,6 +237,7 @@ def refine_sequence(
     stable: Sequence[np.ndarray] | None = None,
     appearance: Sequence[np.ndarray] | None = None,
     steps: Sequence[float] | None = None,
+    branches: dict[int, int] | None = None,
     config: RefineConfig = RefineConfig(),
 ) -> Refined:
     """Make the ordered snapshots consistent in pose, morphology and appearance.
@@ -227,8 +253,13 @@ def refine_sequence(
     appearance : sequence of (k, 2) polygons, optional
         Regions of the reference to transfer, in its picture coordinates; default: none.
     steps : sequence of float, optional
-        Shape distances of neighbours on the path (``n - 1``), which space the B-spline
-        parameters; default: Eq. 1 distances of the outlines.
+        Shape distances of neighbours on the path, which space the B-spline parameters;
+        default: Eq. 1 distances of the outlines.
+    branches : dict of int to int, optional
+        Snapshots off the motion path (paper Fig. 12: they walk the spanning tree to it):
+        ``{index: parent index}`` for the last entries of ``snapshots``, each parent earlier
+        in the list. Their points are carried from their parent, their pose fitted the same
+        way; the morphology step, a regression along the path, leaves them as posed.
     config : RefineConfig
 
     Raises
@@ -240,10 +271,14 @@ def refine_sequence(
         A snapshot without a silhouette, named by its id.
     """
     n = len(snapshots)
-    if n < 2:
-        raise ConfigError(f"refine: expected at least 2 snapshots on the path, got {n}")
-    if not 0 <= reference < n:
-        raise ConfigError(f"refine: reference {reference} is not one of the {n} snapshots")
+    branches = dict(branches or {})
+    n_path = n - len(branches)
+    if n_path < 2:
+        raise ConfigError(f"refine: expected at least 2 snapshots on the path, got {n_path}")
+    if not 0 <= reference < n_path:
+        raise ConfigError(f"refine: reference {reference} is not one of the {n_path} snapshots of the path")
+    if sorted(branches) != list(range(n_path, n)) or any(not 0 <= p < k for k, p in branches.items()):
+        raise ConfigError("refine: branches must be the last snapshots, each with a parent earlier in the list")
     ids = tuple(s.id for s in snapshots)
     clock = {"start": time.perf_counter()}
 
@@ -259,8 +294,10 @@ def refine_sequence(
         descriptors.append(describe(build_shape(contour),
                                     config=ShapeContextConfig(rotation_invariant=config.rotation_invariant)))
     if steps is None:
-        steps = [snapshot_distance(a, b) for a, b in zip(descriptors[:-1], descriptors[1:])]
-    positions = chain_outlines(descriptors, reference)
+        steps = [snapshot_distance(a, b) for a, b in zip(descriptors[: n_path - 1], descriptors[1:n_path])]
+    positions = np.vstack([chain_outlines(descriptors[:n_path], reference), np.zeros((n - n_path, len(outlines[0])))])
+    for k in range(n_path, n):
+        positions[k] = carry(positions[branches[k]], outline_map(descriptors[branches[k]], descriptors[k]))
     tracks = np.stack([outline_at(xy, u) for xy, u in zip(outlines, positions)])  # picture coordinates
     lap("correspondences")
 
@@ -272,44 +309,50 @@ def refine_sequence(
                               "outline points; circle at least 3 points of its outline")
         stable_from = "region"
     else:
-        chosen = auto_stable(tracks, reference, fraction=config.stable_fraction,
+        chosen = auto_stable(tracks[:n_path], reference, fraction=config.stable_fraction,
                              model="similarity" if model == "auto" else model) \
             if model != "none" else np.arange(tracks.shape[1])
         stable_from = "auto"
     affines, used = pose_affines(tracks, reference, chosen, model=model, names=ids)
     _check_scale(affines, ids)
-    origin, shape = _canvas(snapshots, affines, config.margin)
-    posed = np.stack([apply_affine(a, t) for a, t in zip(affines, tracks)]) - origin
+    scale = 1.0
+    if config.full_resolution:
+        scale = float(np.clip(max(1 / np.sqrt(abs(np.linalg.det(a[:, :2]))) for a in affines), 1.0, MAX_SCALE))
+    frames = affines * scale  # snapshot picture to the canvas frame (before the shift)
+    origin, shape = _canvas(snapshots, frames, config.margin)
+    posed = np.stack([apply_affine(a, t) for a, t in zip(frames, tracks)]) - origin
     lap("pose")
 
-    regression = regress(posed, np.asarray(steps, dtype=np.float64), control_points=config.control_points) \
-        if config.morphology else regress(posed, np.asarray(steps, dtype=np.float64), control_points=0)
+    regression = regress(posed[:n_path], np.asarray(steps, dtype=np.float64),
+                         control_points=config.control_points if config.morphology else 0)
+    points = np.concatenate([regression.smoothed, posed[n_path:]])
     lap("morphology")
 
     anchors = frame_anchors(shape)
     pictures, placements = [], np.empty((n, 2, 3))
     for k, s in enumerate(snapshots):
         crop_origin = np.asarray(s.origin, dtype=np.float64)
-        back = invert_affine(affines[k])
+        back = invert_affine(frames[k])
         sources = np.vstack([tracks[k], apply_affine(back, anchors + origin)]) - crop_origin
-        warp = ThinPlateSpline.fit(np.vstack([regression.smoothed[k], anchors]), sources, smoothing=config.smoothing)
+        warp = ThinPlateSpline.fit(np.vstack([points[k], anchors]), sources, smoothing=config.smoothing)
         pictures.append(warp_image(s.rgba, warp, out_shape=shape, step=config.step, check=False)[0])
-        placements[k] = affines[k].copy()
-        placements[k][:, 2] = apply_affine(affines[k], crop_origin) - origin
+        placements[k] = frames[k].copy()
+        placements[k][:, 2] = apply_affine(frames[k], crop_origin) - origin
     lap("warps")
 
     changed: tuple[str, ...] = ()
     if appearance:
-        region = region_mask(shape, [np.asarray(p, dtype=np.float64) - origin for p in appearance])
+        region = region_mask(shape, [np.asarray(p, dtype=np.float64) * scale - origin for p in appearance])
         region *= pictures[reference][..., 3] > 127
         if region.any():
             for k in range(n):
                 if k != reference:
-                    pictures[k], _ = transfer(pictures[reference], pictures[k], region, regression.smoothed[reference],
-                                              regression.smoothed[k], feather=config.feather, step=config.step)
+                    pictures[k], _ = transfer(pictures[reference], pictures[k], region, points[reference],
+                                              points[k], feather=config.feather, step=config.step)
             changed = tuple(i for k, i in enumerate(ids) if k != reference)
     lap("appearance")
     clock.pop("last", None)
     clock["total"] = time.perf_counter() - clock.pop("start")
-    return Refined(ids, reference, (float(origin[0]), float(origin[1])), pictures, affines, placements,
-                   chosen, stable_from, used, posed, regression, changed, clock)
+    return Refined(ids, reference, (float(origin[0]), float(origin[1])), scale, pictures, affines, placements,
+                   chosen, stable_from, used, posed, regression, points, n_path,
+                   {ids[k]: ids[p] for k, p in branches.items()}, changed, clock)

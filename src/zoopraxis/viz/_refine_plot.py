@@ -95,10 +95,11 @@ def trajectory_png(before: Sequence[np.ndarray], refined: Refined, *, points: in
     import matplotlib.pyplot as plt
 
     h, w = refined.pictures[0].shape[:2]
+    n = refined.path  # the trajectories run along the motion path; branches are left out
     pick = np.linspace(0, refined.tracks.shape[1], points, endpoint=False).astype(int)
     fig, axes = plt.subplots(1, 2, figsize=(2 * 5.0, 5.0 * h / w + 0.6), dpi=dpi)
-    panels = ((axes[0], before, refined.tracks, "(a) pose only: trajectories as matched"),
-              (axes[1], refined.pictures, refined.points,
+    panels = ((axes[0], before[:n], refined.tracks[:n], "(a) pose only: trajectories as matched"),
+              (axes[1], refined.pictures[:n], refined.points[:n],
                f"(b) refined: B-spline, m = {refined.regression.control_points}"))
     for ax, pictures, tracks, title in panels:
         ghost = np.mean([_over(p, np.full((h, w, 3), 255.0)) for p in pictures], axis=0)
@@ -113,7 +114,7 @@ def trajectory_png(before: Sequence[np.ndarray], refined: Refined, *, points: in
         ax.set_ylim(h - 1, 0)
         ax.set_xticks([])
         ax.set_yticks([])
-    fig.suptitle(f"{len(refined.ids)} snapshots, reference {refined.ids[refined.reference]}; "
+    fig.suptitle(f"{n} snapshots on the path, reference {refined.ids[refined.reference]}; "
                  f"orange: stable points ({refined.stable_from})", fontsize=9)
     fig.tight_layout()
     buf = io.BytesIO()

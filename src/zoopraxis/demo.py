@@ -1,0 +1,244 @@
+"""``zoopraxis demo``: the still-picture pipeline end to end on a sample inside the package.
+
+The sample is Muybridge's gallop: 13 photographs of one stride (public domain), each a horse
+on white. The demo makes every horse's mask from its photograph (the background is known
+to be white), composes a herd still from them, the horses at three depths over a painted
+landscape, and runs the pipeline on that still as a user would: a project, the horses'
+masks imported (graph-cut extraction on the still loses the thinnest legs at this size,
+and they would be left standing in the background), ordering into the motion cycle,
+consistency refinement, and a render of the herd galloping across over the landscape with
+the horses removed and the holes inpainted. Every horse crosses the frame once a clip on a
+track that wraps just out of sight, so the clip loops; farther (smaller) horses gallop at a
+higher rate, so that all cover the same ground on screen. It writes ``animation.gif``, ``animation.mp4``,
+``motion.json`` and ``graph.png`` (the contract), ``herd.png`` (the still) and the project.
+
+Conventions: pictures RGB float32 in [0, 1] indexed ``[row, col]``; points and boxes
+``(x, y)`` pixels.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from dataclasses import dataclass, replace
+from importlib.resources import as_file, files
+from pathlib import Path
+
+import cv2
+import numpy as np
+from scipy import ndimage
+
+from zoopraxis.io import Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, read_picture
+
+WIDTH, HEIGHT = 960, 540
+HORIZON = 250
+#: (feet row, scale, horses) of the three depths, farthest first.
+ROWS = ((332, 0.34, 5), (412, 0.45, 4), (522, 0.60, 4))
+SEED = 7
+
+
+def photo_mask(rgb: np.ndarray, *, white: float = 0.85, fill_above: float = 0.5) -> np.ndarray:
+    """The animal of a photograph on a white background: darker than ``white``, specks
+    removed, the largest component kept, and the holes in its upper part filled (the white
+    patches where the rider was painted out of these plates), not those lower down (the
+    background seen between crossed legs). ``bool`` ``[row, col]``.
+
+    Against the cut-outs' own alpha channels: IoU 0.957 on average, 0.856 at worst (a
+    patch that opens onto the background cannot be told from it)."""
+    grey = np.asarray(rgb, np.float32).mean(axis=2) if rgb.ndim == 3 else np.asarray(rgb, np.float32)
+    dark = cv2.GaussianBlur(grey, (0, 0), 0.8) < white
+    dark = cv2.morphologyEx(dark.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+    lab, n = ndimage.label(dark)
+    if n == 0:
+        return dark.astype(bool)
+    keep = lab == 1 + int(np.argmax(np.bincount(lab.ravel())[1:]))
+    holes, count = ndimage.label(ndimage.binary_fill_holes(keep) & ~keep)
+    rows = np.flatnonzero(keep.any(axis=1))
+    line = rows[0] + fill_above * (rows[-1] - rows[0])
+    centres = ndimage.center_of_mass(holes, holes, range(1, count + 1)) if count else []
+    upper = [k + 1 for k, (cy, _) in enumerate(centres) if cy < line]
+    return keep | np.isin(holes, upper)
+
+
+def _clean_photo(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A gallop photograph and its mask, with the white patches inside the horse (where the
+    rider was painted out of these plates) filled from the coat around them (Telea: the
+    coat is dark and plain, and exemplar-based filling took 0.6 s a photograph)."""
+    from zoopraxis.still import inpaint
+
+    mask = photo_mask(rgb)
+    grey = rgb.mean(axis=2)
+    patches = cv2.dilate((mask & (grey > 0.8)).astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool) & mask
+    if patches.any():
+        rgb = inpaint(np.asarray(rgb, np.float32), patches, method="telea")
+    return rgb, mask
+
+
+def _noise(shape: tuple[int, int], scale: float, rng: np.random.Generator) -> np.ndarray:
+    """Smooth value noise in [-1, 1]: a random grid of cell ``scale`` pixels, resized."""
+    h, w = shape
+    grid = rng.uniform(-1, 1, (max(2, int(h / scale) + 2), max(2, int(w / scale) + 2))).astype(np.float32)
+    big = cv2.resize(grid, (int(grid.shape[1] * scale), int(grid.shape[0] * scale)), interpolation=cv2.INTER_CUBIC)
+    return big[:h, :w]
+
+
+def _ridge(width: int, base: float, amplitude: float, rng: np.random.Generator) -> np.ndarray:
+    x = np.arange(width, dtype=np.float64)
+    y = np.zeros(width)
+    for octave in range(5):
+        period = 600 / 2**octave
+        y += amplitude / 2**octave * np.sin(2 * np.pi * x / period + rng.uniform(0, 2 * np.pi))
+    return base - y
+
+
+def landscape(width: int = WIDTH, height: int = HEIGHT, horizon: int = HORIZON, seed: int = SEED) -> np.ndarray:
+    """A painted landscape: sky with soft clouds, two ranges of hills in haze, a meadow with
+    perspective texture. RGB float32 in [0, 1]."""
+    rng = np.random.default_rng(seed)
+    yy = np.arange(height, dtype=np.float32)[:, None] * np.ones((1, width), np.float32)
+    img = np.zeros((height, width, 3), np.float32)
+    t = np.clip(yy / horizon, 0, 1)[..., None]
+    img[:] = (1 - t) * np.array([0.42, 0.62, 0.88]) + t * np.array([0.80, 0.87, 0.93])
+    clouds = np.clip(_noise((height, width), 90, rng) + 0.5 * _noise((height, width), 30, rng) - 0.35, 0, 1)
+    img += (clouds * (yy < horizon) * (1 - t[..., 0]) * 0.5)[..., None] * (1 - img)
+    for base, amp, colour in ((horizon - 45, 30, (0.56, 0.64, 0.70)), (horizon - 12, 16, (0.36, 0.50, 0.33))):
+        top = _ridge(width, base, amp, rng)[None, :]
+        hill = yy >= top
+        shade = 1 + 0.06 * _noise((height, width), 40, rng)
+        img[hill] = (np.array(colour, np.float32) * shade[..., None])[hill]
+    ground = yy >= horizon
+    depth = np.clip((yy - horizon) / (height - horizon), 0, 1)  # 0 far, 1 near
+    grass = (1 - depth)[..., None] * np.array([0.50, 0.58, 0.30]) + depth[..., None] * np.array([0.36, 0.47, 0.20])
+    fine = _noise((height, width), 3, rng)
+    coarse = _noise((height, width), 25, rng)
+    texture = 1 + (0.05 + 0.12 * depth) * fine + 0.08 * coarse
+    img[ground] = (grass * texture[..., None])[ground]
+    return np.clip(img, 0, 1).astype(np.float32)
+
+
+@dataclass(frozen=True)
+class Herd:
+    """The composed still: the picture, and per horse its id, box, mask and feet row."""
+
+    picture: np.ndarray
+    ids: tuple[str, ...]
+    boxes: tuple[tuple[float, float, float, float], ...]
+    masks: tuple[np.ndarray, ...]
+    feet: tuple[float, ...]
+    scales: tuple[float, ...]
+
+
+def compose_herd(photos: dict[str, np.ndarray], background: np.ndarray, *, seed: int = SEED) -> Herd:
+    """Place every photographed horse on ``background`` at one of the :data:`ROWS`, in a
+    shuffled order (so neighbours are in unrelated phases), farther ones first."""
+    rng = np.random.default_rng(seed)
+    names = list(photos)
+    rng.shuffle(names)
+    out = background.copy()
+    h, w = out.shape[:2]
+    ids, boxes, masks, feet, scales = [], [], [], [], []
+    k = 0
+    for row, scale, count in ROWS:
+        slots = (np.arange(count) + 0.5) * w / count + rng.uniform(-0.12, 0.12, count) * w / count
+        for cx in slots:
+            name = names[k]
+            k += 1
+            rgb, mask = _clean_photo(photos[name])
+            ys, xs = np.nonzero(mask)
+            y0, y1, x0, x1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
+            crop = cv2.resize(rgb[y0:y1, x0:x1], None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+            inner = cv2.erode(mask[y0:y1, x0:x1].astype(np.uint8), np.ones((3, 3), np.uint8)).astype(np.float32)
+            alpha = cv2.resize(inner, (crop.shape[1], crop.shape[0]), interpolation=cv2.INTER_AREA)
+            ch, cw = alpha.shape
+            left = int(np.clip(round(cx - cw / 2), 4, w - cw - 4))  # whole horses: none cut by the frame
+            top = int(round(row - ch))
+            l0, t0 = max(left, 0), max(top, 0)
+            l1, t1 = min(left + cw, w), min(top + ch, h)
+            a = alpha[t0 - top : t1 - top, l0 - left : l1 - left, None]
+            region = out[t0:t1, l0:l1]
+            region[:] = a * crop[t0 - top : t1 - top, l0 - left : l1 - left] + (1 - a) * region
+            full = np.zeros((h, w), bool)
+            full[t0:t1, l0:l1] = a[..., 0] > 0.2  # thin legs: every pixel the horse touches
+            ids.append(f"horse-{name}")
+            boxes.append((float(l0), float(t0), float(l1 - 1), float(t1 - 1)))
+            masks.append(full)
+            feet.append(float(row))
+            scales.append(scale)
+    return Herd(out, tuple(ids), tuple(boxes), tuple(masks), tuple(feet), tuple(scales))
+
+
+def sample_photos() -> dict[str, np.ndarray]:
+    """The 13 gallop photographs shipped in the package, RGB float32, by file stem."""
+    with as_file(files("zoopraxis") / "data" / "horse_gallop" / "frames") as folder:
+        return {p.stem: read_picture(p).rgb for p in sorted(Path(folder).glob("*.png"))}
+
+
+def run_demo(out: str | os.PathLike, *, seconds: float = 4.0, fps: float = 25.0, rate: float = 1.25,
+             formats=("gif", "mp4"), width: int = WIDTH, height: int = HEIGHT, blur: int = 5) -> dict:
+    """Compose the herd still, run the pipeline on it and write the contract's files into
+    ``out``. Returns what was made (paths, the motion cycle, the herd).
+
+    The clip loops seamlessly when ``seconds * rate`` is whole: every horse then comes round
+    its (wrapping) track once."""
+    from zoopraxis.io import create_project, load_project, save_project
+    from zoopraxis.mask_import import import_masks
+    from zoopraxis.pipeline import order_folder
+    from zoopraxis.refinement import refine_project
+    from zoopraxis.rendering import render_project
+    from zoopraxis.still.files import encode_png
+    from zoopraxis.viz import render_graph_png
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    photos = sample_photos()
+    scene = landscape(width, height, horizon=int(HORIZON * height / HEIGHT))
+    herd = compose_herd(photos, scene) if (width, height) == (WIDTH, HEIGHT) else _scaled_herd(photos, scene)
+    still = out / "herd.png"
+    atomic_write_bytes(still, encode_png(np.clip(np.round(herd.picture * 255), 0, 255).astype(np.uint8)))
+    root = out / "project"
+    if root.exists():
+        shutil.rmtree(root)
+    project = create_project(root, [still])
+    pad = 6
+    snaps = [SnapshotEntry(sid, still.name, (max(0.0, x0 - pad), max(0.0, y0 - pad), min(width - 1.0, x1 + pad),
+                                              min(height - 1.0, y1 + pad)))
+             for sid, (x0, y0, x1, y1) in zip(herd.ids, herd.boxes)]
+    save_project(replace(project.with_snapshots(snaps), cycle="full"))
+    drop = out / ".demo-masks"
+    drop.mkdir(exist_ok=True)
+    for sid, mask in zip(herd.ids, herd.masks):
+        atomic_write_bytes(drop / f"{sid}.png", encode_png(mask))
+    import_masks(root, drop)
+    shutil.rmtree(drop)
+    cycle, masks = order_folder(root)
+    atomic_write_json(root / "out" / "motion.json", cycle.to_json())
+    graph = render_graph_png(cycle, masks)
+    refine_project(root)
+    motions = {}
+    widest = max(x1 - x0 for x0, _, x1, _ in herd.boxes)
+    length = width + 2 * widest + 20  # one lap a clip; the wrap happens out of sight
+    nearest = max(herd.scales)
+    for sid, (x0, y0, x1, y1), row, scale in zip(herd.ids, herd.boxes, herd.feet, herd.scales):
+        cycles = max(1, round(rate * seconds * nearest / scale))  # whole cycles a clip: it loops
+        y = row * height / HEIGHT
+        motions[sid] = Motion(trajectory=((-widest - 10, y), (width + widest + 10, y)), end="wrap",
+                              speed=length / seconds, offset=(x0 + x1) / 2 + widest + 10, rate=cycles / seconds)
+    project = load_project(root)
+    save_project(replace(project, animation=Animation(fps=fps, seconds=seconds, rate=rate, blur=blur,
+                                                      individuals=motions)))
+    written = render_project(root, formats, out=out)
+    atomic_write_json(out / "motion.json", cycle.to_json())
+    atomic_write_bytes(out / "graph.png", graph)
+    return {"files": [*written, out / "motion.json", out / "graph.png", still], "cycle": cycle, "herd": herd,
+            "project": root}
+
+
+def _scaled_herd(photos, scene) -> Herd:
+    """:func:`compose_herd` at the default size, resized to the scene's (tests use small demos)."""
+    big = compose_herd(photos, cv2.resize(scene, (WIDTH, HEIGHT), interpolation=cv2.INTER_LINEAR))
+    h, w = scene.shape[:2]
+    sx, sy = w / WIDTH, h / HEIGHT
+    masks = tuple(cv2.resize(m.astype(np.float32), (w, h), interpolation=cv2.INTER_AREA) > 0.2 for m in big.masks)
+    boxes = tuple((x0 * sx, y0 * sy, x1 * sx, y1 * sy) for x0, y0, x1, y1 in big.boxes)
+    picture = cv2.resize(big.picture, (w, h), interpolation=cv2.INTER_AREA)
+    return Herd(picture, big.ids, boxes, masks, big.feet, tuple(s * sx for s in big.scales))
