@@ -7,9 +7,10 @@ landscape, and runs the pipeline on that still as a user would: a project, the h
 masks imported (graph-cut extraction on the still loses the thinnest legs at this size,
 and they would be left standing in the background), ordering into the motion cycle,
 consistency refinement, and a render of the herd galloping across over the landscape with
-the horses removed and the holes inpainted. Every horse crosses the frame once a clip on a
-track that wraps just out of sight, so the clip loops; farther (smaller) horses gallop at a
-higher rate, so that all cover the same ground on screen. It writes ``animation.gif``, ``animation.mp4``,
+the horses removed and the holes inpainted. The horses' feet are anchored (the ground
+speed follows the stride, so hooves do not slide), and every horse goes once round a
+track that wraps out of sight and is a whole number of its strides long, so the clip
+loops. It writes ``animation.gif``, ``animation.mp4``,
 ``motion.json`` and ``graph.png`` (the contract), ``herd.png`` (the still) and the project.
 
 Conventions: pictures RGB float32 in [0, 1] indexed ``[row, col]``; points and boxes
@@ -18,6 +19,7 @@ Conventions: pictures RGB float32 in [0, 1] indexed ``[row, col]``; points and b
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 from dataclasses import dataclass, replace
@@ -173,7 +175,7 @@ def sample_photos() -> dict[str, np.ndarray]:
         return {p.stem: read_picture(p).rgb for p in sorted(Path(folder).glob("*.png"))}
 
 
-def run_demo(out: str | os.PathLike, *, seconds: float = 4.0, fps: float = 25.0, rate: float = 1.25,
+def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0, rate: float = 1.25,
              formats=("gif", "mp4"), width: int = WIDTH, height: int = HEIGHT, blur: int = 5) -> dict:
     """Compose the herd still, run the pipeline on it and write the contract's files into
     ``out``. Returns what was made (paths, the motion cycle, the herd).
@@ -214,23 +216,50 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 4.0, fps: float = 25.0,
     atomic_write_json(root / "out" / "motion.json", cycle.to_json())
     graph = render_graph_png(cycle, masks)
     refine_project(root)
-    motions = {}
-    widest = max(x1 - x0 for x0, _, x1, _ in herd.boxes)
-    length = width + 2 * widest + 20  # one lap a clip; the wrap happens out of sight
-    nearest = max(herd.scales)
-    for sid, (x0, y0, x1, y1), row, scale in zip(herd.ids, herd.boxes, herd.feet, herd.scales):
-        cycles = max(1, round(rate * seconds * nearest / scale))  # whole cycles a clip: it loops
-        y = row * height / HEIGHT
-        motions[sid] = Motion(trajectory=((-widest - 10, y), (width + widest + 10, y)), end="wrap",
-                              speed=length / seconds, offset=(x0 + x1) / 2 + widest + 10, rate=cycles / seconds)
+    motions = _gallops(root, herd, width, height, seconds)
     project = load_project(root)
     save_project(replace(project, animation=Animation(fps=fps, seconds=seconds, rate=rate, blur=blur,
                                                       individuals=motions)))
-    written = render_project(root, formats, out=out)
+    gif = (width * 2 // 3, height * 2 // 3) if width >= 720 else None  # a GIF one can share; the MP4 full size
+    written = render_project(root, formats, out=out, sizes={"gif": gif} if gif else None)
     atomic_write_json(out / "motion.json", cycle.to_json())
     atomic_write_bytes(out / "graph.png", graph)
     return {"files": [*written, out / "motion.json", out / "graph.png", still], "cycle": cycle, "herd": herd,
             "project": root}
+
+
+#: Strides a second the demo's horses aim at (a gallop is about 2 to 2.5).
+GALLOP_RATE = 2.5
+
+
+def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) -> dict:
+    """Each horse's motion: anchored feet (the ground speed follows its stride, so a horse's
+    speed is in proportion to its size), on a straight track that wraps out of sight. A clip
+    holds ``c`` whole strides and the track is ``c / k`` strides long for ``k`` laps, so the
+    clip loops; of the ``(c, k)`` that keep the wrap out of sight, the one whose rate
+    ``c / seconds`` is nearest :data:`GALLOP_RATE`."""
+    from zoopraxis.rendering import _library, anchored_loop
+    from zoopraxis.still import Trajectory
+
+    doc, library = _library(root)
+    motion = json.loads((root / "out" / "motion.json").read_text(encoding="utf-8"))
+    widest = max(x1 - x0 for x0, _, x1, _ in herd.boxes)
+    shortest = width + 2 * widest + 20  # the wrap happens out of sight
+    cache: dict = {}
+    out = {}
+    for sid, (x0, _, x1, _), row in zip(herd.ids, herd.boxes, herd.feet):
+        y = row * height / HEIGHT
+        placement = np.asarray(doc["snapshots"][sid]["rest"], np.float64)
+        loop = tuple(s for s in motion["sequences"][sid]["loop"] if s in library.pictures)
+        probe = Trajectory.from_points([(0.0, y), (1.0, y)])
+        _, track = anchored_loop(library, loop, probe, 0.0, placement, cache)
+        stride = max(track.stride * track.scale(placement), 1.0)
+        options = [(c, k) for k in (1, 2, 3) for c in [max(1, int(np.ceil(k * shortest / stride)))]]
+        cycles, laps = min(options, key=lambda ck: abs(ck[0] / seconds - GALLOP_RATE))
+        margin = (cycles * stride / laps - width) / 2
+        out[sid] = Motion(trajectory=((-margin, y), (width + margin, y)), end="wrap", anchor=True,
+                          offset=(x0 + x1) / 2 + margin, rate=cycles / seconds)
+    return out
 
 
 def _scaled_herd(photos, scene) -> Herd:

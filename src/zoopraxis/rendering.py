@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import cv2
@@ -23,7 +23,7 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io import Animation, load_project, read_mask, read_picture, write_animation
-from zoopraxis.still import Individual, PoseLibrary, Trajectory, inpaint, render_frame
+from zoopraxis.still import AnchorTrack, Individual, PoseLibrary, Trajectory, inpaint, render_frame
 
 FORMATS = ("gif", "mp4", "webp", "apng", "png", "sheet")
 SUFFIX = {"gif": ".gif", "mp4": ".mp4", "webp": ".webp", "apng": ".apng", "png": "", "sheet": "-sheet.png"}
@@ -52,9 +52,9 @@ class RenderSettings:
     def over(self, animation: Animation) -> Animation:
         """The project's settings with these overrides."""
         pick = lambda mine, theirs: theirs if mine is None else mine  # noqa: E731
-        return Animation(fps=pick(self.fps, animation.fps), seconds=pick(self.seconds, animation.seconds),
-                         rate=pick(self.rate, animation.rate), blur=pick(self.blur_samples, animation.blur),
-                         shutter=pick(self.shutter, animation.shutter), individuals=animation.individuals)
+        return replace(animation, fps=pick(self.fps, animation.fps), seconds=pick(self.seconds, animation.seconds),
+                       rate=pick(self.rate, animation.rate), blur=pick(self.blur_samples, animation.blur),
+                       shutter=pick(self.shutter, animation.shutter))
 
 
 def _library(root: Path) -> tuple[dict, PoseLibrary]:
@@ -79,6 +79,39 @@ def _library(root: Path) -> tuple[dict, PoseLibrary]:
     return doc, PoseLibrary(pictures, points)
 
 
+def anchor_track(library: PoseLibrary, loop: tuple[str, ...], cache: dict) -> AnchorTrack:
+    """The anchor track of a loop, computed once per distinct loop."""
+    if loop not in cache:
+        cache[loop] = AnchorTrack.from_library(library, loop)
+    return cache[loop]
+
+
+def anchored_loop(library: PoseLibrary, loop: tuple[str, ...], path: Trajectory, offset: float,
+                  placement: np.ndarray, cache: dict) -> tuple[tuple[str, ...], AnchorTrack]:
+    """The loop played in the direction in which the planted feet push the animal forward
+    along its trajectory, and its anchor track.
+
+    The ordering cannot tell which way a cycle runs in time; for a walker the feet can: in
+    the wrong direction its support feet move forward with respect to the body, and it
+    would moonwalk. The loop is reversed (from the same first pose) when the track's
+    heading, mapped into the picture, points against the trajectory. (On Muybridge's
+    gallop this plays the plates against the order of the cut-outs' repository, whose
+    animation order is not checked against the plates.)"""
+    track = anchor_track(library, loop, cache)
+    forward = placement[:, :2] @ track.heading
+    along = path.position(offset + 1.0) - path.position(offset)
+    if float(forward @ along) < 0 and len(loop) > 2:
+        loop = played(loop, True)
+        track = anchor_track(library, loop, cache)
+    return loop, track
+
+
+def played(loop: tuple[str, ...], reverse: bool) -> tuple[str, ...]:
+    """The loop in the direction it is played: the ordering cannot tell which way a cycle
+    runs in time, so the project may say ``animation.reverse``."""
+    return (loop[0],) + tuple(reversed(loop[1:])) if reverse and len(loop) > 2 else loop
+
+
 def background_of(rgb: np.ndarray, animated: list[np.ndarray], others: list[np.ndarray] = (), *, grow: int = 4,
                   method: str = "exemplar") -> np.ndarray:
     """The picture with the ``animated`` animals removed (each mask grown by ``grow``
@@ -100,8 +133,11 @@ def background_of(rgb: np.ndarray, animated: list[np.ndarray], others: list[np.n
 
 
 def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings: RenderSettings = RenderSettings(),
-                   out: str | os.PathLike | None = None, progress=None) -> list[Path]:
+                   out: str | os.PathLike | None = None, progress=None, sizes: dict | None = None) -> list[Path]:
     """Render a project's picture and write ``out/animation.<format>`` for each format.
+
+    ``sizes`` maps a format to its own ``(width, height)`` (e.g. a smaller GIF beside a
+    full-size MP4); the frames are rendered once.
 
     Raises
     ------
@@ -121,18 +157,22 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
     picture = read_picture(project.root / "images" / ref.image).rgb
     here = [sid for sid in doc["snapshots"] if project.snapshot(sid).image == ref.image]
     individuals = []
+    tracks: dict = {}
     for sid in here:
         seq = motion["sequences"][sid]
-        loop = tuple(s for s in seq["loop"] if s in library.pictures)
+        loop = played(tuple(s for s in seq["loop"] if s in library.pictures), anim.reverse)
         lead = tuple(s for s in seq["lead_in"] if s in library.pictures)
         m = anim.individuals.get(sid)
         path = None if m is None or m.trajectory is None else Trajectory.from_points(
             m.trajectory, smooth=m.smooth, closed=m.closed, end=m.end, name=f"{project.file}: animation.individuals.{sid}")
         rate = anim.rate if m is None or m.rate is None or settings.rate is not None else m.rate
+        placement = np.asarray(doc["snapshots"][sid]["rest"], np.float64)
+        track = None
+        if m is not None and m.anchor and path is not None:  # the feet say which way the cycle runs
+            loop, track = anchored_loop(library, played(loop, anim.reverse), path, m.offset, placement, tracks)
         individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=rate, trajectory=path,
                                       speed=0.0 if m is None else m.speed, offset=0.0 if m is None else m.offset,
-                                      follow=False if m is None else m.follow,
-                                      placement=np.asarray(doc["snapshots"][sid]["rest"], np.float64)))
+                                      follow=False if m is None else m.follow, anchor=track, placement=placement))
     masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
              if s.image == ref.image and (project.root / s.mask).is_file()}
     background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])
@@ -150,5 +190,8 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
     written = []
     for fmt in formats:
         path = folder / f"animation{SUFFIX[fmt]}" if fmt != "png" else folder / "frames"
-        written.append(write_animation(frames, path, fps=anim.fps, format=fmt))
+        clip = frames
+        if sizes and fmt in sizes:
+            clip = [cv2.resize(f, tuple(sizes[fmt]), interpolation=cv2.INTER_AREA) for f in frames]
+        written.append(write_animation(clip, path, fps=anim.fps, format=fmt))
     return written

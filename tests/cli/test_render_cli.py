@@ -64,3 +64,44 @@ def test_render_follows_the_project_trajectory(gallop, capsys):
     doc["animation"]["individuals"] = {"nobody": {}}
     with pytest.raises(Exception, match="no snapshot has this id"):
         parse_project(doc, gallop)
+
+
+def test_anchored_walkers_cover_their_stride_and_pick_the_direction(gallop, capsys):
+    import json
+    from dataclasses import replace
+
+    from zoopraxis.io import Animation, Motion, load_project, save_project
+    from zoopraxis.rendering import _library, anchored_loop, played
+    from zoopraxis.still import Trajectory
+
+    assert played(("a", "b", "c", "d"), True) == ("a", "d", "c", "b") and played(("a", "b"), True) == ("a", "b")
+    save_project(replace(load_project(gallop), cycle="full"))  # a half cycle's ping-pong reads the same both ways
+    assert main(["refine", str(gallop)]) == 0
+    doc, library = _library(gallop)
+    motion = json.loads((gallop / "out" / "motion.json").read_text())
+    ref = doc["reference"]
+    loop = tuple(motion["sequences"][ref]["loop"])
+    placement = np.asarray(doc["snapshots"][ref]["rest"])
+    right = Trajectory.from_points([(0.0, 150.0), (1000.0, 150.0)])
+    left = Trajectory.from_points([(1000.0, 150.0), (0.0, 150.0)])
+    cache = {}
+    to_right, track = anchored_loop(library, loop, right, 0.0, placement, cache)
+    to_left, _ = anchored_loop(library, loop, left, 0.0, placement, cache)
+    assert to_right[0] == to_left[0] == loop[0] and to_right != to_left  # one of the two is played backwards
+    stride = track.stride * track.scale(placement)
+    assert stride > 20
+    # one whole cycle later: one stride further along the trajectory, whatever the rate
+    from zoopraxis.still import Individual
+
+    horse = Individual(ref, loop=to_right, placement=placement, rate=2.0, trajectory=right, anchor=track)
+    moved = horse.transform_at(0.75)[:, 2] - horse.transform_at(0.25)[:, 2]
+    assert np.allclose(moved, [stride, 0.0], atol=1e-6)
+    half = horse.transform_at(0.5)[0, 2] - horse.transform_at(0.25)[0, 2]
+    assert 0 < half < stride  # and on the way, monotone
+    # the render runs with anchored feet
+    walk = Motion(trajectory=((0.0, 150.0), (1000.0, 150.0)), anchor=True, offset=100.0)
+    save_project(replace(load_project(gallop), animation=Animation(fps=10, seconds=0.5, rate=1.0, blur=1,
+                                                                   individuals={ref: walk})))
+    assert main(["render", str(gallop), "--format", "apng"]) == 0
+    frames, _ = read_animation(gallop / "out" / "animation.apng")
+    assert len(frames) == 5 and min(np.abs(a.astype(int) - b.astype(int)).mean() for a, b in zip(frames, frames[1:])) > 0

@@ -391,7 +391,7 @@ def render(
 @app.command()
 def demo(
     out: Path = typer.Option(Path("demo-out"), help="Folder for the results."),
-    seconds: float = typer.Option(4.0, help="Length of the clip."),
+    seconds: float = typer.Option(6.0, help="Length of the clip."),
 ) -> None:
     """The still-picture pipeline end to end on the sample inside the package: a herd
     composed from Muybridge's gallop photographs (public domain) over a painted landscape,

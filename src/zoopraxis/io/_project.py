@@ -102,6 +102,9 @@ class Motion:
         Motion cycles per second; None: the animation's.
     follow : bool
         Turn with the path's heading.
+    anchor : bool
+        Walkers: the feet on the ground stay planted and the distance travelled follows
+        them (``speed`` is then unused; the stride and ``rate`` decide it).
     """
 
     trajectory: tuple[tuple[float, float], ...] | None = None
@@ -112,11 +115,12 @@ class Motion:
     offset: float = 0.0
     rate: float | None = None
     follow: bool = False
+    anchor: bool = False
 
     def to_json(self) -> dict:
         return {"trajectory": None if self.trajectory is None else [list(p) for p in self.trajectory],
                 "smooth": self.smooth, "closed": self.closed, "end": self.end, "speed": self.speed,
-                "offset": self.offset, "rate": self.rate, "follow": self.follow}
+                "offset": self.offset, "rate": self.rate, "follow": self.follow, "anchor": self.anchor}
 
 
 @dataclass(frozen=True)
@@ -132,6 +136,10 @@ class Animation:
         Motion-blur samples per individual and frame (1: none).
     shutter : float
         Shutter interval as a fraction of the frame interval.
+    reverse : bool
+        Play the motion cycle backwards: ordering finds the cycle, not which way it runs
+        in time; set this when the animals move backwards. Individuals with anchored feet
+        need not: their feet decide.
     individuals : dict of id to Motion
     """
 
@@ -140,11 +148,12 @@ class Animation:
     rate: float = 1.0
     blur: int = 5
     shutter: float = 0.5
+    reverse: bool = False
     individuals: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
         return {"fps": self.fps, "seconds": self.seconds, "rate": self.rate, "blur": self.blur, "shutter": self.shutter,
-                "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
+                "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
 
 
 ENDS = ("stop", "return", "wrap")
@@ -356,7 +365,7 @@ def _positive(r: _Reader, value, where: str, *, zero: bool = False) -> float:
 
 def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
     w = "animation"
-    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "individuals"})
+    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "reverse", "individuals"})
     base = Animation()
     blur = r.typed(raw.get("blur", base.blur), f"{w}.blur", int, "an integer")
     if blur < 1:
@@ -369,7 +378,7 @@ def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
         where = f"{w}.individuals.{sid}"
         if sid not in ids:
             r.fail(where, "no snapshot has this id")
-        r.obj(m, where, set(), {"trajectory", "smooth", "closed", "end", "speed", "offset", "rate", "follow"})
+        r.obj(m, where, set(), {"trajectory", "smooth", "closed", "end", "speed", "offset", "rate", "follow", "anchor"})
         traj = m.get("trajectory")
         if traj is not None:
             traj = r.points(traj, f"{where}.trajectory")
@@ -388,11 +397,14 @@ def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
             offset=r.number(m.get("offset", 0.0), f"{where}.offset"),
             rate=None if rate is None else _positive(r, rate, f"{where}.rate", zero=True),
             follow=r.typed(m.get("follow", False), f"{where}.follow", bool, "true or false"),
+            anchor=r.typed(m.get("anchor", False), f"{where}.anchor", bool, "true or false"),
         )
     return Animation(fps=_positive(r, raw.get("fps", base.fps), f"{w}.fps"),
                      seconds=_positive(r, raw.get("seconds", base.seconds), f"{w}.seconds"),
                      rate=_positive(r, raw.get("rate", base.rate), f"{w}.rate", zero=True),
-                     blur=blur, shutter=shutter, individuals=individuals)
+                     blur=blur, shutter=shutter,
+                     reverse=r.typed(raw.get("reverse", False), f"{w}.reverse", bool, "true or false"),
+                     individuals=individuals)
 
 
 def _region(r: _Reader, raw, where: str, ids: set[str]) -> Region | None:

@@ -1,6 +1,6 @@
 """The still-picture pipeline's image stages: box proposals, extraction, consistency
-refinement, background inpainting, trajectories, animation (compositing, depth, motion
-blur) and, later, foot anchoring.
+refinement, background inpainting, trajectories, foot anchoring, animation (compositing,
+depth, motion blur).
 
 Conventions: pictures are RGB float32 in [0, 1] indexed ``[row, col]``; boxes and strokes
 are ``(x, y)`` pixels.
@@ -14,6 +14,7 @@ from zoopraxis.still._extract import (
     extract_many,
     soft_alpha,
 )
+from zoopraxis.still._anchor import AnchorTrack, Feet, find_feet
 from zoopraxis.still._animate import Individual, PoseLibrary, feet_y, render_frame
 from zoopraxis.still._appearance import region_mask, transfer
 from zoopraxis.still._inpaint import exemplar_offsets, inpaint
@@ -24,7 +25,7 @@ from zoopraxis.still._strokes import assign_strokes
 from zoopraxis.still._trajectory import Trajectory
 from zoopraxis.still._proposals import BackgroundModel, Proposal, ProposalConfig, mask_box, propose_boxes
 
-__all__ = ["BackgroundModel", "ExtractConfig", "Extraction", "Individual", "PoseLibrary", "Proposal", "ProposalConfig",
+__all__ = ["AnchorTrack", "Feet", "find_feet", "BackgroundModel", "ExtractConfig", "Extraction", "Individual", "PoseLibrary", "Proposal", "ProposalConfig",
            "RefineConfig", "Trajectory", "feet_y", "render_frame",
            "Refined", "Regression", "SnapshotCrop", "anisotropy", "apply_affine", "assign_strokes", "auto_stable", "check_box",
            "exemplar_offsets", "inpaint",

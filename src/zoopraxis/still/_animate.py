@@ -29,6 +29,7 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError
+from zoopraxis.still._anchor import AnchorTrack
 from zoopraxis.still._pose import apply_affine
 from zoopraxis.still._refine import Refined
 from zoopraxis.still._trajectory import Trajectory
@@ -113,6 +114,10 @@ class Individual:
     offset : float
         Pixels along the trajectory where the individual stands at rest (its placement); it
         moves on from there.
+    anchor : AnchorTrack or None
+        Foot anchoring (:class:`zoopraxis.still.AnchorTrack` of ``loop``): the distance along
+        the trajectory follows the planted feet, not ``speed`` (it stands still during the
+        lead-in).
     """
 
     id: str
@@ -125,6 +130,7 @@ class Individual:
     follow: bool = False
     start: float = 0.0
     offset: float = 0.0
+    anchor: AnchorTrack | None = None
 
     def __post_init__(self) -> None:
         if not self.loop:
@@ -147,9 +153,13 @@ class Individual:
         """Canvas to picture at time ``t``: the rest placement, moved along the trajectory by
         the distance travelled (and turned with it when ``follow``)."""
         m = np.asarray(self.placement, dtype=np.float64).copy()
-        if self.trajectory is None or self.speed == 0:
+        if self.trajectory is None or (self.speed == 0 and self.anchor is None):
             return m
-        d = self.offset + self.speed * (t + self.start)
+        if self.anchor is not None:
+            u = (t + self.start) * self.rate * len(self.loop) - len(self.lead_in)
+            d = self.offset + self.anchor.distance(max(u, 0.0)) * self.anchor.scale(m)
+        else:
+            d = self.offset + self.speed * (t + self.start)
         shift = self.trajectory.position(d) - self.trajectory.position(self.offset)
         if self.follow:
             angle = float(self.trajectory.heading(d) - self.trajectory.heading(self.offset))

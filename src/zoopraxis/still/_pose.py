@@ -20,7 +20,7 @@ from matplotlib.path import Path as PolygonPath
 
 from zoopraxis.errors import ConfigError
 
-POSE_MODELS = ("affine", "similarity", "scale", "none")
+POSE_MODELS = ("affine", "similarity", "scale", "shift", "none")
 #: What :func:`pose_affines` takes: the models, or ``"auto"``.
 POSE_CHOICES = ("auto",) + POSE_MODELS
 
@@ -43,7 +43,8 @@ def fit_affine(src: np.ndarray, dst: np.ndarray, *, model: str = "affine", weigh
 
     ``model`` is ``"affine"`` (6 parameters, the paper's), ``"similarity"`` (rotation,
     uniform scale and shift, without reflection: Umeyama 1991), ``"scale"`` (uniform scale
-    and shift, no turn) or ``"none"`` (identity).
+    and shift, no turn), ``"shift"`` (the centroids brought together) or ``"none"``
+    (identity).
 
     Raises
     ------
@@ -62,7 +63,9 @@ def fit_affine(src: np.ndarray, dst: np.ndarray, *, model: str = "affine", weigh
     w = w / w.sum()
     ms, md = w @ src, w @ dst
     cs, cd = src - ms, dst - md
-    if model == "scale":
+    if model == "shift":
+        lin = np.eye(2)
+    elif model == "scale":
         var = float(w @ (cs**2).sum(1))
         if var <= 1e-12:
             raise ConfigError(f"{name}: the stable points coincide")
@@ -114,6 +117,8 @@ def auto_stable(tracks: np.ndarray, reference: int, *, fraction: float = 0.4, mo
 #: mismatched points, and the next simpler model is tried.
 MAX_ANISOTROPY = 1.25
 MAX_TURN = 15.0
+#: ... or changes its size more than this either way.
+MAX_SIZE = 3.0
 
 
 def anisotropy(a: np.ndarray) -> float:
@@ -136,8 +141,9 @@ def pose_affines(tracks: np.ndarray, reference: int, stable: np.ndarray, *, mode
     and the model each one used.
 
     ``model="auto"`` tries an affine map, then a similarity, then a uniform scale, and keeps
-    the first that stretches one direction at most :data:`MAX_ANISOTROPY` times the other
-    and turns the snapshot by at most :data:`MAX_TURN` degrees. On a flock of birds in
+    the first that stretches one direction at most :data:`MAX_ANISOTROPY` times the other,
+    turns the snapshot by at most :data:`MAX_TURN` degrees and changes its size at most
+    :data:`MAX_SIZE` times; failing all, the centroids are brought together (``"shift"``). On a flock of birds in
     different wing phases (a real illustration), the affine fits stretched some birds 2 to
     7 times more in one direction than the other and the similarities turned the last ones
     by 30 degrees, though every bird in the picture flies level: correspondences between
@@ -150,9 +156,11 @@ def pose_affines(tracks: np.ndarray, reference: int, stable: np.ndarray, *, mode
         if k == reference:
             out[k], how = np.hstack([np.eye(2), np.zeros((2, 1))]), "identity"
         elif model == "auto":
-            for how in ("affine", "similarity", "scale"):
+            for how in ("affine", "similarity", "scale", "shift"):
                 out[k] = fit_affine(pts[stable], tracks[reference][stable], model=how, name=label)
-                if anisotropy(out[k]) <= MAX_ANISOTROPY and abs(turn(out[k])) <= MAX_TURN:
+                size = np.sqrt(abs(np.linalg.det(out[k][:, :2])))
+                if (anisotropy(out[k]) <= MAX_ANISOTROPY and abs(turn(out[k])) <= MAX_TURN
+                        and 1 / MAX_SIZE <= size <= MAX_SIZE):
                     break
         else:
             out[k], how = fit_affine(pts[stable], tracks[reference][stable], model=model, name=label), model
