@@ -132,23 +132,34 @@ def background_of(rgb: np.ndarray, animated: list[np.ndarray], others: list[np.n
     return inpaint(np.asarray(rgb, np.float32), hole, method=method, source=source).astype(np.float32)
 
 
-def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings: RenderSettings = RenderSettings(),
-                   out: str | os.PathLike | None = None, progress=None, sizes: dict | None = None) -> list[Path]:
-    """Render a project's picture and write ``out/animation.<format>`` for each format.
+@dataclass(frozen=True)
+class Scene:
+    """What a project's render needs: the background, the individuals, their poses and the
+    timing (``animation`` with the overrides applied)."""
 
-    ``sizes`` maps a format to its own ``(width, height)`` (e.g. a smaller GIF beside a
-    full-size MP4); the frames are rendered once.
+    background: np.ndarray
+    individuals: list
+    library: PoseLibrary
+    animation: Animation
+    root: Path
+
+    def frame(self, t: float) -> np.ndarray:
+        """The RGB ``uint8`` frame at time ``t``."""
+        a = self.animation
+        return render_frame(self.background, self.individuals, self.library, t, fps=a.fps,
+                            blur_samples=a.blur, shutter=a.shutter)
+
+
+def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSettings()) -> Scene:
+    """Everything :func:`render_project` renders from: the refined snapshots (refining
+    first when they are missing), every individual of the reference's picture with its
+    motion sequence, trajectory and anchor track, and the inpainted background.
 
     Raises
     ------
-    ConfigError
-        An unknown format, bad settings.
     InputFileError
         A broken project or refined folder.
     """
-    unknown = sorted(set(formats) - set(FORMATS))
-    if unknown:
-        raise ConfigError(f"render: unknown format {unknown[0]!r} (expected {', '.join(FORMATS)})")
     project = load_project(root)
     anim = settings.over(project.animation)
     doc, library = _library(project.root)
@@ -169,24 +180,46 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
         placement = np.asarray(doc["snapshots"][sid]["rest"], np.float64)
         track = None
         if m is not None and m.anchor and path is not None:  # the feet say which way the cycle runs
-            loop, track = anchored_loop(library, played(loop, anim.reverse), path, m.offset, placement, tracks)
+            loop, track = anchored_loop(library, loop, path, m.offset, placement, tracks)
         individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=rate, trajectory=path,
                                       speed=0.0 if m is None else m.speed, offset=0.0 if m is None else m.offset,
                                       follow=False if m is None else m.follow, anchor=track, placement=placement))
     masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
              if s.image == ref.image and (project.root / s.mask).is_file()}
     background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])
+    return Scene(background, individuals, library, anim, project.root)
+
+
+def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings: RenderSettings = RenderSettings(),
+                   out: str | os.PathLike | None = None, progress=None, sizes: dict | None = None) -> list[Path]:
+    """Render a project's picture (:func:`prepare_scene`) and write
+    ``out/animation.<format>`` for each format.
+
+    ``sizes`` maps a format to its own ``(width, height)`` (e.g. a smaller GIF beside a
+    full-size MP4); the frames are rendered once.
+
+    Raises
+    ------
+    ConfigError
+        An unknown format, bad settings.
+    InputFileError
+        A broken project or refined folder.
+    """
+    unknown = sorted(set(formats) - set(FORMATS))
+    if unknown:
+        raise ConfigError(f"render: unknown format {unknown[0]!r} (expected {', '.join(FORMATS)})")
+    scene = prepare_scene(root, settings)
+    anim = scene.animation
     n = max(1, int(round(anim.seconds * anim.fps)))
     frames = []
     for k in range(n):
-        frame = render_frame(background, individuals, library, k / anim.fps, fps=anim.fps,
-                             blur_samples=anim.blur, shutter=anim.shutter)
+        frame = scene.frame(k / anim.fps)
         if settings.size is not None:
             frame = cv2.resize(frame, settings.size, interpolation=cv2.INTER_AREA)
         frames.append(frame)
         if progress is not None:
             progress(k + 1, n)
-    folder = Path(out) if out is not None else project.root / "out"
+    folder = Path(out) if out is not None else scene.root / "out"
     written = []
     for fmt in formats:
         path = folder / f"animation{SUFFIX[fmt]}" if fmt != "png" else folder / "frames"

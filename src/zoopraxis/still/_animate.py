@@ -62,6 +62,7 @@ class PoseLibrary:
         self.smoothing = smoothing
         self.step = step
         self._morphs: dict[tuple[str, str], Morph] = {}
+        self._premultiplied: dict[str, np.ndarray] = {}
 
     @classmethod
     def from_refined(cls, refined: Refined, **options) -> "PoseLibrary":
@@ -71,20 +72,25 @@ class PoseLibrary:
     def shape(self) -> tuple[int, int]:
         return next(iter(self.pictures.values())).shape[:2]
 
-    def pose(self, a: str, b: str, t: float) -> np.ndarray:
-        """The in-between of snapshots ``a`` and ``b`` at ``t`` in [0, 1)."""
+    def pose(self, a: str, b: str, t: float, *, premultiplied: bool = False) -> np.ndarray:
+        """The in-between of snapshots ``a`` and ``b`` at ``t`` in [0, 1): RGBA ``uint8``,
+        or with ``premultiplied`` float32 in premultiplied colour (for compositing; the
+        snapshots themselves are converted once and kept)."""
         for sid in (a, b):
             if sid not in self.pictures:
                 raise ConfigError(f"pose library: no refined snapshot {sid!r}")
-        if t <= 1e-6 or a == b:
-            return self.pictures[a]
-        if t >= 1 - 1e-6:
-            return self.pictures[b]
+        if t <= 1e-6 or a == b or t >= 1 - 1e-6:
+            sid = a if t < 0.5 or a == b else b
+            if not premultiplied:
+                return self.pictures[sid]
+            if sid not in self._premultiplied:
+                self._premultiplied[sid] = premultiply(self.pictures[sid])
+            return self._premultiplied[sid]
         key = (a, b)
         if key not in self._morphs:
             self._morphs[key] = Morph(self.pictures[a], self.pictures[b], pairs=(self.points[a], self.points[b]),
                                       smoothing=self.smoothing, step=self.step, names=(a, b))
-        return self._morphs[key].at(t)
+        return self._morphs[key].at(t, premultiplied=premultiplied)
 
 
 @dataclass(frozen=True)
@@ -186,11 +192,11 @@ def feet_y(rgba: np.ndarray, transform: np.ndarray) -> float:
     return float(apply_affine(transform, box)[:, 1].max()) if len(box) else -np.inf
 
 
-def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray]) -> None:
-    """Lay a premultiplied float32 sprite over ``frame`` (premultiplied RGBA float32, in
-    place), averaged over the transforms (one, or several for motion blur)."""
+def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray], box: np.ndarray | None = None) -> None:
+    """Lay a premultiplied float32 RGBA sprite over ``frame`` (opaque RGB float32 in 0-255,
+    in place), averaged over the transforms (one, or several for motion blur)."""
     h, w = frame.shape[:2]
-    box = _sprite_box(sprite)
+    box = _sprite_box(sprite) if box is None else box
     if not len(box):
         return
     corners = np.vstack([apply_affine(m, box) for m in transforms])
@@ -208,7 +214,7 @@ def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray]
     acc /= len(transforms)
     roi = frame[y0:y1, x0:x1]
     roi *= 1.0 - acc[..., 3:4] / 255.0
-    roi += acc
+    roi += acc[..., :3]
 
 
 def render_frame(background: np.ndarray, individuals: Sequence[Individual], library: PoseLibrary, t: float, *,
@@ -231,16 +237,18 @@ def render_frame(background: np.ndarray, individuals: Sequence[Individual], libr
     if blur_samples < 1 or not 0 <= shutter <= 1 or fps <= 0:
         raise ConfigError(f"render: expected blur_samples >= 1, shutter in [0, 1] and fps > 0, "
                           f"got {blur_samples}, {shutter}, {fps}")
-    frame = np.dstack([np.asarray(background, np.float32) * 255.0, np.full(background.shape[:2], 255.0, np.float32)])
+    frame = np.multiply(np.asarray(background, np.float32), 255.0, dtype=np.float32)  # opaque: RGB is enough
     laid = []
     for ind in individuals:
-        sprite = library.pose(*ind.pose_at(t))
+        sprite = library.pose(*ind.pose_at(t), premultiplied=True)
         if blur_samples == 1 or shutter == 0:
             transforms = [ind.transform_at(t)]
         else:
             offsets = (np.linspace(0.0, 1.0, blur_samples) - 0.5) * shutter / fps
             transforms = [ind.transform_at(t + dt) for dt in offsets]
-        laid.append((feet_y(sprite, transforms[len(transforms) // 2]), sprite, transforms))
-    for _, sprite, transforms in sorted(laid, key=lambda item: item[0]):
-        _lay(frame, premultiply(sprite), transforms)
-    return np.clip(np.round(frame[..., :3]), 0, 255).astype(np.uint8)
+        box = _sprite_box(sprite)
+        depth = float(apply_affine(transforms[len(transforms) // 2], box)[:, 1].max()) if len(box) else -np.inf
+        laid.append((depth, sprite, transforms, box))
+    for _, sprite, transforms, box in sorted(laid, key=lambda item: item[0]):
+        _lay(frame, sprite, transforms, box)
+    return cv2.convertScaleAbs(frame)  # rounds and saturates

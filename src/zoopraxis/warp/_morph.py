@@ -102,10 +102,11 @@ class Morph:
         self._sources = np.hstack([np.vstack([self.pairs[0], anchors]), np.vstack([self.pairs[1], anchors])])
         self._a, self._b = premultiply(src), premultiply(dst)
 
-    def at(self, t: float) -> np.ndarray:
+    def at(self, t: float, *, premultiplied: bool = False) -> np.ndarray:
         """The in-between at ``t`` (0 < t < 1): both pictures warped so that their paired
         points land on ``(1 - t) a + t b``, blended ``1 - t`` and ``t`` in premultiplied
-        colour. Same size and dtype as the pictures.
+        colour. Same size and dtype as the pictures; with ``premultiplied``, float32 in
+        premultiplied colour (:func:`zoopraxis.warp.premultiply`'s scale), for compositing.
 
         Raises
         ------
@@ -120,7 +121,8 @@ class Morph:
         (map_a, map_b), _ = grid_map(both, self.shape, step=self.step, check=False)
         wa = remap(self._a, map_a)
         wb = remap(self._b, map_b)
-        return unpremultiply(cv2.addWeighted(wa, 1 - t, wb, t, 0.0), self.dtype)
+        blend = cv2.addWeighted(wa, 1 - t, wb, t, 0.0)
+        return blend if premultiplied else unpremultiply(blend, self.dtype)
 
 
 def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points: int = 100,
