@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
+from zoopraxis.fingerprints import order_inputs, refine_inputs
 from zoopraxis.io import Project, atomic_write_bytes, atomic_write_json, load_project, read_mask, read_picture
 from zoopraxis.still import ExtractConfig, RefineConfig, Refined, SnapshotCrop, mask_box, refine_sequence, soft_alpha
 from zoopraxis.still.files import encode_png
@@ -95,7 +96,7 @@ def _motion(project: Project) -> tuple[dict, bool]:
     from zoopraxis.pipeline import order_folder
 
     result, _ = order_folder(project.root)
-    motion = result.to_json()
+    motion = {**result.to_json(), "inputs": order_inputs(project)}
     atomic_write_json(path, motion)
     return motion, True
 
@@ -194,7 +195,7 @@ def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConf
     sheet = refine_sheet({"found": as_found(raw, refined), "pose": posed, "refined": refined.pictures}, refined.ids)
     files[folder / "sheet.png"] = encode_png(sheet)
     files[folder / "trajectories.png"] = trajectory_png(posed, refined)
-    doc = refinement_json(refined, motion, config)
+    doc = {**refinement_json(refined, motion, config), "inputs": refine_inputs(project, motion)}
     for path, data in files.items():
         atomic_write_bytes(path, data)
     atomic_write_json(folder / "refined.json", doc)

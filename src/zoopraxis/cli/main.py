@@ -95,7 +95,13 @@ def order(
         from zoopraxis.viz import render_graph_png
 
         png = render_graph_png(result, masks)
-    atomic_write_json(json_out, result.to_json())
+    doc = result.to_json()
+    if is_project(source):  # what it was made from, for zoopraxis animate
+        from zoopraxis.fingerprints import order_inputs
+        from zoopraxis.io import load_project
+
+        doc["inputs"] = order_inputs(load_project(source))
+    atomic_write_json(json_out, doc)
     if png is not None:
         atomic_write_bytes(plot, png)
     _summary(result, json_out, plot)
@@ -386,6 +392,36 @@ def render(
         written = render_project(project, formats, settings=settings, out=out, progress=progress)
     for path in written:
         typer.echo(f"wrote: {path}")
+
+
+@app.command()
+def animate(
+    project: Path = typer.Argument(..., help="A project folder."),
+    format: str = typer.Option("gif,mp4", "--format", help="Comma-separated: gif, mp4, webp, apng, png, sheet."),
+) -> None:
+    """Run every stage of PROJECT that is out of date (extract, order, refine), then render.
+
+    Each stage records what it was made from and runs again only when that changed (a box,
+    a stroke, a mask, the cycle type, the regions); the render always runs.
+
+    Example: zoopraxis animate examples/flock
+    """
+    from zoopraxis.animate import animate_project
+
+    formats = [f.strip() for f in format.split(",") if f.strip()]
+    with typer.progressbar(length=100, label="rendering", file=sys.stderr) as bar:
+        state = {"shown": 0}
+
+        def progress(done, n):
+            now = int(100 * done / n)
+            bar.update(now - state["shown"])
+            state["shown"] = now
+
+        result = animate_project(project, formats, progress=progress)
+    typer.echo(f"ran:        {' '.join(result.ran)}")
+    typer.echo(f"up to date: {' '.join(result.fresh) or '-'}")
+    for path in result.files:
+        typer.echo(f"wrote:      {path}")
 
 
 @app.command()

@@ -1,0 +1,77 @@
+"""``zoopraxis animate PROJECT``: every stage that is out of date, then the render.
+
+Each stage's output records a fingerprint of what it was made from, and the stage runs
+again only when that changed:
+
+- extract: per snapshot, its picture, box, strokes and brush (``out/extract.json``; see
+  :func:`zoopraxis.pipeline.extract_project`);
+- order: the masks of the snapshots that take part, the cycle type, the seed and the
+  auxiliary contours (``inputs`` in ``out/motion.json``);
+- refine: the motion path, those masks, the stable and appearance regions (``inputs`` in
+  ``out/refined/refined.json``);
+- render: always (it is the product, and the settings are cheap to change).
+
+The fingerprints are :mod:`zoopraxis.fingerprints`; ``zoopraxis order`` and ``zoopraxis
+refine`` record them too.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from zoopraxis.fingerprints import order_inputs, refine_inputs
+from zoopraxis.io import atomic_write_json, load_project
+
+
+@dataclass(frozen=True)
+class Animated:
+    """What :func:`animate_project` ran (``ran``) and left alone (``fresh``), and the files
+    written by the render."""
+
+    ran: tuple[str, ...]
+    fresh: tuple[str, ...]
+    files: tuple[Path, ...]
+
+
+def _read(path: Path) -> dict | None:
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
+def animate_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings=None, progress=None) -> Animated:
+    """Run the stages of a project that are out of date (extract, order, refine), then
+    render. Raises what the stages raise."""
+    from zoopraxis.pipeline import extract_project, order_folder
+    from zoopraxis.refinement import refine_project
+    from zoopraxis.rendering import RenderSettings, render_project
+
+    ran, fresh = [], []
+    done = extract_project(root)
+    (ran if done.done else fresh).append("extract")
+    project = load_project(root)
+    motion_path = project.root / "out" / "motion.json"
+    motion = _read(motion_path)
+    key = order_inputs(project)
+    if motion is None or motion.get("inputs") != key:
+        result, _ = order_folder(project.root)
+        motion = {**result.to_json(), "inputs": key}
+        atomic_write_json(motion_path, motion)
+        ran.append("order")
+    else:
+        fresh.append("order")
+    refined_path = project.root / "out" / "refined" / "refined.json"
+    refined = _read(refined_path)
+    key = refine_inputs(project, motion)
+    if refined is None or refined.get("inputs") != key:
+        refine_project(project.root)  # records the same inputs
+        ran.append("refine")
+    else:
+        fresh.append("refine")
+    files = render_project(project.root, formats, settings=settings or RenderSettings(), progress=progress)
+    ran.append("render")
+    return Animated(tuple(ran), tuple(fresh), tuple(files))

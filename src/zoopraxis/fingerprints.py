@@ -1,0 +1,39 @@
+"""Fingerprints of what a stage reads, recorded in what it writes (``inputs``), so that
+``zoopraxis animate`` runs a stage again only when they changed: SHA-256 digests of the
+bytes and settings involved.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+from zoopraxis.io import Project
+
+
+def _digest(parts) -> str:
+    h = hashlib.sha256()
+    for part in parts:
+        h.update(part if isinstance(part, bytes) else json.dumps(part, sort_keys=True).encode())
+        h.update(b"\0")
+    return h.hexdigest()[:32]
+
+
+def order_inputs(project: Project) -> str:
+    """Fingerprint of what ordering reads."""
+    parts = [project.cycle, project.seed, project.auxiliary]
+    for s in sorted(project.snapshots, key=lambda s: s.id):
+        if not s.excluded and (project.root / s.mask).is_file():
+            parts += [s.id, (project.root / s.mask).read_bytes()]
+    return _digest(parts)
+
+
+def refine_inputs(project: Project, motion: dict) -> str:
+    """Fingerprint of what refinement reads."""
+    regions = [None if r is None else r.to_json() for r in (project.stable_region, project.appearance_regions)]
+    parts = [motion.get("order"), motion.get("tree"), regions]
+    for sid in motion.get("snapshots", []):
+        mask = project.root / "masks" / f"{sid}.png"
+        if mask.is_file():
+            parts += [sid, mask.read_bytes()]
+    return _digest(parts)
