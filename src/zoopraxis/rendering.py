@@ -183,7 +183,8 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
             loop, track = anchored_loop(library, loop, path, m.offset, placement, tracks)
         individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=rate, trajectory=path,
                                       speed=0.0 if m is None else m.speed, offset=0.0 if m is None else m.offset,
-                                      follow=False if m is None else m.follow, anchor=track, placement=placement))
+                                      follow=False if m is None else m.follow, anchor=track, placement=placement,
+                                      coat=anim.coat))
     masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
              if s.image == ref.image and (project.root / s.mask).is_file()}
     background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])

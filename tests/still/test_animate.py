@@ -102,3 +102,17 @@ def test_motion_blur_smears_along_the_motion_only():
     assert blurred[..., 0].sum() == pytest.approx(sharp[..., 0].sum(), rel=0.03)  # the same ink, spread
     with pytest.raises(ConfigError):
         render_frame(bg, [ind], lib, 0.0, blur_samples=0)
+
+
+def test_own_coat_keeps_the_individuals_colour_in_the_other_shape():
+    lib = _library()  # a: small red disc, b: large blue disc, 40 corresponding points each
+    bg = np.zeros((H, W, 3), np.float32)
+    red = Individual("a", loop=("b", "a"), placement=IDENTITY, coat="own")
+    f = render_frame(bg, [red], lib, 0.0)  # the pose of b: a large disc, in a's red
+    shape = lib.pictures["b"][..., 3] > 127
+    assert mask_iou(f.max(-1) > 100, shape) > 0.9
+    assert f[shape][:, 0].mean() > 200 and f[shape][:, 2].mean() < 30
+    morphed = render_frame(bg, [Individual("a", loop=("b", "a"), placement=IDENTITY)], lib, 0.0)
+    assert morphed[shape][:, 2].mean() > 200  # the paper's morph shows b itself
+    with pytest.raises(ConfigError, match="coat"):
+        Individual("a", loop=("a",), placement=IDENTITY, coat="fur")

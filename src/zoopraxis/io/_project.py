@@ -136,6 +136,9 @@ class Animation:
         Motion-blur samples per individual and frame (1: none).
     shutter : float
         Shutter interval as a fraction of the frame interval.
+    coat : {"morph", "own"}
+        ``"morph"``: every pose is a morph of the snapshots (the paper); ``"own"``: each
+        animal's own picture warped into the poses' shapes, so each keeps its coat.
     reverse : bool
         Play the motion cycle backwards: ordering finds the cycle, not which way it runs
         in time; set this when the animals move backwards. Individuals with anchored feet
@@ -148,12 +151,13 @@ class Animation:
     rate: float = 1.0
     blur: int = 5
     shutter: float = 0.5
+    coat: str = "morph"
     reverse: bool = False
     individuals: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
         return {"fps": self.fps, "seconds": self.seconds, "rate": self.rate, "blur": self.blur, "shutter": self.shutter,
-                "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
+                "coat": self.coat, "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
 
 
 ENDS = ("stop", "return", "wrap")
@@ -365,7 +369,10 @@ def _positive(r: _Reader, value, where: str, *, zero: bool = False) -> float:
 
 def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
     w = "animation"
-    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "reverse", "individuals"})
+    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "coat", "reverse", "individuals"})
+    coat = r.typed(raw.get("coat", "morph"), f"{w}.coat", str, "a string")
+    if coat not in ("morph", "own"):
+        r.fail(f"{w}.coat", f"expected morph or own, got {coat!r}")
     base = Animation()
     blur = r.typed(raw.get("blur", base.blur), f"{w}.blur", int, "an integer")
     if blur < 1:
@@ -402,7 +409,7 @@ def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
     return Animation(fps=_positive(r, raw.get("fps", base.fps), f"{w}.fps"),
                      seconds=_positive(r, raw.get("seconds", base.seconds), f"{w}.seconds"),
                      rate=_positive(r, raw.get("rate", base.rate), f"{w}.rate", zero=True),
-                     blur=blur, shutter=shutter,
+                     blur=blur, shutter=shutter, coat=coat,
                      reverse=r.typed(raw.get("reverse", False), f"{w}.reverse", bool, "true or false"),
                      individuals=individuals)
 

@@ -33,7 +33,10 @@ from zoopraxis.still._anchor import AnchorTrack
 from zoopraxis.still._pose import apply_affine
 from zoopraxis.still._refine import Refined
 from zoopraxis.still._trajectory import Trajectory
-from zoopraxis.warp import Morph, premultiply
+from zoopraxis.warp import Morph, ThinPlateSpline, frame_anchors, grid_map, premultiply, remap
+
+
+COATS = ("morph", "own")
 
 
 class PoseLibrary:
@@ -92,6 +95,27 @@ class PoseLibrary:
                                       smoothing=self.smoothing, step=self.step, names=(a, b))
         return self._morphs[key].at(t, premultiplied=premultiplied)
 
+    def _premul(self, sid: str) -> np.ndarray:
+        if sid not in self._premultiplied:
+            self._premultiplied[sid] = premultiply(self.pictures[sid])
+        return self._premultiplied[sid]
+
+    def shaped(self, own: str, a: str, b: str, t: float) -> np.ndarray:
+        """Snapshot ``own``'s picture warped into the shape of the in-between of ``a`` and
+        ``b`` at ``t`` (their corresponding points interpolated): the pose of the motion
+        with the individual's own coat, no cross-dissolve. Premultiplied float32."""
+        for sid in (own, a, b):
+            if sid not in self.pictures:
+                raise ConfigError(f"pose library: no refined snapshot {sid!r}")
+        target = (1 - t) * self.points[a] + t * self.points[b]
+        if own == a and t <= 1e-6:
+            return self._premul(own)
+        anchors = frame_anchors(self.shape)
+        warp = ThinPlateSpline.fit(np.vstack([target, anchors]), np.vstack([self.points[own], anchors]),
+                                   smoothing=self.smoothing)
+        (xy,), _ = grid_map(warp, self.shape, step=self.step, check=False)
+        return remap(self._premul(own), xy)
+
 
 @dataclass(frozen=True)
 class Individual:
@@ -120,6 +144,11 @@ class Individual:
     offset : float
         Pixels along the trajectory where the individual stands at rest (its placement); it
         moves on from there.
+    coat : {"morph", "own"}
+        ``"morph"`` (the paper): the poses are morphs of the snapshots, each with its own
+        appearance (made consistent by the appearance step). ``"own"``: the individual's
+        own picture warped into each pose's shape, so in a herd of different colours every
+        animal keeps its coat (and no cross-dissolve ghosts its legs).
     anchor : AnchorTrack or None
         Foot anchoring (:class:`zoopraxis.still.AnchorTrack` of ``loop``): the distance along
         the trajectory follows the planted feet, not ``speed`` (it stands still during the
@@ -137,12 +166,15 @@ class Individual:
     start: float = 0.0
     offset: float = 0.0
     anchor: AnchorTrack | None = None
+    coat: str = "morph"
 
     def __post_init__(self) -> None:
         if not self.loop:
             raise ConfigError(f"individual {self.id}: an empty motion loop")
         if not np.isfinite(self.rate) or self.rate < 0:
             raise ConfigError(f"individual {self.id}: rate must be >= 0 cycles a second, got {self.rate}")
+        if self.coat not in COATS:
+            raise ConfigError(f"individual {self.id}: coat must be one of {', '.join(COATS)}, got {self.coat!r}")
 
     def pose_at(self, t: float) -> tuple[str, str, float]:
         """``(a, b, s)``: the individual shows the in-between of ``a`` and ``b`` at ``s``."""
@@ -240,7 +272,8 @@ def render_frame(background: np.ndarray, individuals: Sequence[Individual], libr
     frame = np.multiply(np.asarray(background, np.float32), 255.0, dtype=np.float32)  # opaque: RGB is enough
     laid = []
     for ind in individuals:
-        sprite = library.pose(*ind.pose_at(t), premultiplied=True)
+        a, b, s = ind.pose_at(t)
+        sprite = library.shaped(ind.id, a, b, s) if ind.coat == "own" else library.pose(a, b, s, premultiplied=True)
         if blur_samples == 1 or shutter == 0:
             transforms = [ind.transform_at(t)]
         else:
