@@ -39,7 +39,7 @@ flock: setup
 	cp ../shared/data/groups/flock_of_birds_illustration.jpg examples/flock/images/
 	$(BIN)/zoopraxis extract examples/flock --sheet examples/flock/out/sheet.png
 	$(BIN)/zoopraxis order examples/flock --plot examples/flock/out/graph.png
-	$(BIN)/zoopraxis refine examples/flock
+	$(BIN)/zoopraxis animate examples/flock --format gif,mp4
 
 clean:
 	rm -rf $(VENV) $(OUT) build dist src/*.egg-info
