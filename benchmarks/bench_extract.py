@@ -17,11 +17,12 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
     os.environ.setdefault(_var, "1")
 
 import statistics  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
+
+from timing import run_times  # noqa: E402
 
 NAME = "extract"
 REPO = Path(__file__).resolve().parents[1]
@@ -32,12 +33,7 @@ TARGET_S = 0.5
 
 
 def _time(fn, repeats=REPEATS) -> dict:
-    fn()
-    runs = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        runs.append(time.perf_counter() - t0)
+    runs = run_times(fn, repeats)
     return {"median_s": statistics.median(runs), "min_s": min(runs)}
 
 

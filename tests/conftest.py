@@ -69,3 +69,14 @@ def gallop(data_dir, tmp_path):
         atomic_write_bytes(p.root / "masks" / f"h{f}.png", encode_png(mask))
         snaps.append(SnapshotEntry(f"h{f}", f"{f}.png", tuple(float(v) for v in mask_box(mask))))
     return save_project(p.with_snapshots(snaps)).parent
+
+
+def cut_out(rgb, mask, sid, pad=6):
+    """A :class:`zoopraxis.still.SnapshotCrop` of a picture and its mask: the mask's box
+    grown by ``pad``, RGBA with the mask as alpha, and where the crop sits."""
+    from zoopraxis.still import SnapshotCrop, mask_box
+
+    x0, y0, x1, y1 = mask_box(mask)
+    x0, y0 = max(0, x0 - pad), max(0, y0 - pad)
+    rgba = np.dstack([np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8), mask.astype(np.uint8) * 255])
+    return SnapshotCrop(sid, rgba[y0 : y1 + pad + 1, x0 : x1 + pad + 1].copy(), (float(x0), float(y0)))

@@ -6,25 +6,19 @@ import json
 import cv2
 import numpy as np
 import pytest
+from conftest import cut_out
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.io import read_mask, read_picture
-from zoopraxis.still import PoseLibrary, RefineConfig, SnapshotCrop, apply_affine, invert_affine, mask_box, refine_sequence
+from zoopraxis.still import PoseLibrary, RefineConfig, apply_affine, invert_affine, refine_sequence
 from zoopraxis.still._anchor import AnchorTrack, find_feet, foot_tip
-
-
-def _crop(rgb, mask, sid, pad=6):
-    x0, y0, x1, y1 = mask_box(mask)
-    x0, y0 = max(0, x0 - pad), max(0, y0 - pad)
-    rgba = np.dstack([np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8), mask.astype(np.uint8) * 255])
-    return SnapshotCrop(sid, rgba[y0 : y1 + pad + 1, x0 : x1 + pad + 1].copy(), (float(x0), float(y0)))
 
 
 @pytest.fixture(scope="module")
 def gallop(data_dir):
     """The 13 gallop frames refined in time order (one cycle) and their pose library."""
     d = data_dir / "muybridge" / "horse_gallop"
-    snaps = [_crop(read_picture(d / "frames" / f"{f:05d}.png").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
+    snaps = [cut_out(read_picture(d / "frames" / f"{f:05d}.png").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
              for f in range(13)]
     # on the reference's scale: the tolerances below are pixels of the pictures
     r = refine_sequence(snaps, config=RefineConfig(full_resolution=False))
@@ -221,7 +215,7 @@ def test_camel_support_feet_are_planted_badja_paws(data_dir):
     d = data_dir / "davis" / "camel"
     joints = {int(e["image_path"][-9:-4]): np.array(e["joints"], float)[PAWS][:, ::-1] * 0.25  # [row, col] -> (x, y)
               for e in json.loads((d / "badja_joints.json").read_text())}
-    snaps = [_crop(read_picture(d / "frames" / f"{f:05d}.jpg").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
+    snaps = [cut_out(read_picture(d / "frames" / f"{f:05d}.jpg").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
              for f in CAMEL_FRAMES]
     r = refine_sequence(snaps, config=RefineConfig(full_resolution=False))
     h, w = r.pictures[0].shape[:2]

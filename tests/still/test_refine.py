@@ -3,24 +3,28 @@
 import cv2
 import numpy as np
 import pytest
+from conftest import cut_out
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.eval.metrics import mask_iou
 from zoopraxis.io import read_mask, read_picture
-from zoopraxis.still import RefineConfig, SnapshotCrop, apply_affine, mask_box, refine_sequence
+from zoopraxis.still import RefineConfig, SnapshotCrop, apply_affine, refine_sequence
 
 
-def _crop(rgb, mask, sid, pad=6):
-    x0, y0, x1, y1 = mask_box(mask)
-    x0, y0 = max(0, x0 - pad), max(0, y0 - pad)
-    rgba = np.dstack([np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8), mask.astype(np.uint8) * 255])
-    return SnapshotCrop(sid, rgba[y0 : y1 + pad + 1, x0 : x1 + pad + 1].copy(), (float(x0), float(y0)))
+def _back_in_place(r, k, crop) -> float:
+    """IoU of refined snapshot ``k`` put back by ``r.rest(k)`` with its own cut-out, in the picture."""
+    x0, y0 = (int(v) for v in crop.origin)
+    size = (x0 + crop.rgba.shape[1] + 20, y0 + crop.rgba.shape[0] + 20)
+    placed = cv2.warpAffine(r.pictures[k], r.rest(k), size)[..., 3] > 127
+    truth = np.zeros(size[::-1], bool)
+    truth[y0 : y0 + crop.rgba.shape[0], x0 : x0 + crop.rgba.shape[1]] = crop.rgba[..., 3] > 127
+    return mask_iou(placed, truth)
 
 
 @pytest.fixture(scope="module")
 def camel(data_dir):
     d = data_dir / "davis" / "camel"
-    return [_crop(read_picture(d / "frames" / f"{f:05d}.jpg").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
+    return [cut_out(read_picture(d / "frames" / f"{f:05d}.jpg").rgb, read_mask(d / "masks" / f"{f:05d}.png"), f"{f:05d}")
             for f in range(0, 24, 3)]
 
 
@@ -78,13 +82,7 @@ def test_real_sequence_gets_smoother_and_keeps_its_animals(camel):
     assert np.all(np.abs(areas / originals - 1) < 0.15)
     # rest() puts every refined snapshot back where its individual stands in its picture
     for k in (1, n - 1):
-        crop = camel[k]
-        x0, y0 = (int(v) for v in crop.origin)
-        size = (x0 + crop.rgba.shape[1] + 20, y0 + crop.rgba.shape[0] + 20)
-        placed = cv2.warpAffine(r.pictures[k], r.rest(k), size)[..., 3] > 127
-        truth = np.zeros(size[::-1], bool)
-        truth[y0 : y0 + crop.rgba.shape[0], x0 : x0 + crop.rgba.shape[1]] = crop.rgba[..., 3] > 127
-        assert mask_iou(placed, truth) > 0.85, r.ids[k]
+        assert _back_in_place(r, k, camel[k]) > 0.85, r.ids[k]
     # the placements put the reference's cut-out on the canvas unchanged
     back = cv2.warpAffine(camel[0].rgba, r.placements[0], r.pictures[0].shape[1::-1])
     assert mask_iou(back[..., 3] > 127, r.pictures[0][..., 3] > 127) > 0.9
@@ -152,12 +150,6 @@ def test_branches_off_the_path_are_refined_from_their_parent(camel):
     assert r.points.shape == r.tracks.shape == (n, 100, 2) and r.regression.smoothed.shape[0] == n - 2
     assert np.array_equal(r.points[n - 2 :], r.tracks[n - 2 :])  # posed, not regressed
     for k in (n - 2, n - 1):
-        crop = camel[k]
-        x0, y0 = (int(v) for v in crop.origin)
-        size = (x0 + crop.rgba.shape[1] + 20, y0 + crop.rgba.shape[0] + 20)
-        placed = cv2.warpAffine(r.pictures[k], r.rest(k), size)[..., 3] > 127
-        truth = np.zeros(size[::-1], bool)
-        truth[y0 : y0 + crop.rgba.shape[0], x0 : x0 + crop.rgba.shape[1]] = crop.rgba[..., 3] > 127
-        assert mask_iou(placed, truth) > 0.9, r.ids[k]
+        assert _back_in_place(r, k, camel[k]) > 0.9, r.ids[k]
     with pytest.raises(ConfigError, match="branches"):
         refine_sequence(camel, branches={1: 0})

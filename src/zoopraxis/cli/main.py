@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import logging
 import sys
+from contextlib import contextmanager
 from enum import Enum
 from pathlib import Path
 from typing import Optional
@@ -48,6 +49,20 @@ def _write_report(json_out: Path | None, report: dict) -> None:
         from zoopraxis.io import atomic_write_json
 
         atomic_write_json(json_out, report)
+
+
+@contextmanager
+def _progress(label: str):
+    """A progress bar on stderr, as a ``progress(done, total)`` callback."""
+    with typer.progressbar(length=100, label=label, file=sys.stderr) as bar:
+        shown = [0]
+
+        def progress(done: int, total: int) -> None:
+            now = int(100 * done / max(total, 1))
+            bar.update(now - shown[0])
+            shown[0] = now
+
+        yield progress
 
 
 def _read_aux(path: Path | None):
@@ -381,14 +396,7 @@ def render(
         except (ValueError, AssertionError):
             raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}") from None
     settings = RenderSettings(fps=fps, seconds=seconds, rate=rate, blur_samples=blur, size=wh)
-    with typer.progressbar(length=100, label="rendering", file=sys.stderr) as bar:
-        state = {"shown": 0}
-
-        def progress(done, n):
-            now = int(100 * done / n)
-            bar.update(now - state["shown"])
-            state["shown"] = now
-
+    with _progress("rendering") as progress:
         written = render_project(project, formats, settings=settings, out=out, progress=progress)
     for path in written:
         typer.echo(f"wrote: {path}")
@@ -409,14 +417,7 @@ def animate(
     from zoopraxis.animate import animate_project
 
     formats = [f.strip() for f in format.split(",") if f.strip()]
-    with typer.progressbar(length=100, label="rendering", file=sys.stderr) as bar:
-        state = {"shown": 0}
-
-        def progress(done, n):
-            now = int(100 * done / n)
-            bar.update(now - state["shown"])
-            state["shown"] = now
-
+    with _progress("rendering") as progress:
         result = animate_project(project, formats, progress=progress)
     typer.echo(f"ran:        {' '.join(result.ran)}")
     typer.echo(f"up to date: {' '.join(result.fresh) or '-'}")
