@@ -32,6 +32,7 @@ herd: setup
 	mkdir -p examples/herd/images
 	cp ../shared/data/groups/darknet_horses.jpg examples/herd/images/
 	$(BIN)/zoopraxis extract examples/herd --sheet examples/herd/out/sheet.png
+	$(BIN)/zoopraxis animate examples/herd --format gif,mp4
 
 # The example project of a flock illustration (examples/flock/README.md); needs ../shared.
 flock: setup

@@ -46,7 +46,7 @@ def _read(path: Path) -> dict | None:
 def animate_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings=None, progress=None) -> Animated:
     """Run the stages of a project that are out of date (extract, order, refine), then
     render. Raises what the stages raise."""
-    from zoopraxis.pipeline import extract_project, order_folder
+    from zoopraxis.pipeline import extract_project, project_motion
     from zoopraxis.refinement import refine_project
     from zoopraxis.rendering import RenderSettings, render_project
 
@@ -58,8 +58,7 @@ def animate_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings
     motion = _read(motion_path)
     key = order_inputs(project)
     if motion is None or motion.get("inputs") != key:
-        result, _ = order_folder(project.root)
-        motion = {**result.to_json(), "inputs": key}
+        motion = {**project_motion(project.root), "inputs": key}
         atomic_write_json(motion_path, motion)
         ran.append("order")
     else:

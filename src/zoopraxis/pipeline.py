@@ -134,6 +134,22 @@ def order_folder(
     return result, masks
 
 
+def project_motion(root: str | os.PathLike) -> dict:
+    """The ``motion.json`` document of a project: :func:`order_folder`'s cycle, or, with
+    exactly two snapshots taking part, the only motion there is (``"trivial": true``): a
+    half cycle from one to the other and back (a herd photo may have just two animals that
+    nothing hides)."""
+    project = load_project(root)
+    usable = [s.id for s in project.snapshots if not s.excluded]
+    if len(usable) == 2:
+        a, b = usable
+        return {"cycle": "half", "order": [a, b], "outliers": [], "extremes": [a, b], "trivial": True,
+                "snapshots": [a, b], "tree": {}, "seed": project.seed, "filled": [],
+                "sequences": {a: {"lead_in": [], "loop": [a, b]}, b: {"lead_in": [], "loop": [b, a]}}}
+    result, _ = order_folder(root)
+    return result.to_json()
+
+
 def _box_iou(a, b) -> float:
     """IoU of two boxes ``(x0, y0, x1, y1)`` in pixels, ``x`` the column, both corners inside."""
     ix = min(a[2], b[2]) - max(a[0], b[0]) + 1

@@ -93,10 +93,9 @@ def _motion(project: Project) -> tuple[dict, bool]:
             raise InputFileError(f"{path}: not a motion.json ({exc}); delete it to order again") from None
         if isinstance(order, list) and order and set(order) <= usable:
             return motion, False
-    from zoopraxis.pipeline import order_folder
+    from zoopraxis.pipeline import project_motion
 
-    result, _ = order_folder(project.root)
-    motion = {**result.to_json(), "inputs": order_inputs(project)}
+    motion = {**project_motion(project.root), "inputs": order_inputs(project)}
     atomic_write_json(path, motion)
     return motion, True
 

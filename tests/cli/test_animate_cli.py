@@ -35,3 +35,18 @@ def test_order_and_refine_record_their_inputs(gallop, capsys):
     capsys.readouterr()
     assert main(["animate", str(gallop), "--format", "apng"]) == 0
     assert _ran(capsys.readouterr().out) == {"render"}
+
+
+def test_two_snapshots_make_the_only_motion_there_is(gallop, capsys):
+    import json
+
+    project = load_project(gallop)
+    keep = {project.snapshots[0].id, project.snapshots[2].id}
+    save_project(replace(project.with_snapshots([replace(s, excluded=s.id not in keep) for s in project.snapshots]),
+                         animation=Animation(fps=5, seconds=0.4, blur=1)))
+    assert main(["animate", str(gallop), "--format", "apng"]) == 0
+    motion = json.loads((gallop / "out" / "motion.json").read_text())
+    assert motion["trivial"] is True and set(motion["order"]) == keep and motion["cycle"] == "half"
+    a, b = motion["order"]
+    assert motion["sequences"][a]["loop"] == [a, b] and motion["sequences"][b]["loop"] == [b, a]
+    assert (gallop / "out" / "animation.apng").is_file()
