@@ -187,7 +187,11 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
                                       coat=anim.coat))
     masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
              if s.image == ref.image and (project.root / s.mask).is_file()}
-    background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])
+    if anim.background is not None:  # the user's own backdrop
+        backdrop = read_picture(project.root / "images" / anim.background).rgb
+        background = cv2.resize(backdrop, picture.shape[1::-1], interpolation=cv2.INTER_AREA).astype(np.float32)
+    else:
+        background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])
     return Scene(background, individuals, library, anim, project.root)
 
 

@@ -105,3 +105,29 @@ def test_anchored_walkers_cover_their_stride_and_pick_the_direction(gallop, caps
     assert main(["render", str(gallop), "--format", "apng"]) == 0
     frames, _ = read_animation(gallop / "out" / "animation.apng")
     assert len(frames) == 5 and min(np.abs(a.astype(int) - b.astype(int)).mean() for a, b in zip(frames, frames[1:])) > 0
+
+
+def test_render_over_a_given_background(gallop, capsys):
+    from dataclasses import replace
+
+    from zoopraxis.io import Animation, load_project, save_project
+
+    project = load_project(gallop)
+    # a second picture of the project as the backdrop: another gallop frame, so the frame
+    # shows two horses where the inpainted photograph shows one
+    backdrop = project.images[-1]
+    save_project(replace(project, animation=Animation(fps=5, seconds=0.4, blur=1, background=backdrop)))
+    assert main(["render", str(gallop), "--format", "apng"]) == 0
+    frames, _ = read_animation(gallop / "out" / "animation.apng")
+    from zoopraxis.io import read_picture
+
+    back = (read_picture(gallop / "images" / backdrop).rgb * 255).astype(np.uint8)
+    dark_back = (back.mean(-1) < 128).sum()
+    assert (frames[0][..., :3].mean(-1) < 128).sum() > dark_back  # the backdrop's horse, and ours on it
+    doc = {**load_project(gallop).to_json(), "animation": {"background": "nothing.png"}}
+    import pytest
+
+    from zoopraxis.io import parse_project
+
+    with pytest.raises(Exception, match="animation.background"):
+        parse_project(doc, gallop)

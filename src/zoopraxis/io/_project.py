@@ -139,6 +139,9 @@ class Animation:
     coat : {"morph", "own"}
         ``"morph"``: every pose is a morph of the snapshots (the paper); ``"own"``: each
         animal's own picture warped into the poses' shapes, so each keeps its coat.
+    background : str or None
+        A picture in ``images/`` to animate over instead of the inpainted photograph
+        (resized to the photograph's size); None: inpaint.
     reverse : bool
         Play the motion cycle backwards: ordering finds the cycle, not which way it runs
         in time; set this when the animals move backwards. Individuals with anchored feet
@@ -152,12 +155,13 @@ class Animation:
     blur: int = 5
     shutter: float = 0.5
     coat: str = "morph"
+    background: str | None = None
     reverse: bool = False
     individuals: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
         return {"fps": self.fps, "seconds": self.seconds, "rate": self.rate, "blur": self.blur, "shutter": self.shutter,
-                "coat": self.coat, "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
+                "coat": self.coat, "background": self.background, "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
 
 
 ENDS = ("stop", "return", "wrap")
@@ -355,7 +359,7 @@ def parse_project(doc, root: Path) -> Project:
     if len(marked) > 1:
         r.fail("appearance_regions.snapshot", "must be the snapshot of stable_region (both are marked on the "
                f"reference), got {regions['appearance_regions'].snapshot!r} and {regions['stable_region'].snapshot!r}")
-    animation = _animation(r, doc.get("animation", {}), seen)
+    animation = _animation(r, doc.get("animation", {}), seen, images)
     return Project(root=Path(root), images=images, snapshots=tuple(snaps), cycle=cycle, seed=seed,
                    auxiliary=aux, animation=animation, **regions)
 
@@ -367,9 +371,14 @@ def _positive(r: _Reader, value, where: str, *, zero: bool = False) -> float:
     return v
 
 
-def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
+def _animation(r: _Reader, raw, ids: set[str], images: tuple[str, ...]) -> Animation:
     w = "animation"
-    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "coat", "reverse", "individuals"})
+    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "coat", "background", "reverse", "individuals"})
+    background = raw.get("background")
+    if background is not None:
+        r.typed(background, f"{w}.background", str, "a file name in images/")
+        if background not in images:
+            r.fail(f"{w}.background", f"{background!r} is not one of the project's images")
     coat = r.typed(raw.get("coat", "morph"), f"{w}.coat", str, "a string")
     if coat not in ("morph", "own"):
         r.fail(f"{w}.coat", f"expected morph or own, got {coat!r}")
@@ -409,7 +418,7 @@ def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
     return Animation(fps=_positive(r, raw.get("fps", base.fps), f"{w}.fps"),
                      seconds=_positive(r, raw.get("seconds", base.seconds), f"{w}.seconds"),
                      rate=_positive(r, raw.get("rate", base.rate), f"{w}.rate", zero=True),
-                     blur=blur, shutter=shutter, coat=coat,
+                     blur=blur, shutter=shutter, coat=coat, background=background,
                      reverse=r.typed(raw.get("reverse", False), f"{w}.reverse", bool, "true or false"),
                      individuals=individuals)
 
