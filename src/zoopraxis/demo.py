@@ -175,13 +175,14 @@ def sample_photos() -> dict[str, np.ndarray]:
         return {p.stem: read_picture(p).rgb for p in sorted(Path(folder).glob("*.png"))}
 
 
-def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0, rate: float = 1.25,
+def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
              formats=("gif", "mp4"), width: int = WIDTH, height: int = HEIGHT, blur: int = 5) -> dict:
     """Compose the herd still, run the pipeline on it and write the contract's files into
-    ``out``. Returns what was made (paths, the motion cycle, the herd).
+    ``out``. Returns what was made (paths, the motion cycle, the herd, the project folder).
 
-    The clip loops seamlessly when ``seconds * rate`` is whole: every horse then comes round
-    its (wrapping) track once."""
+    The clip loops seamlessly: every horse makes a whole number of strides and laps of its
+    wrapping track in ``seconds`` (:func:`_gallops` picks each horse's rate)."""
+    from zoopraxis.fingerprints import order_inputs
     from zoopraxis.io import create_project, load_project, save_project
     from zoopraxis.mask_import import import_masks
     from zoopraxis.pipeline import order_folder
@@ -213,13 +214,12 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
     import_masks(root, drop)
     shutil.rmtree(drop)
     cycle, masks = order_folder(root)
-    atomic_write_json(root / "out" / "motion.json", cycle.to_json())
+    atomic_write_json(root / "out" / "motion.json", {**cycle.to_json(), "inputs": order_inputs(load_project(root))})
     graph = render_graph_png(cycle, masks)
     refine_project(root)
     motions = _gallops(root, herd, width, height, seconds)
     project = load_project(root)
-    save_project(replace(project, animation=Animation(fps=fps, seconds=seconds, rate=rate, blur=blur,
-                                                      individuals=motions)))
+    save_project(replace(project, animation=Animation(fps=fps, seconds=seconds, blur=blur, individuals=motions)))
     gif = (width * 2 // 3, height * 2 // 3) if width >= 720 else None  # a GIF one can share; the MP4 full size
     written = render_project(root, formats, out=out, sizes={"gif": gif} if gif else None)
     atomic_write_json(out / "motion.json", cycle.to_json())
