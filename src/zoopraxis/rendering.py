@@ -184,7 +184,7 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
         individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=rate, trajectory=path,
                                       speed=0.0 if m is None else m.speed, offset=0.0 if m is None else m.offset,
                                       follow=False if m is None else m.follow, anchor=track, placement=placement,
-                                      coat=anim.coat))
+                                      scale_end=1.0 if m is None else m.scale_end, coat=anim.coat))
     masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
              if s.image == ref.image and (project.root / s.mask).is_file()}
     if anim.background is not None:  # the user's own backdrop

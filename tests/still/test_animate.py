@@ -116,3 +116,15 @@ def test_own_coat_keeps_the_individuals_colour_in_the_other_shape():
     assert morphed[shape][:, 2].mean() > 200  # the paper's morph shows b itself
     with pytest.raises(ConfigError, match="coat"):
         Individual("a", loop=("a",), placement=IDENTITY, coat="fur")
+
+
+def test_scale_along_the_trajectory_grows_about_the_path_point():
+    walk = Trajectory.from_points([[0, 0], [100, 0]])
+    ind = Individual("a", loop=("a",), placement=IDENTITY, trajectory=walk, speed=10.0, scale_end=2.0)
+    assert np.allclose(ind.transform_at(0.0), IDENTITY)
+    m = ind.transform_at(5.0)  # halfway: 50 px on, 1.5 times the size, about the path point (50, 0)
+    assert np.allclose(m[:, :2], 1.5 * np.eye(2))
+    assert np.allclose(m @ [50.0 - 50.0, 0.0, 1.0], [50.0, 0.0])  # the rest's path point lands on the path
+    assert np.allclose(ind.transform_at(20.0)[:, :2], 2.0 * np.eye(2))  # stopped at the end
+    with pytest.raises(ConfigError, match="scale_end"):
+        Individual("a", loop=("a",), placement=IDENTITY, scale_end=0.0)

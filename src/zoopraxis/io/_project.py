@@ -105,6 +105,8 @@ class Motion:
     anchor : bool
         Walkers: the feet on the ground stay planted and the distance travelled follows
         them (``speed`` is then unused; the stride and ``rate`` decide it).
+    scale_end : float
+        Size at the path's end against its start (an animal coming nearer grows).
     """
 
     trajectory: tuple[tuple[float, float], ...] | None = None
@@ -116,11 +118,13 @@ class Motion:
     rate: float | None = None
     follow: bool = False
     anchor: bool = False
+    scale_end: float = 1.0
 
     def to_json(self) -> dict:
         return {"trajectory": None if self.trajectory is None else [list(p) for p in self.trajectory],
                 "smooth": self.smooth, "closed": self.closed, "end": self.end, "speed": self.speed,
-                "offset": self.offset, "rate": self.rate, "follow": self.follow, "anchor": self.anchor}
+                "offset": self.offset, "rate": self.rate, "follow": self.follow, "anchor": self.anchor,
+                "scale_end": self.scale_end}
 
 
 @dataclass(frozen=True)
@@ -394,7 +398,8 @@ def _animation(r: _Reader, raw, ids: set[str], images: tuple[str, ...]) -> Anima
         where = f"{w}.individuals.{sid}"
         if sid not in ids:
             r.fail(where, "no snapshot has this id")
-        r.obj(m, where, set(), {"trajectory", "smooth", "closed", "end", "speed", "offset", "rate", "follow", "anchor"})
+        r.obj(m, where, set(), {"trajectory", "smooth", "closed", "end", "speed", "offset", "rate", "follow", "anchor",
+                                "scale_end"})
         traj = m.get("trajectory")
         if traj is not None:
             traj = r.points(traj, f"{where}.trajectory")
@@ -414,6 +419,7 @@ def _animation(r: _Reader, raw, ids: set[str], images: tuple[str, ...]) -> Anima
             rate=None if rate is None else _positive(r, rate, f"{where}.rate", zero=True),
             follow=r.typed(m.get("follow", False), f"{where}.follow", bool, "true or false"),
             anchor=r.typed(m.get("anchor", False), f"{where}.anchor", bool, "true or false"),
+            scale_end=_positive(r, m.get("scale_end", 1.0), f"{where}.scale_end"),
         )
     return Animation(fps=_positive(r, raw.get("fps", base.fps), f"{w}.fps"),
                      seconds=_positive(r, raw.get("seconds", base.seconds), f"{w}.seconds"),

@@ -144,6 +144,9 @@ class Individual:
     offset : float
         Pixels along the trajectory where the individual stands at rest (its placement); it
         moves on from there.
+    scale_end : float
+        Size at the trajectory's end against its start (perspective: an animal coming
+        nearer grows), linear in the distance along it; 1 keeps the size.
     coat : {"morph", "own"}
         ``"morph"`` (the paper): the poses are morphs of the snapshots, each with its own
         appearance (made consistent by the appearance step). ``"own"``: the individual's
@@ -166,6 +169,7 @@ class Individual:
     start: float = 0.0
     offset: float = 0.0
     anchor: AnchorTrack | None = None
+    scale_end: float = 1.0
     coat: str = "morph"
 
     def __post_init__(self) -> None:
@@ -173,6 +177,8 @@ class Individual:
             raise ConfigError(f"individual {self.id}: an empty motion loop")
         if not np.isfinite(self.rate) or self.rate < 0:
             raise ConfigError(f"individual {self.id}: rate must be >= 0 cycles a second, got {self.rate}")
+        if not (np.isfinite(self.scale_end) and self.scale_end > 0):
+            raise ConfigError(f"individual {self.id}: scale_end must be > 0, got {self.scale_end}")
         if self.coat not in COATS:
             raise ConfigError(f"individual {self.id}: coat must be one of {', '.join(COATS)}, got {self.coat!r}")
 
@@ -189,7 +195,7 @@ class Individual:
 
     def transform_at(self, t: float) -> np.ndarray:
         """Canvas to picture at time ``t``: the rest placement, moved along the trajectory by
-        the distance travelled (and turned with it when ``follow``)."""
+        the distance travelled (turned with it when ``follow``, grown toward ``scale_end``)."""
         m = np.asarray(self.placement, dtype=np.float64).copy()
         if self.trajectory is None or (self.speed == 0 and self.anchor is None):
             return m
@@ -206,6 +212,11 @@ class Individual:
             rot = np.array([[c, -s], [s, c]])
             m = np.hstack([rot @ m[:, :2], (rot @ (m[:, 2] - pivot) + pivot)[:, None]])
         m[:, 2] += shift
+        if self.scale_end != 1.0:
+            size = lambda f: 1.0 + (self.scale_end - 1.0) * f  # noqa: E731
+            k = float(size(self.trajectory.fraction(d)) / size(self.trajectory.fraction(self.offset)))
+            pivot = self.trajectory.position(d)
+            m = np.hstack([k * m[:, :2], (k * (m[:, 2] - pivot) + pivot)[:, None]])
         return m
 
 

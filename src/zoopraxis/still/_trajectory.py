@@ -91,6 +91,11 @@ class Trajectory:
             return np.where(m <= L, m, 2 * L - m)
         return np.clip(d, 0.0, L)
 
+    def fraction(self, distance) -> np.ndarray:
+        """Where ``distance`` pixels of travel put the walker along the path, as a fraction
+        of its length (0 at the start, 1 at the end; ends and wraps as :meth:`position`)."""
+        return self._wrap(distance) / self.length
+
     def position(self, distance) -> np.ndarray:
         """``(x, y)`` after travelling ``distance`` pixels (scalar or array)."""
         d = self._wrap(distance)
