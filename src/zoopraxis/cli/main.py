@@ -451,6 +451,35 @@ def demo(
     typer.echo(f"took:      {time.perf_counter() - t0:.1f} s")
 
 
+@app.command("skeleton")
+def skeleton_cmd(
+    mask: Path = typer.Argument(..., help="A mask picture (white or opaque = the animal)."),
+    points: int = typer.Option(30, "--points", help="K, the number of equally spaced skeleton points (>= 2)."),
+    head: str = typer.Option("left", help="Which end is the head: left, right, top, bottom, or X,Y (the end nearer that point)."),
+    json_out: Path = typer.Option(..., "--json", help="Where to write the points, radii and spacing."),
+) -> None:
+    """Skeleton points of a silhouette (paper: animal models from images, section 2.2).
+
+    Writes {"points": [[x, y], ...], "radii": [...], "spacing": r} in pixels, head first.
+
+    Example: zoopraxis skeleton snake.png --points 30 --json skeleton.json
+    """
+    from zoopraxis.body import skeleton
+    from zoopraxis.errors import ConfigError
+    from zoopraxis.io import atomic_write_json, read_mask
+
+    where: str | tuple[float, float] = head
+    if "," in head:
+        try:
+            x, y = (float(v) for v in head.split(","))
+        except ValueError:
+            raise ConfigError(f"--head: expected left, right, top, bottom or X,Y, got {head!r}") from None
+        where = (x, y)
+    result = skeleton(read_mask(mask), points=points, head=where, name=str(mask))
+    _write_report(json_out, result.to_json())
+    typer.echo(f"wrote: {json_out} ({len(result.points)} points {result.spacing:.2f} px apart)")
+
+
 @eval_app.command("order")
 def eval_order(
     dirs: list[Path] = typer.Argument(..., help="Sequence folders with masks/ and cycle.json."),

@@ -1,0 +1,51 @@
+"""Bodies from pictures: background subtraction, skeleton points, parts (3D models come later).
+
+Conventions: points are ``(N, 2)`` float64 ``(x, y)`` pixels, origin at the centre of the
+top-left pixel, y down; images and masks are indexed ``[row, col]``; masks are ``bool``.
+"""
+
+from zoopraxis.body._segment import (
+    DEFAULT_MIN_DISTANCE,
+    Segmentation,
+    clean_mask,
+    colour_distance,
+    fill_holes,
+    median_background,
+    otsu_threshold,
+    subtract_background,
+)
+from zoopraxis.body._skeleton import (
+    HEAD_SIDES,
+    Articulation,
+    Joint,
+    Part,
+    Skeleton,
+    articulate,
+    equidistant_points,
+    heading_point,
+    rc_to_xy,
+    skeleton,
+    xy_to_rc,
+)
+
+__all__ = [
+    "HEAD_SIDES",
+    "Articulation",
+    "Joint",
+    "Part",
+    "Skeleton",
+    "articulate",
+    "equidistant_points",
+    "heading_point",
+    "rc_to_xy",
+    "skeleton",
+    "xy_to_rc",
+    "DEFAULT_MIN_DISTANCE",
+    "Segmentation",
+    "clean_mask",
+    "colour_distance",
+    "fill_holes",
+    "median_background",
+    "otsu_threshold",
+    "subtract_background",
+]
