@@ -79,15 +79,43 @@ def _library(root: Path) -> tuple[dict, PoseLibrary]:
     return doc, PoseLibrary(pictures, points)
 
 
-def anchor_track(library: PoseLibrary, loop: tuple[str, ...], cache: dict) -> AnchorTrack:
-    """The anchor track of a loop, computed once per distinct loop."""
+def anchor_track(library: PoseLibrary, loop: tuple[str, ...], cache: dict, *, feet: dict | None = None,
+                 pairs=None) -> AnchorTrack:
+    """The anchor track of a loop, computed once per distinct loop; ``feet`` (canvas
+    ``(x, y)`` by snapshot) and ``pairs`` are the project's marked feet, if any."""
     if loop not in cache:
-        cache[loop] = AnchorTrack.from_library(library, loop)
+        marked = None if not feet else {s: feet[s] for s in loop}
+        cache[loop] = AnchorTrack.from_library(library, loop, feet=marked, pairs=pairs or None)
     return cache[loop]
 
 
+def marked_feet(project, doc: dict) -> dict:
+    """The project's marked feet on the refinement canvas: the pose map of each snapshot
+    into the reference's picture, times the canvas scale, less its origin.
+
+    Raises
+    ------
+    ConfigError
+        Feet marked on some refined snapshots but not on all.
+    """
+    if not project.feet:
+        return {}
+    missing = sorted(set(doc["snapshots"]) - set(project.feet))
+    if missing:
+        raise ConfigError(f"{project.file}: feet: marked on some snapshots but not on {', '.join(missing)}; "
+                          "mark every snapshot's feet, or none")
+    scale = float(doc["canvas"].get("scale", 1.0))
+    origin = np.asarray(doc["canvas"]["origin"], np.float64)
+    out = {}
+    for sid in doc["snapshots"]:
+        pose = np.asarray(doc["snapshots"][sid]["pose"], np.float64)
+        xy = np.asarray(project.feet[sid], np.float64)
+        out[sid] = scale * (xy @ pose[:, :2].T + pose[:, 2]) - origin
+    return out
+
+
 def anchored_loop(library: PoseLibrary, loop: tuple[str, ...], path: Trajectory, offset: float,
-                  placement: np.ndarray, cache: dict) -> tuple[tuple[str, ...], AnchorTrack]:
+                  placement: np.ndarray, cache: dict, **marked) -> tuple[tuple[str, ...], AnchorTrack]:
     """The loop played in the direction in which the planted feet push the animal forward
     along its trajectory, and its anchor track.
 
@@ -97,12 +125,12 @@ def anchored_loop(library: PoseLibrary, loop: tuple[str, ...], path: Trajectory,
     heading, mapped into the picture, points against the trajectory. (On Muybridge's
     gallop this plays the plates against the order of the cut-outs' repository, whose
     animation order is not checked against the plates.)"""
-    track = anchor_track(library, loop, cache)
+    track = anchor_track(library, loop, cache, **marked)
     forward = placement[:, :2] @ track.heading
     along = path.position(offset + 1.0) - path.position(offset)
     if float(forward @ along) < 0 and len(loop) > 2:
         loop = played(loop, True)
-        track = anchor_track(library, loop, cache)
+        track = anchor_track(library, loop, cache, **marked)
     return loop, track
 
 
@@ -169,6 +197,7 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
     here = [sid for sid in doc["snapshots"] if project.snapshot(sid).image == ref.image]
     individuals = []
     tracks: dict = {}
+    feet = marked_feet(project, doc)
     for sid in here:
         seq = motion["sequences"][sid]
         loop = played(tuple(s for s in seq["loop"] if s in library.pictures), anim.reverse)
@@ -180,7 +209,8 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
         placement = np.asarray(doc["snapshots"][sid]["rest"], np.float64)
         track = None
         if m is not None and m.anchor and path is not None:  # the feet say which way the cycle runs
-            loop, track = anchored_loop(library, loop, path, m.offset, placement, tracks)
+            loop, track = anchored_loop(library, loop, path, m.offset, placement, tracks, feet=feet,
+                                        pairs=project.feet_pairs)
         individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=rate, trajectory=path,
                                       speed=0.0 if m is None else m.speed, offset=0.0 if m is None else m.offset,
                                       follow=False if m is None else m.follow, anchor=track, placement=placement,

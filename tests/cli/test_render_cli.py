@@ -131,3 +131,45 @@ def test_render_over_a_given_background(gallop, capsys):
 
     with pytest.raises(Exception, match="animation.background"):
         parse_project(doc, gallop)
+
+
+def test_marked_feet_anchor_the_walk(gallop, capsys):
+    import json
+    from dataclasses import replace
+
+    import pytest
+
+    from zoopraxis.io import Animation, Motion, load_project, parse_project, read_mask, save_project
+    from zoopraxis.rendering import _library, anchor_track, marked_feet
+
+    project = replace(load_project(gallop), cycle="full")
+    feet = {}
+    for s in project.snapshots:  # two feet a snapshot: the lowest points of its back and front halves
+        m = read_mask(gallop / s.mask)
+        ys, xs = np.nonzero(m)
+        mid = np.median(xs)
+        feet[s.id] = tuple((float(xs[half][np.argmax(ys[half])]), float(ys[half].max()))
+                           for half in (xs < mid, xs >= mid))
+    save_project(replace(project, feet=feet))
+    assert main(["refine", str(gallop)]) == 0
+    project = load_project(gallop)
+    doc, library = _library(gallop)
+    canvas = marked_feet(project, doc)
+    loop = tuple(doc["order"])
+    track = anchor_track(library, loop, {}, feet=canvas)
+    for k, sid in enumerate(loop):  # the track uses the marked feet, moved at most a few px onto the silhouette
+        assert len(track.feet[k]) == 2
+        assert np.abs(np.sort(track.feet[k].xy[:, 0]) - np.sort(canvas[sid][:, 0])).max() < 6.0
+    ref = doc["reference"]
+    walk = Motion(trajectory=((0.0, 150.0), (1000.0, 150.0)), anchor=True)
+    save_project(replace(project, animation=Animation(fps=5, seconds=0.4, blur=1, individuals={ref: walk})))
+    assert main(["render", str(gallop), "--format", "apng"]) == 0
+    # bad marks name the key
+    raw = json.loads((gallop / "project.json").read_text())
+    raw["feet"][ref] = raw["feet"][ref][:1]
+    with pytest.raises(Exception, match="same number of feet"):
+        parse_project(raw, gallop)
+    raw = json.loads((gallop / "project.json").read_text())
+    raw["feet_pairs"] = [[0, 5]]
+    with pytest.raises(Exception, match="feet_pairs"):
+        parse_project(raw, gallop)

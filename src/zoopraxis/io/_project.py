@@ -194,6 +194,13 @@ class Project:
         consistency); on the same snapshot as ``stable_region`` when both are given.
     animation : Animation
         Trajectories, timing and render settings.
+    feet : dict
+        Marked feet for foot anchoring: ``{snapshot id: ((x, y), ...)}`` in the snapshot's
+        picture, the same number of feet for every snapshot, in the same order (e.g. front
+        left, front right, hind left, hind right); empty: feet are found automatically.
+    feet_pairs : tuple of (int, int)
+        The diagonal pairs among the marked feet, by number (``((0, 3), (1, 2))`` for the
+        order above); only they anchor. Empty: any two feet on the ground.
     """
 
     root: Path
@@ -205,6 +212,8 @@ class Project:
     stable_region: Region | None = None
     appearance_regions: Region | None = None
     animation: Animation = field(default_factory=Animation)
+    feet: dict = field(default_factory=dict)
+    feet_pairs: tuple[tuple[int, int], ...] = ()
 
     @property
     def file(self) -> Path:
@@ -230,6 +239,8 @@ class Project:
             "stable_region": None if self.stable_region is None else self.stable_region.to_json(),
             "appearance_regions": None if self.appearance_regions is None else self.appearance_regions.to_json(),
             "animation": self.animation.to_json(),
+            "feet": {k: [list(p) for p in v] for k, v in sorted(self.feet.items())},
+            "feet_pairs": [list(p) for p in self.feet_pairs],
         }
 
 
@@ -307,7 +318,7 @@ def parse_project(doc, root: Path) -> Project:
     file = Path(root) / PROJECT_FILE
     r = _Reader(file)
     r.obj(doc, "", {"schema_version", "images", "snapshots"},
-          {"cycle", "seed", "auxiliary", "stable_region", "appearance_regions", "animation"})
+          {"cycle", "seed", "auxiliary", "stable_region", "appearance_regions", "animation", "feet", "feet_pairs"})
     doc = _upgrade(doc, file)
     images = tuple(r.typed(v, f"images[{k}]", str, "a file name")
                    for k, v in enumerate(r.typed(doc["images"], "images", list, "a list")))
@@ -364,8 +375,28 @@ def parse_project(doc, root: Path) -> Project:
         r.fail("appearance_regions.snapshot", "must be the snapshot of stable_region (both are marked on the "
                f"reference), got {regions['appearance_regions'].snapshot!r} and {regions['stable_region'].snapshot!r}")
     animation = _animation(r, doc.get("animation", {}), seen, images)
+    feet, pairs = _feet(r, doc.get("feet", {}), doc.get("feet_pairs", []), seen)
     return Project(root=Path(root), images=images, snapshots=tuple(snaps), cycle=cycle, seed=seed,
-                   auxiliary=aux, animation=animation, **regions)
+                   auxiliary=aux, animation=animation, feet=feet, feet_pairs=pairs, **regions)
+
+
+def _feet(r: _Reader, raw, raw_pairs, ids: set[str]) -> tuple[dict, tuple[tuple[int, int], ...]]:
+    feet = {}
+    for sid, pts in r.typed(raw, "feet", dict, "an object {snapshot id: [[x, y], ...]}").items():
+        if sid not in ids:
+            r.fail(f"feet.{sid}", "no snapshot has this id")
+        feet[sid] = r.points(pts, f"feet.{sid}")
+    counts = {len(v) for v in feet.values()}
+    if len(counts) > 1:
+        r.fail("feet", f"every snapshot needs the same number of feet, in the same order; got {sorted(counts)}")
+    m = counts.pop() if counts else 0
+    pairs = []
+    for k, pair in enumerate(r.typed(raw_pairs, "feet_pairs", list, "a list of [i, j] pairs")):
+        if not (isinstance(pair, list) and len(pair) == 2 and all(isinstance(v, int) and not isinstance(v, bool)
+                                                                  and 0 <= v < m for v in pair) and pair[0] != pair[1]):
+            r.fail(f"feet_pairs[{k}]", f"expected two different foot numbers in 0..{m - 1}, got {json.dumps(pair)}")
+        pairs.append((pair[0], pair[1]))
+    return feet, tuple(pairs)
 
 
 def _positive(r: _Reader, value, where: str, *, zero: bool = False) -> float:
