@@ -238,10 +238,10 @@ def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) ->
     holds ``c`` whole strides and the track is ``c / k`` strides long for ``k`` laps, so the
     clip loops; of the ``(c, k)`` that keep the wrap out of sight, the one whose rate
     ``c / seconds`` is nearest :data:`GALLOP_RATE`."""
-    from zoopraxis.rendering import _library, anchored_loop
+    from zoopraxis.rendering import anchored_loop, refined_library
     from zoopraxis.still import Trajectory
 
-    doc, library = _library(root)
+    doc, library = refined_library(root)
     motion = json.loads((root / "out" / "motion.json").read_text(encoding="utf-8"))
     widest = max(x1 - x0 for x0, _, x1, _ in herd.boxes)
     shortest = width + 2 * widest + 20  # the wrap happens out of sight

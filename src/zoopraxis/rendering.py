@@ -3,10 +3,11 @@
 Reads ``out/refined/`` (refining first when it is missing), ``out/motion.json`` and the
 picture the reference snapshot comes from. Every refined individual of that picture plays
 its motion sequence from where it stands, along its trajectory (the project's
-``animation.individuals``; none: in place), over the picture with those animals removed and the holes filled by exemplar-based
-inpainting (:func:`zoopraxis.still.inpaint`, copying only from outside every snapshot of the
-picture, so no fur is copied into the grass), with motion blur, and
-the clip is written in each asked format (:func:`zoopraxis.io.write_animation`).
+``animation.individuals``; none: in place), over the picture with those animals removed
+and the holes filled by exemplar-based inpainting (:func:`zoopraxis.still.inpaint`, copying
+only from outside every snapshot of the picture, so no fur is copied into the grass) or
+over the project's ``animation.background``, with motion blur; the clip is written in each
+asked format (:func:`zoopraxis.io.write_animation`).
 
 Conventions: points ``(x, y)`` float64 pixels; pictures indexed ``[row, col]``.
 """
@@ -57,7 +58,8 @@ class RenderSettings:
                        shutter=pick(self.shutter, animation.shutter))
 
 
-def _library(root: Path) -> tuple[dict, PoseLibrary]:
+def refined_library(root: Path) -> tuple[dict, PoseLibrary]:
+    """``refined.json`` and the :class:`PoseLibrary` of ``out/refined/`` (refined first when missing)."""
     folder = root / "out" / "refined"
     path = folder / "refined.json"
     if not path.is_file():
@@ -190,7 +192,7 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
     """
     project = load_project(root)
     anim = settings.over(project.animation)
-    doc, library = _library(project.root)
+    doc, library = refined_library(project.root)
     motion = json.loads((project.root / "out" / "motion.json").read_text(encoding="utf-8"))
     ref = project.snapshot(doc["reference"])
     picture = read_picture(project.root / "images" / ref.image).rgb

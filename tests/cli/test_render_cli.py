@@ -71,13 +71,13 @@ def test_anchored_walkers_cover_their_stride_and_pick_the_direction(gallop, caps
     from dataclasses import replace
 
     from zoopraxis.io import Animation, Motion, load_project, save_project
-    from zoopraxis.rendering import _library, anchored_loop, played
+    from zoopraxis.rendering import anchored_loop, played, refined_library
     from zoopraxis.still import Trajectory
 
     assert played(("a", "b", "c", "d"), True) == ("a", "d", "c", "b") and played(("a", "b"), True) == ("a", "b")
     save_project(replace(load_project(gallop), cycle="full"))  # a half cycle's ping-pong reads the same both ways
     assert main(["refine", str(gallop)]) == 0
-    doc, library = _library(gallop)
+    doc, library = refined_library(gallop)
     motion = json.loads((gallop / "out" / "motion.json").read_text())
     ref = doc["reference"]
     loop = tuple(motion["sequences"][ref]["loop"])
@@ -140,7 +140,7 @@ def test_marked_feet_anchor_the_walk(gallop, capsys):
     import pytest
 
     from zoopraxis.io import Animation, Motion, load_project, parse_project, read_mask, save_project
-    from zoopraxis.rendering import _library, anchor_track, marked_feet
+    from zoopraxis.rendering import anchor_track, marked_feet, refined_library
 
     project = replace(load_project(gallop), cycle="full")
     feet = {}
@@ -153,7 +153,7 @@ def test_marked_feet_anchor_the_walk(gallop, capsys):
     save_project(replace(project, feet=feet))
     assert main(["refine", str(gallop)]) == 0
     project = load_project(gallop)
-    doc, library = _library(gallop)
+    doc, library = refined_library(gallop)
     canvas = marked_feet(project, doc)
     loop = tuple(doc["order"])
     track = anchor_track(library, loop, {}, feet=canvas)
