@@ -480,6 +480,59 @@ def skeleton_cmd(
     typer.echo(f"wrote: {json_out} ({len(result.points)} points {result.spacing:.2f} px apart)")
 
 
+@app.command("model3d")
+def model3d(
+    image: Path = typer.Argument(..., help="The animal's picture (JPEG, PNG, WebP, TIFF)."),
+    background: Optional[Path] = typer.Option(None, help="The empty scene, same size: the animal is what differs from it."),
+    mask: Optional[Path] = typer.Option(None, help="A mask picture of the animal instead (white or opaque = the animal), same size."),
+    points: int = typer.Option(30, "--points", help="K, skeleton points along the whole body axis (>= 2)."),
+    eccentricity: float = typer.Option(0.7, help="Depth semi-axis of each ellipse section over d(p) (1 = round)."),
+    rings: int = typer.Option(16, "--rings", help="M, vertices on each ellipse section (>= 3)."),
+    parts: bool = typer.Option(True, "--parts/--no-parts", help="Head, body, tail and legs as parts joined at joints, or one axis (a snake)."),
+    head: str = typer.Option("left", help="Which end is the head: left, right, top, bottom, or X,Y (the end nearer that point)."),
+    scale: float = typer.Option(0.01, help="Metres per pixel."),
+    out: Path = typer.Option(..., "--out", help="The model: .glb, .gltf (buffer embedded), .wrl (VRML 2.0) or .obj."),
+) -> None:
+    """A 3D model of ellipse sections around skeleton points (paper: animal models from images, 2.2).
+
+    Example: zoopraxis model3d goat.jpg --background empty.jpg --points 30 --out goat.glb
+    """
+    from zoopraxis.body import articulate, skeleton, subtract_background
+    from zoopraxis.body._mesh import body_mesh
+    from zoopraxis.errors import ConfigError, MaskError
+    from zoopraxis.export import model_suffix, write_model
+    from zoopraxis.io import read_mask, read_picture
+
+    model_suffix(out)
+    if (background is None) == (mask is None):
+        raise ConfigError("model3d: give either --background BG or --mask MASK (one of them)")
+    where: str | tuple[float, float] = head
+    if "," in head:
+        try:
+            x, y = (float(v) for v in head.split(","))
+        except ValueError:
+            raise ConfigError(f"--head: expected left, right, top, bottom or X,Y, got {head!r}") from None
+        where = (x, y)
+    picture = read_picture(image)
+    if background is not None:
+        bg = read_picture(background)
+        silhouette = subtract_background(picture.rgb, bg.rgb, name=str(image)).mask
+    else:
+        silhouette = read_mask(mask)
+        if silhouette.shape != picture.shape:
+            raise ConfigError(f"--mask: {mask} is {silhouette.shape[1]}x{silhouette.shape[0]} but {image} is "
+                              f"{picture.shape[1]}x{picture.shape[0]} (W x H); give the mask of that picture")
+        if not silhouette.any():
+            raise MaskError(f"--mask: {mask} is empty (no pixel is set)")
+    find = articulate if parts else skeleton
+    body = find(silhouette, points=points, head=where, name=str(mask or image))
+    mesh = body_mesh(body, eccentricity=eccentricity, ring_points=rings, scale=scale, name=image.stem)
+    write_model(out, mesh)
+    size = mesh.bounds[1] - mesh.bounds[0]
+    typer.echo(f"wrote: {out} ({len(mesh.parts)} part(s): {', '.join(mesh.parts)}; {len(mesh.vertices)} vertices, "
+               f"{len(mesh.faces)} triangles; {size[0]:.2f} x {size[1]:.2f} x {size[2]:.2f} m)")
+
+
 @eval_app.command("order")
 def eval_order(
     dirs: list[Path] = typer.Argument(..., help="Sequence folders with masks/ and cycle.json."),

@@ -1,0 +1,80 @@
+"""zoopraxis model3d IMAGE (--background BG | --mask MASK) --out FILE."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pygltflib
+import pytest
+from PIL import Image
+
+from zoopraxis.cli.main import main
+
+
+def _scene(tmp_path):
+    """A dark bent bar on a light noisy background, and the empty background."""
+    rng = np.random.default_rng(0)
+    bg = np.clip(0.8 + rng.normal(0, 0.01, (80, 160, 3)), 0, 1)
+    img = bg.copy()
+    rr, cc = np.mgrid[:80, :160]
+    body = (np.abs(rr - (40 + 12 * np.sin(cc / 25.0))) < 7) & (cc > 15) & (cc < 145)
+    img[body] = (0.2, 0.15, 0.1)
+    Image.fromarray((img * 255).astype(np.uint8)).save(tmp_path / "animal.png")
+    Image.fromarray((bg * 255).astype(np.uint8)).save(tmp_path / "empty.png")
+    Image.fromarray(body.astype(np.uint8) * 255).save(tmp_path / "mask.png")
+    return body
+
+
+@pytest.mark.parametrize("suffix", [".glb", ".gltf", ".wrl", ".obj"])
+def test_model3d_from_background_every_format(tmp_path, capsys, suffix):
+    _scene(tmp_path)
+    out = tmp_path / f"model{suffix}"
+    code = main(["model3d", str(tmp_path / "animal.png"), "--background", str(tmp_path / "empty.png"),
+                 "--no-parts", "--points", "12", "--rings", "8", "--eccentricity", "0.5", "--out", str(out)])
+    assert code == 0, capsys.readouterr().err
+    assert "1 part(s): body" in capsys.readouterr().out
+    if suffix == ".glb":
+        g = pygltflib.GLTF2.load_from_bytes(out.read_bytes())
+        assert g.accessors[g.meshes[0].primitives[0].attributes.POSITION].count == 12 * 8 + 2
+    elif suffix == ".gltf":
+        assert json.loads(out.read_text())["asset"]["version"] == "2.0"
+    elif suffix == ".wrl":
+        assert out.read_text().startswith("#VRML V2.0 utf8\n")
+    else:
+        assert sum(line.startswith("v ") for line in out.read_text().splitlines()) == 12 * 8 + 2
+
+
+def test_model3d_real_camel_with_parts(data_dir, tmp_path, capsys):
+    d = data_dir / "davis" / "camel"
+    out = tmp_path / "camel.glb"
+    assert main(["model3d", str(d / "frames" / "00020.jpg"), "--mask", str(d / "masks" / "00020.png"),
+                 "--out", str(out)]) == 0
+    g = pygltflib.GLTF2.load_from_bytes(out.read_bytes())
+    names = {n.name for n in g.nodes}
+    assert {"body", "head", "tail", "limb1", "limb4"} <= names and "00020" in names
+
+
+def test_model3d_bad_input_exits_2(tmp_path, capsys):
+    _scene(tmp_path)
+    a, m, bg = (str(tmp_path / n) for n in ("animal.png", "mask.png", "empty.png"))
+    out = tmp_path / "m.glb"
+    cases = [
+        (["--mask", m, "--out", str(tmp_path / "m.stl")], "unknown model format"),
+        ([ "--out", str(out)], "either --background"),
+        (["--mask", m, "--background", bg, "--out", str(out)], "either --background"),
+        (["--mask", str(tmp_path / "missing.png"), "--out", str(out)], "missing.png"),
+    ]
+    Image.fromarray(np.zeros((80, 160), np.uint8)).save(tmp_path / "empty_mask.png")
+    cases.append((["--mask", str(tmp_path / "empty_mask.png"), "--out", str(out)], "empty"))
+    Image.fromarray(np.zeros((40, 160), np.uint8)).save(tmp_path / "small.png")
+    cases.append((["--mask", str(tmp_path / "small.png"), "--out", str(out)], "160x40"))
+    cases.append((["--background", str(tmp_path / "small.png"), "--out", str(out)], "same size"))
+    (tmp_path / "junk.png").write_bytes(b"not a picture")
+    cases.append((["--background", str(tmp_path / "junk.png"), "--out", str(out)], "junk.png"))
+    cases.append((["--background", a, "--out", str(out)], "background"))  # the picture is its own background
+    for args, words in cases:
+        assert main(["model3d", a, *args]) == 2, args
+        err = capsys.readouterr().err
+        assert words in err and len(err.strip().splitlines()) == 1, (args, err)
+    assert not out.exists()
