@@ -193,6 +193,7 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
     project = load_project(root)
     anim = settings.over(project.animation)
     doc, library = refined_library(project.root)
+    library.dissolve = anim.dissolve  # before any morph is prepared
     motion = json.loads((project.root / "out" / "motion.json").read_text(encoding="utf-8"))
     ref = project.snapshot(doc["reference"])
     picture = read_picture(project.root / "images" / ref.image).rgb

@@ -95,3 +95,27 @@ def test_gallop_in_betweens_beat_nearest_frame_and_dissolve():
         nearest.append(max(_iou(a, b), _iou(c, b)))
         dissolve.append(_iou(cross_dissolve(rgba(a), rgba(c), 0.5)[..., 3] > 127, b))
     assert np.mean(ours) > np.mean(nearest) + 0.03 and np.mean(ours) > np.mean(dissolve) + 0.05
+
+
+def test_sharper_dissolve_keeps_one_picture_dominant_away_from_the_middle():
+    from zoopraxis.warp import Morph
+
+    a = np.zeros((40, 60, 4), np.uint8)
+    a[10:30, 5:20] = [255, 0, 0, 255]
+    b = np.zeros((40, 60, 4), np.uint8)
+    b[10:30, 40:55] = [0, 0, 255, 255]
+    pairs = (np.array([[5.0, 10], [19, 10], [19, 29], [5, 29]]), np.array([[40.0, 10], [54, 10], [54, 29], [40, 29]]))
+    linear, sharp = Morph(a, b, pairs=pairs, smoothing=0.0), Morph(a, b, pairs=pairs, smoothing=0.0, dissolve=0.4)
+    # at t = 0.25 the linear dissolve shows a's colour at three quarters, the sharp one all of it
+    lin, shp = linear.at(0.25), sharp.at(0.25)
+    both = (lin[..., 3] == 255) & (lin[..., 2] > 0)  # where the two warped pictures overlap
+    assert both.sum() > 20
+    assert np.abs(lin[both][:, 0] - 0.75 * 255).max() < 3 and np.abs(lin[both][:, 2] - 0.25 * 255).max() < 3
+    assert shp[both][:, 0].min() > 250 and shp[both][:, 2].max() < 5
+    assert np.array_equal(linear.at(0.5), sharp.at(0.5))  # the middle is the same
+    import pytest
+
+    from zoopraxis.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="dissolve"):
+        Morph(a, b, pairs=pairs, dissolve=0.0)

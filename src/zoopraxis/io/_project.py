@@ -143,6 +143,10 @@ class Animation:
     coat : {"morph", "own"}
         ``"morph"``: every pose is a morph of the snapshots (the paper); ``"own"``: each
         animal's own picture warped into the poses' shapes, so each keeps its coat.
+    dissolve : float
+        Width of the cross-dissolve between neighbouring snapshots, in (0, 1]: 1 is the
+        paper's linear one; the default 0.4 keeps each snapshot dominant for longer, so
+        thin legs that do not overlap are not shown twice, half transparent.
     background : str or None
         A picture in ``images/`` to animate over instead of the inpainted photograph
         (resized to the photograph's size); None: inpaint.
@@ -159,13 +163,14 @@ class Animation:
     blur: int = 5
     shutter: float = 0.5
     coat: str = "morph"
+    dissolve: float = 0.4
     background: str | None = None
     reverse: bool = False
     individuals: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
         return {"fps": self.fps, "seconds": self.seconds, "rate": self.rate, "blur": self.blur, "shutter": self.shutter,
-                "coat": self.coat, "background": self.background, "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
+                "coat": self.coat, "dissolve": self.dissolve, "background": self.background, "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
 
 
 ENDS = ("stop", "return", "wrap")
@@ -408,7 +413,11 @@ def _positive(r: _Reader, value, where: str, *, zero: bool = False) -> float:
 
 def _animation(r: _Reader, raw, ids: set[str], images: tuple[str, ...]) -> Animation:
     w = "animation"
-    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "coat", "background", "reverse", "individuals"})
+    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "coat", "dissolve", "background", "reverse",
+                          "individuals"})
+    dissolve = r.number(raw.get("dissolve", Animation.dissolve), f"{w}.dissolve")
+    if not 0 < dissolve <= 1:
+        r.fail(f"{w}.dissolve", f"expected a width in (0, 1], got {dissolve}")
     background = raw.get("background")
     if background is not None:
         r.typed(background, f"{w}.background", str, "a file name in images/")
@@ -455,7 +464,7 @@ def _animation(r: _Reader, raw, ids: set[str], images: tuple[str, ...]) -> Anima
     return Animation(fps=_positive(r, raw.get("fps", base.fps), f"{w}.fps"),
                      seconds=_positive(r, raw.get("seconds", base.seconds), f"{w}.seconds"),
                      rate=_positive(r, raw.get("rate", base.rate), f"{w}.rate", zero=True),
-                     blur=blur, shutter=shutter, coat=coat, background=background,
+                     blur=blur, shutter=shutter, coat=coat, dissolve=dissolve, background=background,
                      reverse=r.typed(raw.get("reverse", False), f"{w}.reverse", bool, "true or false"),
                      individuals=individuals)
 

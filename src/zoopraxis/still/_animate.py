@@ -50,10 +50,12 @@ class PoseLibrary:
         Corresponding points of every snapshot on that canvas (the same k everywhere).
     smoothing : float
         Thin-plate-spline smoothing of the in-between warps.
+    dissolve : float
+        Width of the cross-dissolve (:class:`zoopraxis.warp.Morph`; 1 is the paper's).
     """
 
     def __init__(self, pictures: Mapping[str, np.ndarray], points: Mapping[str, np.ndarray], *,
-                 smoothing: float = 10.0, step: int = 8):
+                 smoothing: float = 10.0, step: int = 8, dissolve: float = 1.0):
         shapes = {p.shape for p in pictures.values()}
         if len(shapes) != 1:
             raise ConfigError(f"pose library: the snapshots must share one canvas, got sizes {sorted(shapes)}")
@@ -64,6 +66,7 @@ class PoseLibrary:
         self.points = {k: np.asarray(v, dtype=np.float64) for k, v in points.items()}
         self.smoothing = smoothing
         self.step = step
+        self.dissolve = dissolve
         self._morphs: dict[tuple[str, str], Morph] = {}
         self._premultiplied: dict[str, np.ndarray] = {}
 
@@ -92,7 +95,8 @@ class PoseLibrary:
         key = (a, b)
         if key not in self._morphs:
             self._morphs[key] = Morph(self.pictures[a], self.pictures[b], pairs=(self.points[a], self.points[b]),
-                                      smoothing=self.smoothing, step=self.step, names=(a, b))
+                                      smoothing=self.smoothing, step=self.step, dissolve=self.dissolve,
+                                      names=(a, b))
         return self._morphs[key].at(t, premultiplied=premultiplied)
 
     def _premul(self, sid: str) -> np.ndarray:

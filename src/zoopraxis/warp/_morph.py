@@ -67,6 +67,12 @@ class Morph:
         Grid step of the dense warp (:func:`zoopraxis.warp.grid_map`).
     pairing : {"ordered", "cyclic"}, keyword-only
         How outline points are paired (:func:`zoopraxis.shape.correspondences`).
+    dissolve : float, keyword-only
+        Width, in ``t``, of the colour and alpha transition around ``t = 1/2``: 1 is the
+        paper's linear cross-dissolve (weight ``t``); smaller values keep each picture
+        dominant for longer (a smoothstep over ``[1/2 - dissolve/2, 1/2 + dissolve/2]``),
+        so thin parts that do not overlap (a leg and where the next snapshot has it) are
+        not both shown half transparent. The shape always moves linearly.
     pairs : ((n, 2), (n, 2)) arrays, optional, keyword-only
         Corresponding points ``(x, y)`` to use instead of pairing the outlines (e.g. the
         chained correspondences of a refined sequence).
@@ -83,13 +89,16 @@ class Morph:
 
     def __init__(self, src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, smoothing: float = 100.0,
                  step: int = 8, pairing: str = "ordered", pairs: tuple[np.ndarray, np.ndarray] | None = None,
-                 names: tuple[str, str] = ("SRC", "DST")):
+                 dissolve: float = 1.0, names: tuple[str, str] = ("SRC", "DST")):
         for p, n in zip((src, dst), names):
             if p.ndim != 3 or p.shape[2] != 4:
                 raise ConfigError(f"{n}: expected an RGBA picture (alpha = the animal), got shape {p.shape}")
         if src.shape != dst.shape:
             raise ConfigError(f"{names[0]} is {src.shape[1]}x{src.shape[0]} but {names[1]} is "
                               f"{dst.shape[1]}x{dst.shape[0]}; morphing needs pictures of one size")
+        if not 0 < dissolve <= 1:
+            raise ConfigError(f"morph: dissolve must lie in (0, 1], got {dissolve}")
+        self.dissolve = float(dissolve)
         if pairs is None:
             pairs = outline_pairs(src, dst, n_points=n_points, method=pairing, names=names)
         self.pairs = (np.asarray(pairs[0], np.float64), np.asarray(pairs[1], np.float64))
@@ -121,7 +130,11 @@ class Morph:
         (map_a, map_b), _ = grid_map(both, self.shape, step=self.step, check=False)
         wa = remap(self._a, map_a)
         wb = remap(self._b, map_b)
-        blend = cv2.addWeighted(wa, 1 - t, wb, t, 0.0)
+        w = t
+        if self.dissolve < 1:
+            w = float(np.clip((t - 0.5) / self.dissolve + 0.5, 0.0, 1.0))
+            w = w * w * (3 - 2 * w)
+        blend = cv2.addWeighted(wa, 1 - w, wb, w, 0.0)
         return blend if premultiplied else unpremultiply(blend, self.dtype)
 
 
