@@ -1,9 +1,17 @@
-"""Bodies from pictures: background subtraction, skeleton points, parts (3D models come later).
+"""Bodies from pictures: background subtraction, skeleton points, parts, ellipse-section meshes.
 
 Conventions: points are ``(N, 2)`` float64 ``(x, y)`` pixels, origin at the centre of the
 top-left pixel, y down; images and masks are indexed ``[row, col]``; masks are ``bool``.
 """
 
+from zoopraxis.body._mesh import (
+    Mesh,
+    body_mesh,
+    degenerate_faces,
+    is_consistently_oriented,
+    is_watertight,
+    signed_volume,
+)
 from zoopraxis.body._segment import (
     DEFAULT_MIN_DISTANCE,
     Segmentation,
@@ -29,6 +37,12 @@ from zoopraxis.body._skeleton import (
 )
 
 __all__ = [
+    "Mesh",
+    "body_mesh",
+    "degenerate_faces",
+    "is_consistently_oriented",
+    "is_watertight",
+    "signed_volume",
     "HEAD_SIDES",
     "Articulation",
     "Joint",
