@@ -197,3 +197,19 @@ def test_large_mask_traced_at_a_coarser_scale(data_dir):
     ref = skeleton(small, points=30)
     scale = 1632 / 480
     assert sk.length == pytest.approx(ref.length * scale, rel=0.1)
+
+
+def test_body_axis_of_a_side_view_runs_head_to_tail_not_into_a_leg(data_dir):
+    # DAVIS camel, seen from the side: the longest skeleton path runs from one hoof to
+    # another; axis="body" leaves out ends on the ground and finds the head and the tail
+    m = read_mask(data_dir / "davis" / "camel" / "masks" / "00020.png")
+    rows = np.flatnonzero(m.any(axis=1))
+    low = rows[0] + 0.75 * (rows[-1] - rows[0])
+    longest = skeleton(m, points=30, axis="longest")
+    body = skeleton(m, points=30, axis="body")
+    assert max(longest.points[[0, -1], 1]) > low  # an end on the ground: a hoof
+    assert max(body.points[[0, -1], 1]) < low
+    assert np.ptp(body.points[:, 0]) > 0.5 * np.ptp(np.flatnonzero(m.any(0)))
+    # a snake has only two ends: the same axis either way
+    snake = read_mask(data_dir / "mpeg7" / "shapes" / "sea_snake-1.gif")
+    assert np.allclose(skeleton(snake, axis="body").points, skeleton(snake, axis="longest").points)

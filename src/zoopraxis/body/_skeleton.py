@@ -38,7 +38,10 @@ Head = str | tuple[float, float]
 #: How the body axis is chosen among the paths between two ends of the skeleton graph:
 #: the longest, or the one with the most area (the integral of d(p) along it), which prefers
 #: a thick head and tail over thin legs.
-AXES = ("longest", "thickest")
+AXES = ("longest", "thickest", "body")
+#: ``axis="body"``: skeleton ends this low in the silhouette (a fraction of its height from
+#: the bottom) are feet, not the body's ends.
+FEET_BAND = 0.25
 
 
 def rc_to_xy(rc: np.ndarray) -> np.ndarray:
@@ -424,6 +427,23 @@ def _skeleton_graph(sk: np.ndarray) -> _Graph:
     return _Graph(node_rc, edges, adj)
 
 
+def _body_ends(g: _Graph, a: int, b: int, pred: dict, height: int) -> tuple[int, int, dict]:
+    """The longest path between skeleton ends that are not feet (ends in the lowest
+    :data:`FEET_BAND` of the silhouette: a side view's legs end on the ground), or the
+    given ``a``, ``b`` when fewer than two such ends remain (a snake, a top view)."""
+    ends = [n for n in g.adj if len(g.adj[n]) == 1]
+    body = [n for n in ends if g.node_rc[n][0] < (1 - FEET_BAND) * height]
+    if len(body) < 2:
+        return a, b, pred
+    best = (-1.0, a, b, pred)
+    for n in body:
+        dist, p = _farthest(g, n)
+        for m in body:
+            if m != n and dist.get(m, -1.0) > best[0]:
+                best = (dist[m], n, m, p)
+    return best[1], best[2], best[3]
+
+
 def _farthest(g: _Graph, start: int, blocked: set[int] = frozenset(), weight: dict | None = None) -> tuple[dict, dict]:
     """Dijkstra from ``start`` over edges not in ``blocked``: distances (edge lengths, or
     ``weight[e]``) and predecessor edges."""
@@ -676,6 +696,8 @@ def _analyse(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, a
         a = max(dist0, key=dist0.get)
         dist1, pred = _farthest(g, a, weight=weight)
         b = max(dist1, key=dist1.get)
+        if axis == "body":
+            a, b, pred = _body_ends(g, a, b, pred, work.shape[0])
         seq = _trace(g, pred, a, b)
         xy, idx = _edge_xy(g, seq)
         if len(xy) < 2:
@@ -755,9 +777,11 @@ def skeleton(
         (for a sequence, :func:`heading_point` gives the end the animal moves toward).
     spur_ratio, min_spur : float, keyword-only
         Pruning of short end branches.
-    axis : {"longest", "thickest"}, keyword-only
-        The longest path through the graph (the paper's snake), or the path with the largest
-        integral of d(p) (for animals whose legs reach further than their head or tail).
+    axis : {"longest", "thickest", "body"}, keyword-only
+        The longest path through the graph (the paper's snake), the path with the largest
+        integral of d(p), or ``"body"``: the longest path between ends that are not in the
+        lowest quarter of the silhouette (a quadruped seen from the side, whose legs end on
+        the ground: on the DAVIS camel the longest path runs from the head into a hind leg).
     name : str, keyword-only
         How errors name the mask.
 

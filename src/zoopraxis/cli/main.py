@@ -490,6 +490,7 @@ def model3d(
     rings: int = typer.Option(16, "--rings", help="M, vertices on each ellipse section (>= 3)."),
     parts: bool = typer.Option(True, "--parts/--no-parts", help="Head, body, tail and legs as parts joined at joints, or one axis (a snake)."),
     head: str = typer.Option("left", help="Which end is the head: left, right, top, bottom, or X,Y (the end nearer that point)."),
+    axis: str = typer.Option("longest", help="The body axis: longest (the paper's), thickest, or body (a side view: ends in the lowest quarter are feet, not the body's ends)."),
     scale: float = typer.Option(0.01, help="Metres per pixel."),
     out: Path = typer.Option(..., "--out", help="The model: .glb, .gltf (buffer embedded), .wrl (VRML 2.0) or .obj."),
 ) -> None:
@@ -525,7 +526,7 @@ def model3d(
         if not silhouette.any():
             raise MaskError(f"--mask: {mask} is empty (no pixel is set)")
     find = articulate if parts else skeleton
-    body = find(silhouette, points=points, head=where, name=str(mask or image))
+    body = find(silhouette, points=points, head=where, axis=axis, name=str(mask or image))
     mesh = body_mesh(body, eccentricity=eccentricity, ring_points=rings, scale=scale, name=image.stem)
     write_model(out, mesh)
     size = mesh.bounds[1] - mesh.bounds[0]
