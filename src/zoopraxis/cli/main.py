@@ -51,6 +51,19 @@ def _write_report(json_out: Path | None, report: dict) -> None:
         atomic_write_json(json_out, report)
 
 
+def _parse_head(head: str) -> str | tuple[float, float]:
+    """``--head``: a side name, or ``X,Y`` (the end nearer that point)."""
+    if "," not in head:
+        return head
+    try:
+        x, y = (float(v) for v in head.split(","))
+    except ValueError:
+        from zoopraxis.errors import ConfigError
+
+        raise ConfigError(f"--head: expected left, right, top, bottom or X,Y, got {head!r}") from None
+    return (x, y)
+
+
 @contextmanager
 def _progress(label: str):
     """A progress bar on stderr, as a ``progress(done, total)`` callback."""
@@ -465,16 +478,9 @@ def skeleton_cmd(
     Example: zoopraxis skeleton snake.png --points 30 --json skeleton.json
     """
     from zoopraxis.body import skeleton
-    from zoopraxis.errors import ConfigError
-    from zoopraxis.io import atomic_write_json, read_mask
+    from zoopraxis.io import read_mask
 
-    where: str | tuple[float, float] = head
-    if "," in head:
-        try:
-            x, y = (float(v) for v in head.split(","))
-        except ValueError:
-            raise ConfigError(f"--head: expected left, right, top, bottom or X,Y, got {head!r}") from None
-        where = (x, y)
+    where = _parse_head(head)
     result = skeleton(read_mask(mask), points=points, head=where, name=str(mask))
     _write_report(json_out, result.to_json())
     typer.echo(f"wrote: {json_out} ({len(result.points)} points {result.spacing:.2f} px apart)")
@@ -507,13 +513,7 @@ def model3d(
     model_suffix(out)
     if (background is None) == (mask is None):
         raise ConfigError("model3d: give either --background BG or --mask MASK (one of them)")
-    where: str | tuple[float, float] = head
-    if "," in head:
-        try:
-            x, y = (float(v) for v in head.split(","))
-        except ValueError:
-            raise ConfigError(f"--head: expected left, right, top, bottom or X,Y, got {head!r}") from None
-        where = (x, y)
+    where = _parse_head(head)
     picture = read_picture(image)
     if background is not None:
         bg = read_picture(background)
