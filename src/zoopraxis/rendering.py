@@ -23,7 +23,7 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
-from zoopraxis.io import Animation, load_project, read_mask, read_picture, write_animation
+from zoopraxis.io import Animation, load_project, read_animation, read_mask, read_picture, write_animation
 from zoopraxis.still import AnchorTrack, Individual, PoseLibrary, Trajectory, inpaint, render_frame
 
 FORMATS = ("gif", "mp4", "webp", "apng", "png", "sheet")
@@ -42,6 +42,7 @@ class RenderSettings:
     blur_samples: int | None = None
     shutter: float | None = None
     size: tuple[int, int] | None = None
+    loop: bool | None = None
 
     def __post_init__(self) -> None:
         bad = [(k, v) for k, v in (("fps", self.fps), ("seconds", self.seconds)) if v is not None and not v > 0]
@@ -55,7 +56,7 @@ class RenderSettings:
         pick = lambda mine, theirs: theirs if mine is None else mine  # noqa: E731
         return replace(animation, fps=pick(self.fps, animation.fps), seconds=pick(self.seconds, animation.seconds),
                        rate=pick(self.rate, animation.rate), blur=pick(self.blur_samples, animation.blur),
-                       shutter=pick(self.shutter, animation.shutter))
+                       shutter=pick(self.shutter, animation.shutter), loop=pick(self.loop, animation.loop))
 
 
 def refined_library(root: Path) -> tuple[dict, PoseLibrary]:
@@ -172,12 +173,45 @@ class Scene:
     library: PoseLibrary
     animation: Animation
     root: Path
+    background_fps: float = 0.0
+
+    def backdrop(self, t: float) -> np.ndarray:
+        """The background at time ``t``: the picture, or the clip's frame (played on, looped)."""
+        if self.background.ndim == 3:
+            return self.background
+        return self.background[int(np.floor(t * self.background_fps + 1e-9)) % len(self.background)]
 
     def frame(self, t: float) -> np.ndarray:
         """The RGB ``uint8`` frame at time ``t``."""
         a = self.animation
-        return render_frame(self.background, self.individuals, self.library, t, fps=a.fps,
+        return render_frame(self.backdrop(t), self.individuals, self.library, t, fps=a.fps,
                             blur_samples=a.blur, shutter=a.shutter)
+
+    def loop_seconds(self, seconds: float, *, longest: float = 8.0, tol: float = 1e-3) -> float:
+        """The first duration from ``seconds`` (in whole frames, up to ``longest`` times as
+        long) in which every individual plays whole cycles (its lead-in aside) and comes
+        round a wrapping or closed trajectory (or there and back on a returning one) a whole
+        number of times; ``seconds`` when there is none."""
+        fps = self.animation.fps
+        periods = []
+        for ind in self.individuals:
+            if ind.rate > 0:
+                periods.append(1.0 / ind.rate)
+            path = ind.trajectory
+            if path is None or path.length <= 0 or (ind.speed == 0 and ind.anchor is None):
+                continue
+            if not path.closed and path.end == "stop":
+                continue  # it stops: nothing to come round
+            speed = ind.speed if ind.anchor is None else ind.rate * ind.anchor.stride * ind.anchor.scale(ind.placement)
+            lap = path.length * (2 if not path.closed and path.end == "return" else 1)
+            if speed > 0:
+                periods.append(lap / speed)
+        start = max(1, int(round(seconds * fps)))
+        for n in range(start, int(np.ceil(longest * seconds * fps)) + 1):
+            s = n / fps
+            if all(abs(s / p - round(s / p)) < tol * max(1.0, s / p) for p in periods):
+                return s
+        return seconds
 
 
 def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSettings()) -> Scene:
@@ -220,12 +254,33 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
                                       scale_end=1.0 if m is None else m.scale_end, coat=anim.coat))
     masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
              if s.image == ref.image and (project.root / s.mask).is_file()}
-    if anim.background is not None:  # the user's own backdrop
-        backdrop = read_picture(project.root / "images" / anim.background).rgb
-        background = cv2.resize(backdrop, picture.shape[1::-1], interpolation=cv2.INTER_AREA).astype(np.float32)
+    background_fps = 0.0
+    if anim.background is not None:  # the user's own backdrop: a picture or a clip
+        background, background_fps = backdrop_of(project.root / "images" / anim.background, picture.shape[:2])
     else:
         background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])
-    return Scene(background, individuals, library, anim, project.root)
+    return Scene(background, individuals, library, anim, project.root, background_fps)
+
+
+def backdrop_of(path: Path, shape: tuple[int, int]) -> tuple[np.ndarray, float]:
+    """A picture, or the frames of a clip (GIF, MP4, WebP, APNG) and its frame rate, as RGB
+    float32 in [0, 1] resized to ``shape = (rows, cols)``.
+
+    Raises
+    ------
+    InputFileError
+        The file is missing or neither a picture nor a clip.
+    """
+    if not path.is_file():
+        raise InputFileError(f"{path}: no such file (animation.background)")
+    size = (int(shape[1]), int(shape[0]))
+    if path.suffix.lower() in (".gif", ".mp4", ".webp", ".apng"):
+        frames, fps = read_animation(path)
+        if len(frames) > 1:
+            clip = np.stack([cv2.resize(f[..., :3], size, interpolation=cv2.INTER_AREA) for f in frames])
+            return clip.astype(np.float32) / 255.0, float(fps)
+    picture = read_picture(path).rgb
+    return cv2.resize(picture, size, interpolation=cv2.INTER_AREA).astype(np.float32), 0.0
 
 
 def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings: RenderSettings = RenderSettings(),
@@ -248,7 +303,8 @@ def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings:
         raise ConfigError(f"render: unknown format {unknown[0]!r} (expected {', '.join(FORMATS)})")
     scene = prepare_scene(root, settings)
     anim = scene.animation
-    n = max(1, int(round(anim.seconds * anim.fps)))
+    seconds = scene.loop_seconds(anim.seconds) if anim.loop else anim.seconds
+    n = max(1, int(round(seconds * anim.fps)))
     frames = []
     for k in range(n):
         frame = scene.frame(k / anim.fps)

@@ -124,7 +124,7 @@ def test_render_over_a_given_background(gallop, capsys):
     back = (read_picture(gallop / "images" / backdrop).rgb * 255).astype(np.uint8)
     dark_back = (back.mean(-1) < 128).sum()
     assert (frames[0][..., :3].mean(-1) < 128).sum() > dark_back  # the backdrop's horse, and ours on it
-    doc = {**load_project(gallop).to_json(), "animation": {"background": "nothing.png"}}
+    doc = {**load_project(gallop).to_json(), "animation": {"background": "../elsewhere.png"}}
     import pytest
 
     from zoopraxis.io import parse_project
@@ -173,3 +173,53 @@ def test_marked_feet_anchor_the_walk(gallop, capsys):
     raw["feet_pairs"] = [[0, 5]]
     with pytest.raises(Exception, match="feet_pairs"):
         parse_project(raw, gallop)
+
+
+def test_loop_lengthens_the_clip_to_whole_cycles(gallop, capsys):
+    from dataclasses import replace
+
+    from zoopraxis.io import Animation, Motion, load_project, save_project
+
+    project = load_project(gallop)
+    assert main(["refine", str(gallop)]) == 0
+    import json
+
+    ref = json.loads((gallop / "out" / "refined" / "refined.json").read_text())["reference"]
+    # 1.25 cycles a second and a 400 px wrapping track at 250 px/s: whole cycles and laps
+    # first meet at 1.6 s (2 cycles, 1 lap); asked for 1 s
+    track = Motion(trajectory=((0.0, 150.0), (400.0, 150.0)), end="wrap", speed=250.0, offset=100.0)
+    save_project(replace(project, animation=Animation(fps=10, seconds=1.0, rate=1.25, blur=1, individuals={ref: track})))
+    assert main(["render", str(gallop), "--format", "apng", "--loop"]) == 0
+    frames, _ = read_animation(gallop / "out" / "animation.apng")
+    assert len(frames) == 16
+    steps = [np.abs(a.astype(int) - b.astype(int)).mean() for a, b in zip(frames[:-1], frames[1:])]
+    wrap = np.abs(frames[-1].astype(int) - frames[0].astype(int)).mean()
+    # about a typical step (they vary 7-27 here: frames on a snapshot are sharper) ...
+    assert wrap <= 1.25 * max(steps)
+    assert main(["render", str(gallop), "--format", "apng", "--no-loop"]) == 0
+    plain, _ = read_animation(gallop / "out" / "animation.apng")
+    assert len(plain) == 10
+
+    def tail(f):  # the horse's left end: it is dark on the inpainted white
+        return np.flatnonzero((f[..., :3].mean(-1) < 128).sum(0) > 3)[0]
+
+    # ... and the horse steps on by one frame's 25 px from the last frame to the first,
+    # where the 1 s clip jumps back 225 px
+    assert abs(tail(frames[0]) - tail(frames[-1]) - 25) <= 6
+    assert tail(plain[0]) - tail(plain[-1]) < -150
+
+
+def test_render_over_a_background_clip(gallop, capsys):
+    from dataclasses import replace
+
+    from zoopraxis.io import Animation, load_project, save_project, write_animation
+
+    project = load_project(gallop)
+    # a 4-frame clip of plain colours as the backdrop, 2 frames a second: it plays on
+    clip = [np.full((30, 40, 3), c, np.uint8) for c in (40, 90, 140, 190)]
+    write_animation(clip, gallop / "images" / "sky.gif", fps=2)
+    save_project(replace(project, animation=Animation(fps=4, seconds=1.0, blur=1, background="sky.gif")))
+    assert main(["render", str(gallop), "--format", "apng"]) == 0
+    frames, _ = read_animation(gallop / "out" / "animation.apng")
+    corner = [int(f[2, 2, 0]) for f in frames]  # a corner no horse reaches
+    assert corner == [40, 40, 90, 90]

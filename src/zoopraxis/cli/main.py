@@ -389,6 +389,7 @@ def render(
     seconds: Optional[float] = typer.Option(None, help="Length of the clip (default: the project's, 4)."),
     rate: Optional[float] = typer.Option(None, help="Motion cycles per second of every individual (seconds x rate whole: a seamless loop)."),
     blur: Optional[int] = typer.Option(None, help="Motion-blur samples per individual and frame (1: none; default the project's, 5)."),
+    loop: Optional[bool] = typer.Option(None, "--loop/--no-loop", help="Lengthen the clip to the first duration in which every animal plays whole cycles and comes round its track, so it loops seamlessly (default: the project's animation.loop)."),
     size: Optional[str] = typer.Option(None, help="Output size WxH (default: the picture's)."),
     out: Optional[Path] = typer.Option(None, help="Folder for the clips (default PROJECT/out)."),
 ) -> None:
@@ -408,7 +409,7 @@ def render(
             assert len(wh) == 2 and min(wh) > 0
         except (ValueError, AssertionError):
             raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}") from None
-    settings = RenderSettings(fps=fps, seconds=seconds, rate=rate, blur_samples=blur, size=wh)
+    settings = RenderSettings(fps=fps, seconds=seconds, rate=rate, blur_samples=blur, size=wh, loop=loop)
     with _progress("rendering") as progress:
         written = render_project(project, formats, settings=settings, out=out, progress=progress)
     for path in written:

@@ -148,8 +148,13 @@ class Animation:
         paper's linear one; the default 0.4 keeps each snapshot dominant for longer, so
         thin legs that do not overlap are not shown twice, half transparent.
     background : str or None
-        A picture in ``images/`` to animate over instead of the inpainted photograph
-        (resized to the photograph's size); None: inpaint.
+        A picture or a clip (GIF, MP4, WebP, APNG) in ``images/`` to animate over instead
+        of the inpainted photograph (resized to the photograph's size; a clip plays on,
+        over and over); None: inpaint.
+    loop : bool
+        Make the clip loop seamlessly: the render lengthens ``seconds`` to the first
+        duration (up to 8 times as long) in which every individual plays whole cycles and
+        comes round its trajectory a whole number of times.
     reverse : bool
         Play the motion cycle backwards: ordering finds the cycle, not which way it runs
         in time; set this when the animals move backwards. Individuals with anchored feet
@@ -165,12 +170,13 @@ class Animation:
     coat: str = "morph"
     dissolve: float = 0.4
     background: str | None = None
+    loop: bool = False
     reverse: bool = False
     individuals: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
         return {"fps": self.fps, "seconds": self.seconds, "rate": self.rate, "blur": self.blur, "shutter": self.shutter,
-                "coat": self.coat, "dissolve": self.dissolve, "background": self.background, "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
+                "coat": self.coat, "dissolve": self.dissolve, "background": self.background, "loop": self.loop, "reverse": self.reverse, "individuals": {k: v.to_json() for k, v in sorted(self.individuals.items())}}
 
 
 ENDS = ("stop", "return", "wrap")
@@ -379,7 +385,7 @@ def parse_project(doc, root: Path) -> Project:
     if len(marked) > 1:
         r.fail("appearance_regions.snapshot", "must be the snapshot of stable_region (both are marked on the "
                f"reference), got {regions['appearance_regions'].snapshot!r} and {regions['stable_region'].snapshot!r}")
-    animation = _animation(r, doc.get("animation", {}), seen, images)
+    animation = _animation(r, doc.get("animation", {}), seen)
     feet, pairs = _feet(r, doc.get("feet", {}), doc.get("feet_pairs", []), seen)
     return Project(root=Path(root), images=images, snapshots=tuple(snaps), cycle=cycle, seed=seed,
                    auxiliary=aux, animation=animation, feet=feet, feet_pairs=pairs, **regions)
@@ -411,18 +417,18 @@ def _positive(r: _Reader, value, where: str, *, zero: bool = False) -> float:
     return v
 
 
-def _animation(r: _Reader, raw, ids: set[str], images: tuple[str, ...]) -> Animation:
+def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
     w = "animation"
-    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "coat", "dissolve", "background", "reverse",
-                          "individuals"})
+    r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "coat", "dissolve", "background", "loop",
+                          "reverse", "individuals"})
     dissolve = r.number(raw.get("dissolve", Animation.dissolve), f"{w}.dissolve")
     if not 0 < dissolve <= 1:
         r.fail(f"{w}.dissolve", f"expected a width in (0, 1], got {dissolve}")
     background = raw.get("background")
     if background is not None:
         r.typed(background, f"{w}.background", str, "a file name in images/")
-        if background not in images:
-            r.fail(f"{w}.background", f"{background!r} is not one of the project's images")
+        if Path(background).name != background or background.startswith("."):
+            r.fail(f"{w}.background", f"expected a plain file name in images/, got {background!r}")
     coat = r.typed(raw.get("coat", "morph"), f"{w}.coat", str, "a string")
     if coat not in ("morph", "own"):
         r.fail(f"{w}.coat", f"expected morph or own, got {coat!r}")
@@ -465,6 +471,7 @@ def _animation(r: _Reader, raw, ids: set[str], images: tuple[str, ...]) -> Anima
                      seconds=_positive(r, raw.get("seconds", base.seconds), f"{w}.seconds"),
                      rate=_positive(r, raw.get("rate", base.rate), f"{w}.rate", zero=True),
                      blur=blur, shutter=shutter, coat=coat, dissolve=dissolve, background=background,
+                     loop=r.typed(raw.get("loop", False), f"{w}.loop", bool, "true or false"),
                      reverse=r.typed(raw.get("reverse", False), f"{w}.reverse", bool, "true or false"),
                      individuals=individuals)
 
