@@ -30,7 +30,7 @@ import cv2
 import numpy as np
 from scipy import ndimage
 
-from zoopraxis.io import Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, read_picture
+from zoopraxis.io import Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, read_picture, to_uint8
 
 WIDTH, HEIGHT = 960, 540
 HORIZON = 250
@@ -197,7 +197,7 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
     scene = landscape(width, height, horizon=int(HORIZON * height / HEIGHT))
     herd = compose_herd(photos, scene) if (width, height) == (WIDTH, HEIGHT) else _scaled_herd(photos, scene)
     still = out / "herd.png"
-    atomic_write_bytes(still, encode_png(np.clip(np.round(herd.picture * 255), 0, 255).astype(np.uint8)))
+    atomic_write_bytes(still, encode_png(to_uint8(herd.picture)))
     root = out / "project"
     if root.exists():
         shutil.rmtree(root)

@@ -24,7 +24,7 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.fingerprints import order_inputs, refine_inputs
-from zoopraxis.io import Project, atomic_write_bytes, atomic_write_json, load_project, read_mask, read_picture
+from zoopraxis.io import Project, atomic_write_bytes, atomic_write_json, load_project, read_mask, read_picture, to_uint8
 from zoopraxis.still import ExtractConfig, RefineConfig, Refined, SnapshotCrop, mask_box, refine_sequence, soft_alpha
 from zoopraxis.still.files import encode_png
 
@@ -74,9 +74,9 @@ def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
     h, w = mask.shape
     x0, y0 = max(0, x0 - CROP_MARGIN), max(0, y0 - CROP_MARGIN)
     x1, y1 = min(w - 1, x1 + CROP_MARGIN), min(h - 1, y1 + CROP_MARGIN)
-    rgb8 = np.clip(np.round(rgb[y0 : y1 + 1, x0 : x1 + 1] * 255), 0, 255).astype(np.uint8)
+    rgb8 = to_uint8(rgb[y0 : y1 + 1, x0 : x1 + 1])
     alpha = soft_alpha(rgb8, mask[y0 : y1 + 1, x0 : x1 + 1], ExtractConfig().feather)
-    rgba = np.dstack([rgb8, np.clip(np.round(alpha * 255), 0, 255).astype(np.uint8)])
+    rgba = np.dstack([rgb8, to_uint8(alpha)])
     return SnapshotCrop(sid, rgba, (float(x0), float(y0)))
 
 

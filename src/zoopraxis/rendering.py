@@ -78,7 +78,7 @@ def refined_library(root: Path) -> tuple[dict, PoseLibrary]:
         rgba = read_picture(folder / e["file"])
         if rgba.alpha is None:
             raise InputFileError(f"{folder / e['file']}: a refined snapshot without alpha")
-        pictures[sid] = np.clip(np.round(np.dstack([rgba.rgb, rgba.alpha]) * 255), 0, 255).astype(np.uint8)
+        pictures[sid] = rgba.rgba8()
     return doc, PoseLibrary(pictures, points)
 
 

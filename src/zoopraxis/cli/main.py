@@ -304,8 +304,6 @@ def morph(
 
     Example: zoopraxis morph herd-out/snapshots/a.png herd-out/snapshots/b.png --frames 6 --out morph
     """
-    import numpy as np
-
     from zoopraxis.io import atomic_write_bytes, read_picture
     from zoopraxis.still.files import encode_png
     from zoopraxis.warp import morph as morph_frames
@@ -317,7 +315,7 @@ def morph(
         pic = read_picture(path)
         if pic.alpha is None:
             raise typer.BadParameter(f"{path}: has no alpha channel; morph needs RGBA cut-outs (alpha = the animal)")
-        pictures.append(np.clip(np.round(np.dstack([pic.rgb, pic.alpha]) * 255), 0, 255).astype(np.uint8))
+        pictures.append(pic.rgba8())
     times = [k / (frames + 1) for k in range(1, frames + 1)]
     result = morph_frames(pictures[0], pictures[1], times, n_points=points, names=(str(src), str(dst)))
     width = len(str(frames))

@@ -23,7 +23,7 @@ from scipy import ndimage
 
 from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.eval.metrics import mask_iou
-from zoopraxis.io import read_mask, read_picture
+from zoopraxis.io import read_mask, read_picture, to_uint8
 from zoopraxis.still import extract, mask_box
 
 TARGET_IOU = 0.85
@@ -62,7 +62,7 @@ def next_click(pred: np.ndarray, gt: np.ndarray) -> tuple[tuple[float, float], s
 
 def plain_grabcut(rgb, box, fg=(), bg=(), *, brush: float = 4.0, iterations: int = 5) -> np.ndarray:
     """OpenCV GrabCut on the whole picture: the reference the issue measures against."""
-    img = np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8)
+    img = to_uint8(rgb)
     h, w = img.shape[:2]
     x0, y0, x1, y1 = (int(round(v)) for v in box)
     lab = np.full((h, w), cv2.GC_BGD, np.uint8)

@@ -19,7 +19,7 @@ import numpy as np
 
 from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.eval.metrics import mask_iou
-from zoopraxis.io import read_mask, read_picture
+from zoopraxis.io import read_mask, read_picture, to_uint8
 from zoopraxis.warp import cross_dissolve, morph
 
 METHODS = ("ours", "nearest", "dissolve")
@@ -31,7 +31,7 @@ def _cell(v: float | None) -> str:
 
 def _rgba(frame: Path, mask: np.ndarray) -> np.ndarray:
     rgb = read_picture(frame).rgb
-    return np.dstack([np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8), (mask * 255).astype(np.uint8)])
+    return np.dstack([to_uint8(rgb), (mask * 255).astype(np.uint8)])
 
 
 def evaluate_interp(folders: Sequence[str | Path], *, ks: Sequence[int] = (1, 2, 3), step: int = 10,

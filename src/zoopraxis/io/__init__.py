@@ -22,7 +22,7 @@ from zoopraxis.io._project import (
     parse_project,
     save_project,
 )
-from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, read_picture
+from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, read_picture, to_uint8
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
 
 __all__ = [
@@ -52,6 +52,7 @@ __all__ = [
     "read_mask",
     "read_masks_folder",
     "read_picture",
+    "to_uint8",
     "save_project",
     "write_animation",
 ]

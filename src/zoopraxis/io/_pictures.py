@@ -43,6 +43,16 @@ class Picture:
         """``(rows, cols)``."""
         return self.rgb.shape[:2]
 
+    def rgba8(self) -> np.ndarray:
+        """``(H, W, 4)`` uint8 RGBA; opaque where the file has no alpha."""
+        alpha = np.ones(self.shape, np.float32) if self.alpha is None else self.alpha
+        return to_uint8(np.dstack([self.rgb, alpha]))
+
+
+def to_uint8(unit: np.ndarray) -> np.ndarray:
+    """Values in [0, 1] to ``uint8`` 0-255, rounded and saturated."""
+    return np.clip(np.round(np.asarray(unit) * 255.0), 0, 255).astype(np.uint8)
+
 
 def _to_unit(a: np.ndarray) -> np.ndarray:
     if a.dtype == np.uint8:

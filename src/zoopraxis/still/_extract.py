@@ -31,6 +31,7 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.io import to_uint8
 from zoopraxis.still._graphcut import Cut, colour_cut, gradient_magnitude
 from zoopraxis.still._strokes import Polyline, claim_clicks, edge_cost, stroke_mask
 
@@ -246,7 +247,7 @@ def extract(
     if img.ndim != 3 or img.shape[2] != 3:
         raise ConfigError(f"{name}: expected an (H, W, 3) RGB picture, got shape {img.shape}")
     if img.dtype != np.uint8:
-        img = np.clip(np.round(img * 255.0), 0, 255).astype(np.uint8)
+        img = to_uint8(img)
     h, w = img.shape[:2]
     x0, y0, x1, y1 = check_box(box, (h, w), name=f"{name}: box")
     brush = config.brush if brush is None else float(brush)

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from zoopraxis.io import atomic_write_bytes
+from zoopraxis.io import atomic_write_bytes, to_uint8
 from zoopraxis.still._proposals import mask_box
 
 
@@ -33,7 +33,7 @@ def cutout_rgba(rgb: np.ndarray, alpha: np.ndarray) -> np.ndarray:
     cols = np.flatnonzero((alpha > 0).any(axis=0))
     sl = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
     out = np.dstack([rgb[sl], alpha[sl][..., None]])
-    return np.clip(np.round(out * 255.0), 0, 255).astype(np.uint8)
+    return to_uint8(out)
 
 
 def write_extractions(
