@@ -22,8 +22,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from zoopraxis.fingerprints import order_inputs, refine_inputs
-from zoopraxis.io import atomic_write_json, load_project
+from zoopraxis.fingerprints import refine_inputs
+from zoopraxis.io import load_project
 
 
 @dataclass(frozen=True)
@@ -46,23 +46,16 @@ def _read(path: Path) -> dict | None:
 def animate_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings=None, progress=None) -> Animated:
     """Run the stages of a project that are out of date (extract, order, refine), then
     render. Raises what the stages raise."""
-    from zoopraxis.pipeline import extract_project, project_motion
-    from zoopraxis.refinement import refine_project
+    from zoopraxis.pipeline import extract_project
+    from zoopraxis.refinement import current_motion, refine_project
     from zoopraxis.rendering import RenderSettings, render_project
 
     ran, fresh = [], []
     done = extract_project(root)
     (ran if done.done else fresh).append("extract")
     project = load_project(root)
-    motion_path = project.root / "out" / "motion.json"
-    motion = _read(motion_path)
-    key = order_inputs(project)
-    if motion is None or motion.get("inputs") != key:
-        motion = {**project_motion(project.root), "inputs": key}
-        atomic_write_json(motion_path, motion)
-        ran.append("order")
-    else:
-        fresh.append("order")
+    motion, ordered = current_motion(project)
+    (ran if ordered else fresh).append("order")
     refined_path = project.root / "out" / "refined" / "refined.json"
     refined = _read(refined_path)
     key = refine_inputs(project, motion)

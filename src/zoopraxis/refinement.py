@@ -46,12 +46,15 @@ class ProjectRefinement:
         The motion path was computed first (``out/motion.json`` was missing or stale).
     files : tuple of Path
         Everything written.
+    doc : dict
+        What ``refined.json`` holds.
     """
 
     refined: Refined
     folder: Path
     ordered: bool
     files: tuple[Path, ...]
+    doc: dict
 
 
 def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
@@ -80,22 +83,30 @@ def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
     return SnapshotCrop(sid, rgba, (float(x0), float(y0)))
 
 
-def _motion(project: Project) -> tuple[dict, bool]:
-    """The project's motion path: ``out/motion.json`` if it fits the project, else ordered
-    now (and written)."""
+def current_motion(project: Project) -> tuple[dict, bool]:
+    """The project's motion path: ``out/motion.json`` while it fits the project (its
+    recorded ``inputs`` match what ordering reads now, and it names only snapshots that take
+    part), else ordered now and written. Returns it and whether it was ordered now.
+
+    Raises
+    ------
+    InputFileError
+        A ``motion.json`` that is not one.
+    """
+    from zoopraxis.pipeline import project_motion
+
     path = project.root / "out" / "motion.json"
     usable = {s.id for s in project.snapshots if not s.excluded}
+    key = order_inputs(project)
     if path.is_file():
         try:
             motion = json.loads(path.read_text(encoding="utf-8"))
             order = motion["order"]
         except (UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
             raise InputFileError(f"{path}: not a motion.json ({exc}); delete it to order again") from None
-        if isinstance(order, list) and order and set(order) <= usable:
+        if isinstance(order, list) and order and set(order) <= usable and motion.get("inputs") == key:
             return motion, False
-    from zoopraxis.pipeline import project_motion
-
-    motion = {**project_motion(project.root), "inputs": order_inputs(project)}
+    motion = {**project_motion(project.root), "inputs": key}
     atomic_write_json(path, motion)
     return motion, True
 
@@ -175,7 +186,7 @@ def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConf
     from zoopraxis.viz import as_found, pose_only, refine_sheet, trajectory_png
 
     project = load_project(root)
-    motion, ordered = _motion(project)
+    motion, ordered = current_motion(project)
     order = list(motion["order"])
     if len(order) < 2:
         raise ConfigError(f"{project.file}: the motion path has {len(order)} snapshot(s); refinement needs 2")
@@ -202,4 +213,4 @@ def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConf
     for old in folder.glob("*.png"):
         if old not in keep:
             old.unlink()
-    return ProjectRefinement(refined, folder, ordered, tuple(sorted(keep)))
+    return ProjectRefinement(refined, folder, ordered, tuple(sorted(keep)), doc)

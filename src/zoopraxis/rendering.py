@@ -24,7 +24,7 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io import Animation, load_project, read_animation, read_mask, read_picture, write_animation
-from zoopraxis.still import AnchorTrack, Individual, PoseLibrary, Trajectory, inpaint, render_frame
+from zoopraxis.still import AnchorTrack, Individual, PoseLibrary, Trajectory, apply_affine, inpaint, render_frame
 
 FORMATS = ("gif", "mp4", "webp", "apng", "png", "sheet")
 SUFFIX = {"gif": ".gif", "mp4": ".mp4", "webp": ".webp", "apng": ".apng", "png": "", "sheet": "-sheet.png"}
@@ -111,9 +111,7 @@ def marked_feet(project, doc: dict) -> dict:
     origin = np.asarray(doc["canvas"]["origin"], np.float64)
     out = {}
     for sid in doc["snapshots"]:
-        pose = np.asarray(doc["snapshots"][sid]["pose"], np.float64)
-        xy = np.asarray(project.feet[sid], np.float64)
-        out[sid] = scale * (xy @ pose[:, :2].T + pose[:, 2]) - origin
+        out[sid] = scale * apply_affine(np.asarray(doc["snapshots"][sid]["pose"], np.float64), project.feet[sid]) - origin
     return out
 
 

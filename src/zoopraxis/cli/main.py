@@ -5,7 +5,6 @@ Exit codes: 0 ok, 1 failed, 2 bad usage or bad input (one line on stderr naming 
 
 from __future__ import annotations
 
-import json
 import logging
 import sys
 from contextlib import contextmanager
@@ -357,7 +356,7 @@ def refine(
                           feather=feather)
     result = refine_project(project, config=config)
     r = result.refined
-    doc = json.loads((result.folder / "refined.json").read_text(encoding="utf-8"))
+    doc = result.doc
     if json_out is not None:
         _write_report(json_out, doc)
     m = doc["morphology"]

@@ -41,6 +41,7 @@ from zoopraxis.shape import (
 )
 from zoopraxis.still._appearance import region_mask, transfer
 from zoopraxis.still._morphology import Regression, regress
+from zoopraxis.still._proposals import mask_box
 from zoopraxis.still._pose import (
     POSE_CHOICES,
     apply_affine,
@@ -211,9 +212,8 @@ def _canvas(snapshots: Sequence[SnapshotCrop], affines: np.ndarray, margin: int)
     part after its pose map."""
     corners = []
     for s, a in zip(snapshots, affines):
-        alpha = s.rgba[..., 3] > 0
-        rows, cols = np.flatnonzero(alpha.any(1)), np.flatnonzero(alpha.any(0))
-        box = np.array([[cols[0], rows[0]], [cols[-1], rows[0]], [cols[0], rows[-1]], [cols[-1], rows[-1]]], float)
+        x0, y0, x1, y1 = mask_box(s.rgba[..., 3] > 0)
+        box = np.array([[x0, y0], [x1, y0], [x0, y1], [x1, y1]], float)
         corners.append(apply_affine(a, box + np.asarray(s.origin)))
     pts = np.vstack(corners)
     lo = np.floor(pts.min(0)) - margin
