@@ -44,7 +44,7 @@ def _spacing_spread(points):
 def _check(sk: Skeleton, mask, k, tol=0.01):
     assert sk.points.shape == (k, 2) and sk.radii.shape == (k,) and sk.points.dtype == np.float64
     assert sk.converged
-    assert _inside(mask, sk.points).all()
+    assert _inside(clean_mask(mask), sk.points).all()  # the silhouette modelled: holes filled
     assert _spacing_spread(sk.points) < tol  # the issue asks 1%
     assert sk.spacing == pytest.approx(np.linalg.norm(np.diff(sk.points, axis=0), axis=1).mean(), rel=1e-6)
     # d(p) against an independent exact distance transform (scipy), bilinear, less half a pixel
@@ -77,6 +77,25 @@ def test_equidistant_points_on_a_corner():
         equidistant_points(np.array([[0.0, 0.0], [1.0, 0.0]]), 1)
     with pytest.raises(ConfigError, match="no length"):
         equidistant_points(np.zeros((4, 2)), 3)
+
+
+def test_equidistant_points_on_a_hooked_end():
+    # a line that ends in a tight hook turning back (a hanging tail's tip): for k = 12 no
+    # spacing lands on the end (measured: the last step came out 6.8 px against 9.3 on the
+    # DAVIS camel's tail); the points keep equal steps and leave out less than one spacing
+    t = np.linspace(0, 1.6 * np.pi, 200)
+    hook = np.column_stack([100 + 3 * np.sin(t), 3 - 3 * np.cos(t)])
+    line = np.column_stack([np.linspace(0, 100, 400), np.zeros(400)])
+    xy = np.vstack([line, hook[1:]])
+    s = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
+    for k in (5, 12, 13):
+        pts, r, ok = equidistant_points(xy, k)
+        d = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        assert ok and np.allclose(d, r, rtol=1e-6), (k, d)
+        assert np.allclose(pts[0], xy[0])
+        # the last point lies on the polyline, within one spacing of arc from its end
+        near = np.argmin(np.linalg.norm(xy - pts[-1], axis=1))
+        assert np.linalg.norm(xy[near] - pts[-1]) < 0.2 and s[-1] - s[near] < r + 0.2
 
 
 def test_bar_axis_radii_and_length():
@@ -213,3 +232,33 @@ def test_body_axis_of_a_side_view_runs_head_to_tail_not_into_a_leg(data_dir):
     # a snake has only two ends: the same axis either way
     snake = read_mask(data_dir / "mpeg7" / "shapes" / "sea_snake-1.gif")
     assert np.allclose(skeleton(snake, axis="body").points, skeleton(snake, axis="longest").points)
+
+
+def _axis_ends_low(sk, m):
+    rows = np.flatnonzero(m.any(axis=1))
+    low = rows[0] + 0.75 * (rows[-1] - rows[0])
+    return max(sk.points[[0, -1], 1]) > low
+
+
+def test_auto_axis_keeps_snakes_and_fish_and_lifts_side_views_off_their_legs(data_dir):
+    shapes = data_dir / "mpeg7" / "shapes"
+    # top views and legless bodies: auto is the paper's longest path, every one of them
+    for name in [f"sea_snake-{k}" for k in range(1, 21, 2)] + [f"fish-{k}" for k in range(1, 21, 2)]:
+        m = read_mask(shapes / f"{name}.gif")
+        assert np.allclose(skeleton(m, points=20).points, skeleton(m, points=20, axis="longest").points), name
+    # side views on legs whose longest path runs into a foot: auto leaves the ground for
+    # most (measured on all 20 of each class: dog 16, horse 11 of those switched)
+    runs_low = lifted = 0
+    for name in [f"dog-{k}" for k in range(1, 21)] + [f"horse-{k}" for k in range(1, 21, 2)]:
+        m = read_mask(shapes / f"{name}.gif")
+        if _axis_ends_low(skeleton(m, points=20, axis="longest"), m):
+            runs_low += 1
+            lifted += not _axis_ends_low(skeleton(m, points=20), m)
+    assert runs_low >= 20 and lifted >= 0.7 * runs_low, (lifted, runs_low)
+    # the DAVIS camel, every 20th frame: auto never ends on the ground, and its spacing is
+    # equal (its tail hooks: frame 20's last step came out 6.8 px against 9.3)
+    for f in range(0, 80, 20):
+        m = read_mask(data_dir / "davis" / "camel" / "masks" / f"{f:05d}.png")
+        sk = skeleton(m, points=30)
+        assert not _axis_ends_low(sk, m), f
+        _check(sk, m, 30)

@@ -462,11 +462,16 @@ def demo(
     typer.echo(f"took:      {time.perf_counter() - t0:.1f} s")
 
 
+AXIS_HELP = ("The body axis: auto (body for a side view whose longest path runs into a hanging leg, else longest), "
+             "longest (the paper's), thickest, or body (ends in the lowest quarter are feet, not the body's ends).")
+
+
 @app.command("skeleton")
 def skeleton_cmd(
     mask: Path = typer.Argument(..., help="A mask picture (white or opaque = the animal)."),
     points: int = typer.Option(30, "--points", help="K, the number of equally spaced skeleton points (>= 2)."),
     head: str = typer.Option("left", help="Which end is the head: left, right, top, bottom, or X,Y (the end nearer that point)."),
+    axis: str = typer.Option("auto", help=AXIS_HELP),
     json_out: Path = typer.Option(..., "--json", help="Where to write the points, radii and spacing."),
 ) -> None:
     """Skeleton points of a silhouette (paper: animal models from images, section 2.2).
@@ -479,7 +484,7 @@ def skeleton_cmd(
     from zoopraxis.io import read_mask
 
     where = _parse_head(head)
-    result = skeleton(read_mask(mask), points=points, head=where, name=str(mask))
+    result = skeleton(read_mask(mask), points=points, head=where, axis=axis, name=str(mask))
     _write_report(json_out, result.to_json())
     typer.echo(f"wrote: {json_out} ({len(result.points)} points {result.spacing:.2f} px apart)")
 
@@ -494,7 +499,7 @@ def model3d(
     rings: int = typer.Option(16, "--rings", help="M, vertices on each ellipse section (>= 3)."),
     parts: bool = typer.Option(True, "--parts/--no-parts", help="Head, body, tail and legs as parts joined at joints, or one axis (a snake)."),
     head: str = typer.Option("left", help="Which end is the head: left, right, top, bottom, or X,Y (the end nearer that point)."),
-    axis: str = typer.Option("longest", help="The body axis: longest (the paper's), thickest, or body (a side view: ends in the lowest quarter are feet, not the body's ends)."),
+    axis: str = typer.Option("auto", help=AXIS_HELP),
     scale: float = typer.Option(0.01, help="Metres per pixel."),
     out: Path = typer.Option(..., "--out", help="The model: .glb, .gltf (buffer embedded), .wrl (VRML 2.0) or .obj."),
 ) -> None:
