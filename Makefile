@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 TOOLS  := $(VENV)/.tools
 OUT    ?= demo-out
 
-.PHONY: setup demo test bench herd flock clean
+.PHONY: setup demo test bench herd flock models clean
 
 setup: $(STAMP)
 
@@ -53,6 +53,19 @@ flock: setup
 	$(BIN)/zoopraxis extract examples/flock --sheet examples/flock/out/sheet.png
 	$(BIN)/zoopraxis order examples/flock --plot examples/flock/out/graph.png
 	$(BIN)/zoopraxis animate examples/flock --format gif,mp4
+
+# The example 3D models (examples/models/README.md); needs ../shared.
+MODELS := examples/models/out
+ZEBRAFISH := ../shared/data/undulation/stytra_zebrafish/freeswim
+CAMEL := ../shared/data/davis/camel
+models: setup
+	mkdir -p $(MODELS)
+	for s in glb gltf wrl obj; do \
+	  $(BIN)/zoopraxis model3d $(ZEBRAFISH)/frames/00100.png --background $(ZEBRAFISH)/background.png \
+	    --no-parts --head right --out $(MODELS)/zebrafish.$$s --preview $(MODELS)/zebrafish.png || exit 1; \
+	  $(BIN)/zoopraxis model3d $(CAMEL)/frames/00020.jpg --mask $(CAMEL)/masks/00020.png \
+	    --head right --out $(MODELS)/camel.$$s --preview $(MODELS)/camel.png || exit 1; \
+	done
 
 clean:
 	rm -rf $(VENV) $(OUT) build dist src/*.egg-info

@@ -502,10 +502,11 @@ def model3d(
     axis: str = typer.Option("auto", help=AXIS_HELP),
     scale: float = typer.Option(0.01, help="Metres per pixel."),
     out: Path = typer.Option(..., "--out", help="The model: .glb, .gltf (buffer embedded), .wrl (VRML 2.0) or .obj."),
+    preview: Optional[Path] = typer.Option(None, help="Also write a PNG of the model rendered from two viewpoints."),
 ) -> None:
     """A 3D model of ellipse sections around skeleton points (paper: animal models from images, 2.2).
 
-    Example: zoopraxis model3d goat.jpg --background empty.jpg --points 30 --out goat.glb
+    Example: zoopraxis model3d goat.jpg --background empty.jpg --points 30 --out goat.glb --preview goat.png
     """
     from zoopraxis.body import articulate, skeleton, subtract_background
     from zoopraxis.body._mesh import body_mesh
@@ -535,6 +536,12 @@ def model3d(
     size = mesh.bounds[1] - mesh.bounds[0]
     typer.echo(f"wrote: {out} ({len(mesh.parts)} part(s): {', '.join(mesh.parts)}; {len(mesh.vertices)} vertices, "
                f"{len(mesh.faces)} triangles; {size[0]:.2f} x {size[1]:.2f} x {size[2]:.2f} m)")
+    if preview is not None:
+        from zoopraxis.io import atomic_write_bytes
+        from zoopraxis.viz import model_preview
+
+        atomic_write_bytes(preview, model_preview(mesh))
+        typer.echo(f"wrote: {preview}")
 
 
 @eval_app.command("order")
