@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from zoopraxis.errors import ConfigError
+from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io import ANIMATION_FORMATS, read_animation, write_animation
 
 T, H, W = 24, 61, 97  # odd sizes on purpose
@@ -159,6 +159,24 @@ def test_rgb_frames_and_a_stacked_array(tmp_path):
     np.testing.assert_array_equal(np.stack(read_animation(tmp_path / "a.apng")[0]), rgb)
     with Image.open(tmp_path / "a.gif") as im:
         assert "transparency" not in im.info
+
+
+@pytest.mark.parametrize("name", ["one.apng", "one.gif", "one.webp", "one-seq", "one.sheet.png"])
+def test_one_frame_clips_read_back_with_their_rate(tmp_path, name):
+    # Pillow writes a one-frame APNG as a still PNG; its rate goes in a text chunk
+    frame = CLIP[:1]
+    fmt = "sheet" if name.endswith(".sheet.png") else None
+    path = write_animation(frame, tmp_path / name, fps=12.5, format=fmt)
+    frames, fps = read_animation(path, format=fmt)
+    assert len(frames) == 1 and fps == pytest.approx(12.5, rel=0.02)
+    if name == "one.apng":
+        np.testing.assert_array_equal(frames[0], frame[0])
+
+
+def test_a_still_png_is_not_a_clip(tmp_path):
+    Image.fromarray(CLIP[0]).save(tmp_path / "still.png")
+    with pytest.raises(InputFileError, match="still.png: a still picture with no frame durations"):
+        read_animation(tmp_path / "still.png")
 
 
 def test_sheet_sidecar(written):

@@ -37,7 +37,9 @@ Policies, per format:
   use (``frame: {x, y, w, h}`` and ``duration`` in milliseconds).
 
 GIF, APNG and WebP encoders merge a frame identical to the one before it into a longer delay,
-so such a clip decodes with fewer frames (the same total duration).
+so such a clip decodes with fewer frames (the same total duration). A one-frame APNG or WebP
+is a still picture to Pillow; it carries its frame rate in a PNG text chunk or XMP
+(:data:`FPS_KEY`), so it reads back as a one-frame clip.
 
 Writes are atomic: a file is encoded in memory (or, for MP4, into a temporary file beside the
 target) and renamed into place; a PNG sequence is written into a temporary folder that is then
@@ -72,6 +74,26 @@ from zoopraxis.io._atomic import (
 logger = logging.getLogger(__name__)
 
 #: The formats ``write_animation`` writes (``"png"`` is a PNG sequence in a folder).
+#: PNG text chunk (and XMP attribute, for WebP) holding the frame rate of a one-frame clip:
+#: Pillow writes one frame as a still PNG or WebP, without frame durations.
+FPS_KEY = "zoopraxis:fps"
+_FPS_XMP = ('<x:xmpmeta xmlns:x="adobe:ns:meta/"><rdf:RDF xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#">'
+            '<rdf:Description xmlns:zoopraxis="urn:zoopraxis:1" zoopraxis:fps="{fps!r}"/></rdf:RDF></x:xmpmeta>')
+
+
+def _still_fps(info: dict) -> float | None:
+    """The frame rate a one-frame clip of ours carries (:data:`FPS_KEY`), or None."""
+    text = info.get(FPS_KEY)
+    if text is None and isinstance(info.get("xmp"), (bytes, str)):
+        xmp = info["xmp"].decode("utf-8", "replace") if isinstance(info["xmp"], bytes) else info["xmp"]
+        found = re.search(FPS_KEY + r'="([^"]+)"', xmp)
+        text = found.group(1) if found else None
+    try:
+        fps = float(text) if text is not None else None
+    except ValueError:
+        return None
+    return fps if fps is not None and np.isfinite(fps) and fps > 0 else None
+
 ANIMATION_FORMATS = ("gif", "mp4", "webp", "apng", "png", "sheet")
 
 #: File suffix -> format, for ``format=None``. A path without a suffix is a PNG sequence.
@@ -327,6 +349,7 @@ def encode_webp(
         quality=100 if quality is None else int(quality),
         method=4,
         background=(0, 0, 0, 0),
+        **({"xmp": _FPS_XMP.format(fps=float(fps)).encode()} if len(images) == 1 else {}),
     )
     return buf.getvalue()
 
@@ -337,6 +360,13 @@ def encode_apng(frames: list[np.ndarray], *, fps: float, loop: bool = True) -> b
     # Pillow writes Fraction(duration / 1000).limit_denominator(65535) for each delay
     delay_ms = float(Fraction(1 / fps).limit_denominator(65535) * 1000)
     buf = BytesIO()
+    if len(images) == 1:  # Pillow writes one frame as a still PNG: keep the rate in a text chunk
+        from PIL.PngImagePlugin import PngInfo
+
+        info = PngInfo()
+        info.add_text(FPS_KEY, repr(float(fps)))
+        images[0].save(buf, format="PNG", pnginfo=info)
+        return buf.getvalue()
     images[0].save(
         buf,
         format="PNG",
@@ -612,8 +642,11 @@ def _read_pillow(path: Path) -> tuple[list[np.ndarray], float]:
                 delay = 100.0
             delays.append(delay)
     total = sum(delays)
+    if total <= 0 and len(frames) == 1 and (fps := _still_fps(frames[0].info)) is not None:
+        return [_as_array(frames[0], alpha)], fps  # our one-frame APNG or WebP
     if total <= 0:
-        raise InputFileError(f"{path}: has no frame durations, so no frame rate")
+        what = "a still picture" if len(frames) == 1 else f"{len(frames)} frames"
+        raise InputFileError(f"{path}: {what} with no frame durations, so no frame rate")
     return [_as_array(f, alpha) for f in frames], len(frames) * 1000.0 / total
 
 
