@@ -297,8 +297,8 @@ def equidistant_points(
         if length - pos <= 1e-6 * r:  # landed on the end
             pts[-1] = xy[-1]
             return pts, r, True
-        tip = np.linalg.norm(xy[s > pos] - pts[-2], axis=1)
-        if length - pos < r or np.all(tip <= r * (1 + 1e-6)):  # a folded tip
+        tip_reach = np.linalg.norm(xy[s > pos] - pts[-2], axis=1)
+        if length - pos < r or np.all(tip_reach <= r * (1 + 1e-6)):  # a folded tip
             log.debug("equidistant_points: the polyline folds back at its end; its last %.3g px "
                       "of arc are left out", length - pos)
             return pts, r, True
@@ -898,7 +898,8 @@ def articulate(
     """An animal with legs as parts joined at joints: body, head, tail and limbs.
 
     The main axis is that of :func:`skeleton` (by default the longest path through the pruned
-    skeleton graph, or for a side view on legs the longest between ends that are not feet). Every other branch that leaves a node of the axis and reaches further than
+    skeleton graph, or for a side view on legs the longest between ends that are not feet).
+    Every other branch that leaves a node of the axis and reaches further than
     ``limb_fraction`` of the axis length is a limb, joined at that node (its longest path from
     the joint; branches of a limb that are long enough become limbs of the limb). The outermost
     limb joints along the axis split it into head (from the head end to the first joint),
