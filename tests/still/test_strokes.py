@@ -41,3 +41,41 @@ def test_holes_with_a_background_stroke_stay_open():
     bg[12, 12] = True
     out = _keep_animal(fg, np.zeros_like(fg), bg)
     assert not out[10:15, 10:15].any() and out[25:28, 25:28].all()
+
+
+def test_a_claim_walks_only_through_the_clicks_colours():
+    # a thin light leg (3 px) on a dark ground whose edges do not stop the walk (a flat
+    # cost: geodesic = grid distance), far from the box-only result
+    img = np.full((80, 100, 3), 40.0)
+    img[10:70, 49:52] = 200.0
+    cost = np.ones((80, 100))
+    base = np.zeros((80, 100), bool)
+    base[:5] = True                          # the body, 35 px above the click: reach 28
+    free = claim_clicks(cost, base, [(50.0, 40.0)], True, 1.0, 0.8)
+    leg = claim_clicks(cost, base, [(50.0, 40.0)], True, 1.0, 0.8, img=img, tol=25.0)
+    assert free[40, 60:75].all()             # without a colour limit it floods the ground
+    assert leg[15:65, 49:52].all() and not leg[:, :49].any() and not leg[:, 52:].any()
+
+
+def test_click_cuts_move_the_boundary_only_the_clicks_way():
+    from zoopraxis.still._extract import click_cuts
+
+    rng = np.random.default_rng(0)
+    img = np.clip(rng.normal(60.0, 4.0, (80, 100, 3)), 0, 255)
+    img[20:60, 20:50] = np.clip(rng.normal(200.0, 4.0, (40, 30, 3)), 0, 255)  # the animal
+    img[30:50, 60:90] = np.clip(rng.normal(200.0, 4.0, (20, 30, 3)), 0, 255)  # a second blob
+    truth = np.zeros((80, 100), bool)
+    truth[20:60, 20:50] = True
+    box_only = truth.copy()
+    box_only[20:60, 35:50] = False           # half the animal missed
+    none = np.zeros_like(truth)
+    clicked = np.zeros_like(truth)
+    clicked[38:43, 40:45] = True
+    out = click_cuts(img, box_only, box_only, [((42.0, 40.0), True)], clicked, none,
+                     smoothness=10.0, components=(2, 2))
+    assert out[truth].mean() > 0.97 and not out[~truth].any()  # the missed half, nothing else
+    # a background click never adds foreground, even where the window's models would
+    wrong = box_only | (np.abs(np.arange(100) - 75)[None] < 3)  # a strip of ground taken
+    out = click_cuts(img, wrong, box_only, [((75.0, 70.0), False)], none, clicked,
+                     smoothness=10.0, components=(2, 2))
+    assert not (out & ~wrong).any() and not out[65:75, 72:78].any()

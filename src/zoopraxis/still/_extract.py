@@ -10,8 +10,16 @@ then once more at full resolution in a band around the coarse boundary. Beyond G
   result with the most distinct boundary wins: the highest product of its boundary contrast
   and its colour margin (:func:`choose_cut`);
 - strokes edit the box-only result instead of restarting: the models start from it, and a
-  single click claims the region around it that the box-only result got wrong
+  single click claims the region around it that the box-only result got wrong, up to the
+  picture's edges and only through colours like the click's own
   (:func:`zoopraxis.still._strokes.claim_clicks`), so one click fixes a blob;
+- after that cut, each click gets a cut of its own at full resolution in a window around it
+  (half-size ``local_reach`` times the click's distance to the box-only boundary), with
+  colour models of that window only and a lighter smoothness, so thin legs survive; the
+  window's border keeps its labels, and the window may only move the boundary the click's
+  way (a foreground click adds foreground, a background click removes it): the local cut
+  of a click on a leg otherwise took the shadow beside it (DAVIS camel). This is the focus
+  refinement of FocalClick (Chen et al. 2022), with graph cuts instead of a network;
 - the result keeps the component that holds the animal, fills its holes (except those a
   background stroke marks) and gets a soft alpha edge from a guided filter (He, Sun and Tang
   2013) steered by the picture.
@@ -32,7 +40,8 @@ from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.io import to_uint8
-from zoopraxis.still._graphcut import Cut, colour_cut, gradient_magnitude
+from zoopraxis.still._graphcut import (HARD, ColourModel, Cut, Palette, colour_cut, edge_weights,
+                                        gradient_magnitude, min_cut)
 from zoopraxis.still._strokes import Polyline, claim_clicks, edge_cost, stroke_mask
 
 
@@ -64,6 +73,18 @@ class ExtractConfig:
         distance to that result's boundary.
     click_edges : float
         How strongly the picture's edges stop a click's claim.
+    click_colour : float
+        A click's claim only takes pixels within this colour distance of the click's colour
+        (in the colour space of the models, 0-255 a channel; 0: no limit).
+    local_reach : float
+        Half-size of the window of a click's own cut, as a multiple of the click's distance
+        to the box-only boundary (in full-resolution pixels).
+    local_min : int
+        Least half-size, in full-resolution pixels, of that window.
+    local_iterations : int
+        Fits and cuts of a click's own cut (0: no local cuts).
+    local_smoothness : float
+        Its smoothness weight, as a fraction of the chosen start's.
     refine_iterations : int
         Iterations at full resolution in the boundary band (0: upsample the coarse result).
     band : int
@@ -85,6 +106,11 @@ class ExtractConfig:
     min_fill: float = 0.1
     click_shrink: float = 0.8
     click_edges: float = 3.0
+    click_colour: float = 25.0
+    local_reach: float = 3.0
+    local_min: int = 15
+    local_iterations: int = 2
+    local_smoothness: float = 0.5
     refine_iterations: int = 1
     band: int = 4
     colour: str = "lab"
@@ -95,11 +121,13 @@ class ExtractConfig:
         if self.colour not in ("lab", "rgb"):
             raise ConfigError(f"colour: expected 'lab' or 'rgb', got {self.colour!r}")
         if (self.margin < 0 or self.coarse_side < 16 or self.iterations < 1 or self.stroke_iterations < 1
-                or self.refine_iterations < 0 or not self.starts
+                or self.refine_iterations < 0 or self.local_iterations < 0 or self.local_reach < 0
+                or self.local_min < 1 or self.local_smoothness < 0 or self.click_colour < 0 or not self.starts
                 or any(len(st) != 2 or not 0 <= st[0] < 1 or st[1] < 0 for st in self.starts)):
             raise ConfigError(
                 "extract config: expected margin >= 0, coarse_side >= 16, iterations >= 1, "
-                "stroke_iterations >= 1, refine_iterations >= 0 and starts of (leave_out in [0, 1), "
+                "stroke_iterations >= 1, refine_iterations >= 0, local_iterations >= 0, local_reach >= 0, "
+                "local_min >= 1, local_smoothness >= 0, click_colour >= 0 and starts of (leave_out in [0, 1), "
                 "smoothness >= 0)"
             )
 
@@ -202,6 +230,65 @@ def _keep_animal(fg: np.ndarray, fg_seeds: np.ndarray, bg_seeds: np.ndarray) -> 
     return out
 
 
+def click_cuts(img: np.ndarray, mask: np.ndarray, box_only: np.ndarray,
+               clicks: Sequence[tuple[tuple[float, float], bool]], fixed_fg: np.ndarray, fixed_bg: np.ndarray,
+               *, smoothness: float, components: tuple[int, int], reach: float = 3.0, least: int = 15,
+               iterations: int = 2) -> np.ndarray:
+    """Correct ``mask`` with a cut of its own in a window around each click, in order.
+
+    A click at ``(x, y)`` (``True``: foreground) where ``box_only`` has the other label sits
+    at depth ``d`` in what the box got wrong; its window is the square of half-size
+    ``max(least, reach * d)`` around it (``least`` for a click that agrees with
+    ``box_only``). In the window: colour models from its current labels (``components``
+    Gaussians), ``iterations`` fits and min-cuts with GrabCut's pairwise weight
+    ``smoothness``; ``fixed_fg`` / ``fixed_bg`` and the window's border (inside the picture)
+    keep their labels. The window then takes the cut's labels only where they move the
+    boundary the click's way: a foreground click only adds foreground, a background click
+    only removes it. Windows with fewer than 20 pixels of either label are left as they are.
+    ``img`` is ``(H, W, 3)`` (0-255); masks ``bool`` ``(H, W)``; clicks in its grid.
+    """
+    h, w = mask.shape
+    out = mask.copy()
+    depth_in = ndimage.distance_transform_edt(box_only)
+    depth_out = ndimage.distance_transform_edt(~box_only)
+    for (x, y), want in clicks:
+        c = int(round(min(max(x, 0), w - 1)))
+        r = int(round(min(max(y, 0), h - 1)))
+        d = 0.0 if box_only[r, c] == want else (depth_in[r, c] if box_only[r, c] else depth_out[r, c])
+        k = int(max(least, reach * d))
+        r0, r1, c0, c1 = max(0, r - k), min(h, r + k + 1), max(0, c - k), min(w, c + k + 1)
+        lab = out[r0:r1, c0:c1]
+        if lab.sum() < 20 or (~lab).sum() < 20:
+            continue
+        ring = np.zeros(lab.shape, bool)
+        ring[0] |= r0 > 0
+        ring[-1] |= r1 < h
+        ring[:, 0] |= c0 > 0
+        ring[:, -1] |= c1 < w
+        hard_fg = fixed_fg[r0:r1, c0:c1] | (ring & lab)
+        hard_bg = (fixed_bg[r0:r1, c0:c1] | (ring & ~lab)) & ~hard_fg
+        win = img[r0:r1, c0:c1]
+        pal = Palette(win)
+        fg_model = ColourModel.from_pixels(pal.pixels[lab.ravel()], components[0])
+        bg_model = ColourModel.from_pixels(pal.pixels[~lab.ravel()], components[1])
+        weights = edge_weights(win, smoothness)
+        cut = lab
+        for _ in range(iterations):
+            cost_fg = pal.cost(fg_model).reshape(lab.shape)
+            cost_bg = pal.cost(bg_model).reshape(lab.shape)
+            cost_fg[hard_bg] = HARD
+            cost_bg[hard_bg] = 0.0
+            cost_bg[hard_fg] = HARD
+            cost_fg[hard_fg] = 0.0
+            cut, _ = min_cut(weights, cost_fg, cost_bg)
+            if not cut.any() or cut.all():
+                break
+            pal.refit(fg_model, cut.ravel())
+            pal.refit(bg_model, ~cut.ravel())
+        out[r0:r1, c0:c1] = (cut | lab) if want else (cut & lab)
+    return out
+
+
 def extract(
     rgb: np.ndarray,
     box,
@@ -224,7 +311,8 @@ def extract(
         Strokes, each a sequence of ``(x, y)`` points (one point is a dot), painted with
         radius ``brush`` as certain foreground / background. A dot where the box-only
         result has the other label claims the region around it, up to the picture's edges
-        (see :func:`zoopraxis.still._strokes.claim_clicks`).
+        (see :func:`zoopraxis.still._strokes.claim_clicks`), and every dot then gets a cut
+        of its own in a window around it (:func:`click_cuts`).
     brush : float, keyword-only
         Stroke radius in pixels (default ``config.brush``).
     name : str, keyword-only
@@ -241,7 +329,8 @@ def extract(
     ----------
     C. Rother, V. Kolmogorov, A. Blake, "GrabCut: interactive foreground extraction using
     iterated graph cuts", SIGGRAPH 2004. K. He, J. Sun, X. Tang, "Guided image filtering",
-    TPAMI 2013.
+    TPAMI 2013. X. Chen, Z. Zhao, Y. Zhang, M. Duan, D. Qi, H. Zhao, "FocalClick: towards
+    practical interactive image segmentation", CVPR 2022.
     """
     img = np.asarray(rgb)
     if img.ndim != 3 or img.shape[2] != 3:
@@ -281,14 +370,17 @@ def extract(
     smoothness = config.starts[pick][1]
     coarse_fg = stroke_mask((sh, sw), fg, brush, offset, scale)
     coarse_bg = stroke_mask((sh, sw), bg, brush, offset, scale) & ~coarse_fg
+    box_only = base
     if fg or bg:
         cost = edge_cost(small, config.click_edges)
 
         def clicks(strokes):
             return [tuple((np.asarray(line[0], np.float64) - offset) * scale) for line in strokes if len(line) == 1]
 
-        claim_fg = claim_clicks(cost, base, clicks(fg), True, brush * scale, config.click_shrink)
-        claim_bg = claim_clicks(cost, base, clicks(bg), False, brush * scale, config.click_shrink)
+        claim_fg = claim_clicks(cost, base, clicks(fg), True, brush * scale, config.click_shrink,
+                                img=small, tol=config.click_colour)
+        claim_bg = claim_clicks(cost, base, clicks(bg), False, brush * scale, config.click_shrink,
+                                img=small, tol=config.click_colour)
         coarse_fg |= claim_fg
         coarse_bg = (coarse_bg | claim_bg) & ~coarse_fg
         base = colour_cut(small, inside, coarse_fg, coarse_bg, iterations=config.stroke_iterations,
@@ -319,6 +411,14 @@ def extract(
         lab = _grabcut(crop, lab, config.refine_iterations)
         fg_full = (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
     fg_full = (fg_full | fixed_fg) & ~fixed_bg
+    dots = [(tuple(np.asarray(line[0], np.float64) - offset), want)
+            for strokes, want in ((fg, True), (bg, False)) for line in strokes if len(line) == 1]
+    if config.local_iterations and dots:
+        if scale != 1.0:
+            box_only = cv2.resize(box_only.astype(np.uint8), (cw, ch), interpolation=cv2.INTER_LINEAR) > 0
+        fg_full = click_cuts(crop, fg_full, box_only, dots, fixed_fg, fixed_bg,
+                             smoothness=config.local_smoothness * smoothness, components=config.components,
+                             reach=config.local_reach, least=config.local_min, iterations=config.local_iterations)
     fg_full = _keep_animal(fg_full, fixed_fg, fixed_bg)
     if not fg_full.any():
         raise MaskError(f"{name}: the extraction is empty; add a foreground stroke on the animal")

@@ -68,15 +68,19 @@ def geodesic_distance(cost: np.ndarray, seeds: np.ndarray) -> np.ndarray:
 
 
 def claim_clicks(cost: np.ndarray, base: np.ndarray, clicks: Sequence[tuple[float, float]],
-                 want_fg: bool, radius: float, shrink: float) -> np.ndarray:
+                 want_fg: bool, radius: float, shrink: float, *, img: np.ndarray | None = None,
+                 tol: float = 0.0) -> np.ndarray:
     """The regions single clicks claim, as a ``bool`` mask.
 
     A click where ``base`` (the box-only result) has the other label corrects a region: it
     claims the pixels within geodesic distance ``R`` of it (``cost`` from
     :func:`edge_cost`, so the claim stops at edges), where ``R`` is ``shrink`` times the
-    click's distance to the boundary of ``base`` (at least ``radius``). A click that agrees
-    with ``base`` claims its brush disc of ``radius``. Clicks are ``(x, y)`` in the grid of
-    ``cost``.
+    click's distance to the boundary of ``base`` (at least ``radius``). With ``img`` (the
+    picture, same grid) and ``tol > 0`` the claim only walks through pixels whose colour is
+    within ``tol`` (Euclidean) of the click's colour (its 3x3 mean): a click on a thin leg
+    far from ``base`` otherwise floods the flat background around the leg (DAVIS flamingo).
+    A click that agrees with ``base`` claims its brush disc of ``radius``. Clicks are
+    ``(x, y)`` in the grid of ``cost``.
     """
     h, w = base.shape
     out = np.zeros((h, w), bool)
@@ -94,7 +98,12 @@ def claim_clicks(cost: np.ndarray, base: np.ndarray, clicks: Sequence[tuple[floa
         r0, r1, c0, c1 = max(0, r - k), min(h, r + k + 1), max(0, c - k), min(w, c + k + 1)
         seeds = np.zeros((r1 - r0, c1 - c0), bool)
         seeds[r - r0, c - c0] = True
-        out[r0:r1, c0:c1] |= geodesic_distance(cost[r0:r1, c0:c1], seeds) <= reach
+        local = cost[r0:r1, c0:c1]
+        if img is not None and tol > 0 and reach > radius:
+            colours = np.asarray(img[r0:r1, c0:c1], np.float64)
+            mean = np.asarray(img[max(0, r - 1) : r + 2, max(0, c - 1) : c + 2], np.float64).reshape(-1, 3).mean(0)
+            local = np.where(np.linalg.norm(colours - mean, axis=-1) <= tol, local, np.inf)
+        out[r0:r1, c0:c1] |= geodesic_distance(local, seeds) <= reach
     return out
 
 
