@@ -4,7 +4,8 @@ import pytest
 from scipy.stats import multivariate_normal
 
 from zoopraxis.still._extract import choose_cut
-from zoopraxis.still._graphcut import OFFSETS, ColourModel, Cut, Palette, colour_cut, edge_weights, min_cut
+from zoopraxis.still._graphcut import (HARD, OFFSETS, ColourModel, Cut, Palette, colour_cut, colour_cuts,
+                                        edge_weights, min_cut)
 
 
 def _energy(weights, cost_fg, cost_bg, fg):
@@ -19,36 +20,67 @@ def _energy(weights, cost_fg, cost_bg, fg):
     return e
 
 
+def _random_grid(rng, h, w):
+    cost_fg, cost_bg = rng.uniform(0, 5, (h, w)), rng.uniform(0, 5, (h, w))
+    weights = {o: rng.uniform(0, 2, (h, w)) for o in OFFSETS}
+    for (dr, dc), wgt in weights.items():  # no edges leaving the grid
+        if dr:
+            wgt[h - dr:, :] = 0
+        if dc > 0:
+            wgt[:, w - dc:] = 0
+        if dc < 0:
+            wgt[:, :-dc] = 0
+    return weights, cost_fg, cost_bg
+
+
+def _networkx_cut(weights, cost_fg, cost_bg):
+    h, w = cost_fg.shape
+    g = nx.DiGraph()
+    for r in range(h):
+        for c in range(w):
+            g.add_edge("s", (r, c), capacity=cost_bg[r, c])
+            g.add_edge((r, c), "t", capacity=cost_fg[r, c])
+    for (dr, dc), wgt in weights.items():
+        for r in range(h):
+            for c in range(w):
+                if wgt[r, c] > 0:
+                    for a, b in (((r, c), (r + dr, c + dc)), ((r + dr, c + dc), (r, c))):
+                        cap = g.edges[a, b]["capacity"] if g.has_edge(a, b) else 0.0
+                        g.add_edge(a, b, capacity=cap + wgt[r, c])
+    value, (source_side, _) = nx.minimum_cut(g, "s", "t")
+    return value, source_side
+
+
 def test_min_cut_matches_networkx_on_random_grids():
     """The grid min-cut against networkx's minimum_cut on the same s-t graph (1e-6)."""
     rng = np.random.default_rng(0)
     for trial in range(5):
-        h, w = 6, 7
-        cost_fg, cost_bg = rng.uniform(0, 5, (h, w)), rng.uniform(0, 5, (h, w))
-        weights = {o: rng.uniform(0, 2, (h, w)) for o in OFFSETS}
-        for (dr, dc), wgt in weights.items():  # no edges leaving the grid
-            if dr:
-                wgt[h - dr:, :] = 0
-            if dc > 0:
-                wgt[:, w - dc:] = 0
-            if dc < 0:
-                wgt[:, :-dc] = 0
+        weights, cost_fg, cost_bg = _random_grid(rng, 6, 7)
         fg, energy = min_cut(weights, cost_fg, cost_bg)
-        g = nx.DiGraph()
-        for r in range(h):
-            for c in range(w):
-                g.add_edge("s", (r, c), capacity=cost_bg[r, c])
-                g.add_edge((r, c), "t", capacity=cost_fg[r, c])
-        for (dr, dc), wgt in weights.items():
-            for r in range(h):
-                for c in range(w):
-                    if wgt[r, c] > 0:
-                        for a, b in (((r, c), (r + dr, c + dc)), ((r + dr, c + dc), (r, c))):
-                            cap = g.edges[a, b]["capacity"] if g.has_edge(a, b) else 0.0
-                            g.add_edge(a, b, capacity=cap + wgt[r, c])
-        ref, _ = nx.minimum_cut(g, "s", "t")
+        ref, _ = _networkx_cut(weights, cost_fg, cost_bg)
         assert energy == pytest.approx(ref, abs=1e-6)
         assert _energy(weights, cost_fg, cost_bg, fg) == pytest.approx(ref, abs=1e-6)
+
+
+def test_forced_pixels_left_out_of_the_graph_change_nothing():
+    """Pixels forced to a label (a HARD cost: the context outside the box, strokes) are not
+    nodes of the graph; the cut and its energy are still the whole grid's (networkx)."""
+    rng = np.random.default_rng(1)
+    for trial in range(5):
+        weights, cost_fg, cost_bg = _random_grid(rng, 8, 9)
+        outside = np.ones((8, 9), bool)
+        outside[2:6, 2:7] = False
+        cost_fg[outside] = HARD  # forced background, paying its (random) background cost
+        stroke = (rng.uniform(size=(8, 9)) < 0.15) & ~outside
+        cost_bg[stroke] = HARD  # forced foreground
+        cost_fg[stroke] = rng.uniform(0, 1, stroke.sum())
+        fg, energy = min_cut(weights, cost_fg, cost_bg)
+        # (networkx's own partition is not always a minimum with capacities of 1e9: compare
+        # the value of its cut with the energy of ours)
+        ref, _ = _networkx_cut(weights, cost_fg, cost_bg)
+        assert energy == pytest.approx(ref, rel=1e-12, abs=1e-6)
+        assert _energy(weights, cost_fg, cost_bg, fg) == pytest.approx(ref, abs=1e-6)
+        assert not (fg & outside).any() and fg[stroke].all()
 
 
 def test_colour_model_density_is_scipys():
@@ -107,3 +139,10 @@ def test_colour_cut_and_the_background_start():
     # a collapsed cut is never chosen over a real one
     empty = Cut(np.zeros((h, w), bool), 0.0, 0.0)
     assert choose_cut(img, inside, [empty, runs[1]]) == 1
+    # several starts at once share their first models and edge contrasts: the same cuts
+    starts = ((0.0, 20.0), (0.5, 20.0), (0.5, 35.0))
+    shared = colour_cuts(img, inside, starts, iterations=4)
+    for (q, lam), cut in zip(starts, shared):
+        one = colour_cut(img, inside, none, none, smoothness=lam, iterations=4, init_quantile=q)
+        assert np.array_equal(cut.mask, one.mask)
+        assert cut.energy == pytest.approx(one.energy, rel=1e-12) and cut.margin == pytest.approx(one.margin, rel=1e-12)

@@ -40,7 +40,7 @@ from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.io import to_uint8
-from zoopraxis.still._graphcut import (HARD, ColourModel, Cut, Palette, colour_cut, edge_weights,
+from zoopraxis.still._graphcut import (HARD, ColourModel, Cut, Palette, colour_cut, colour_cuts, edge_weights,
                                         gradient_magnitude, min_cut)
 from zoopraxis.still._strokes import Polyline, claim_clicks, edge_cost, stroke_mask
 
@@ -362,9 +362,7 @@ def extract(
     inside = np.zeros((sh, sw), bool)
     inside[int(round((y0 - cy0) * scale)) : int(round((y1 - cy0) * scale)) + 1,
            int(round((x0 - cx0) * scale)) : int(round((x1 - cx0) * scale)) + 1] = True
-    none = np.zeros((sh, sw), bool)
-    runs = [colour_cut(small, inside, none, none, iterations=config.iterations, init_quantile=q,
-                       smoothness=lam, components=config.components) for q, lam in config.starts]
+    runs = colour_cuts(small, inside, config.starts, iterations=config.iterations, components=config.components)
     pick = choose_cut(small, inside, runs, config.min_fill)
     base = runs[pick].mask
     smoothness = config.starts[pick][1]

@@ -13,6 +13,8 @@ masks are ``bool`` ``(H, W)``.
 
 from __future__ import annotations
 
+import copy
+
 from dataclasses import dataclass
 
 import cv2
@@ -154,22 +156,57 @@ def edge_weights(img: np.ndarray, smoothness: float) -> dict[tuple[int, int], np
     return {o: smoothness * np.exp(-beta * d) / np.hypot(*o) * v for o, (d, v) in sq.items()}
 
 
+def _pairs(h: int, w: int, dr: int, dc: int) -> tuple[tuple[slice, slice], tuple[slice, slice]]:
+    """Index pairs of the edges of offset ``(dr, dc)`` (``dr >= 0``) on an ``h`` x ``w`` grid:
+    the slices of their first and second pixels."""
+    src_c = slice(0, w - dc) if dc >= 0 else slice(-dc, w)
+    dst_c = slice(dc, w) if dc >= 0 else slice(0, w + dc)
+    return (slice(0, h - dr), src_c), (slice(dr, h), dst_c)
+
+
 def min_cut(weights: dict[tuple[int, int], np.ndarray], cost_fg: np.ndarray,
             cost_bg: np.ndarray) -> tuple[np.ndarray, float]:
     """Exact minimiser of ``sum cost(label) + sum_{cut edges} weight`` on the grid.
 
-    Returns the foreground mask and the energy (the max-flow value).
+    Pixels whose label is forced (a cost of :data:`HARD` or more for one label only: the
+    context outside the box, strokes) are left out of the graph: an edge from a free pixel to
+    a forced one becomes a cost of the free pixel's other label, so the cut and its energy are
+    those of the whole grid. With half the crop outside the box, the graph is a quarter of it.
+
+    Returns the foreground mask and the energy (the max-flow value plus what the forced
+    pixels pay).
     """
-    g = maxflow.Graph[float]()
-    ids = g.add_grid_nodes(cost_fg.shape)
+    h, w = cost_fg.shape
+    cf = np.array(cost_fg, np.float64)
+    cb = np.array(cost_bg, np.float64)
+    to_bg = (cf >= HARD) & (cb < HARD)
+    to_fg = (cb >= HARD) & (cf < HARD)
+    free = ~(to_bg | to_fg)
+    const = float(cb[to_bg].sum() + cf[to_fg].sum())
+    n = int(free.sum())
+    idx = np.full((h, w), -1, np.int64)
+    idx[free] = np.arange(n)
+    g = maxflow.Graph[float](n, 4 * n)
+    g.add_nodes(n)
     for (dr, dc), wgt in weights.items():
-        structure = np.zeros((3, 3))
-        structure[1 + dr, 1 + dc] = 1.0
-        g.add_grid_edges(ids, weights=wgt, structure=structure, symmetric=True)
-    # a pixel cut from the source (foreground) pays its source capacity: the background cost
-    g.add_grid_tedges(ids, cost_bg, cost_fg)
-    energy = g.maxflow()
-    return ~g.get_grid_segments(ids), float(energy)
+        a, b = _pairs(h, w, dr, dc)
+        wab = wgt[a]
+        fa, fb = free[a], free[b]
+        both = fa & fb & (wab > 0)
+        g.add_edges(idx[a][both], idx[b][both], wab[both], wab[both])
+        for here, there in ((a, b), (b, a)):  # one end forced: cut when the other differs
+            sel = free[here] & to_bg[there]
+            cf[here][sel] += wab[sel]
+            sel = free[here] & to_fg[there]
+            cb[here][sel] += wab[sel]
+        const += float(wab[(to_bg[a] & to_fg[b]) | (to_fg[a] & to_bg[b])].sum())
+    fg = to_fg.copy()
+    if n:
+        # a pixel cut from the source (foreground) pays its source capacity: the background cost
+        g.add_grid_tedges(idx[free], cb[free], cf[free])
+        const += g.maxflow()
+        fg[free] = ~g.get_grid_segments(idx[free])
+    return fg, float(const)
 
 
 @dataclass(frozen=True)
@@ -251,7 +288,41 @@ def colour_cut(
             start = start & (cost > np.quantile(cost[start], init_quantile)) | fixed_fg
     fg_model = ColourModel.from_pixels(pal.pixels[start.ravel()], components[0])
     weights = edge_weights(img, smoothness)
-    fg, energy = start, np.inf
+    return _iterate(pal, weights, inside, fixed_fg, fixed_bg, fg_model, bg_model, iterations, extra_fg, extra_bg)
+
+
+def colour_cuts(img: np.ndarray, inside: np.ndarray, starts, *, iterations: int,
+                components: tuple[int, int] = (5, 8)) -> list[Cut]:
+    """:func:`colour_cut` from the box alone, once per start ``(init_quantile, smoothness)``:
+    the same cuts, with what the starts share (the colour bins, the contrast of the edges,
+    the first colour models) computed once."""
+    h, w = inside.shape
+    pal = Palette(img)
+    none = np.zeros((h, w), bool)
+    bg_first = ColourModel.from_pixels(pal.pixels[(~inside).ravel()], components[1])
+    unit = edge_weights(img, 1.0)
+    cost = pal.cost(bg_first).reshape(h, w) if inside.any() else None
+    fg_first: dict[float, ColourModel] = {}
+    runs = []
+    for quantile, smoothness in starts:
+        if quantile not in fg_first:
+            start = inside
+            if quantile > 0 and cost is not None:
+                start = inside & (cost > np.quantile(cost[inside], quantile))
+            fg_first[quantile] = ColourModel.from_pixels(pal.pixels[start.ravel()], components[0])
+        weights = {o: smoothness * wgt for o, wgt in unit.items()}
+        runs.append(_iterate(pal, weights, inside, none, none, copy.deepcopy(fg_first[quantile]),
+                             copy.deepcopy(bg_first), iterations, 0.0, 0.0))
+    return runs
+
+
+def _iterate(pal: Palette, weights: dict, inside: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray,
+             fg_model: ColourModel, bg_model: ColourModel, iterations: int,
+             extra_fg: np.ndarray | float, extra_bg: np.ndarray | float) -> Cut:
+    """GrabCut's alternation from the first colour models (which it refits in place)."""
+    h, w = inside.shape
+    outside = ~inside | fixed_bg
+    fg, energy = None, np.inf
     for _ in range(max(1, iterations)):
         cost_fg = pal.cost(fg_model).reshape(h, w) + extra_fg
         cost_bg = pal.cost(bg_model).reshape(h, w) + extra_bg
