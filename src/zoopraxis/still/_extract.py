@@ -14,7 +14,8 @@ then once more at full resolution in a band around the coarse boundary. Beyond G
   picture's edges and only through colours like the click's own
   (:func:`zoopraxis.still._strokes.claim_clicks`), so one click fixes a blob;
 - after that cut, each click gets a cut of its own at full resolution in a window around it
-  (half-size ``local_reach`` times the click's distance to the box-only boundary), with
+  (half-size ``local_reach`` times the click's distance to the box-only boundary, at least
+  ``local_min`` = 60 pixels: a click near that boundary still sees the whole limb), with
   colour models of that window only and a lighter smoothness, so thin legs survive; the
   window's border keeps its labels, and the window may only move the boundary the click's
   way (a foreground click adds foreground, a background click removes it): the local cut
@@ -80,7 +81,9 @@ class ExtractConfig:
         Half-size of the window of a click's own cut, as a multiple of the click's distance
         to the box-only boundary (in full-resolution pixels).
     local_min : int
-        Least half-size, in full-resolution pixels, of that window.
+        Least half-size, in full-resolution pixels, of that window. DAVIS step 10, after 3
+        clicks / NoC@85: 15 gave 0.845 / 3.65, 25 0.846 / 3.62, 40 0.847 / 3.60, 60 0.850 / 3.48
+        (a larger window gives the local colour models more of the leg and of the ground).
     local_iterations : int
         Fits and cuts of a click's own cut (0: no local cuts).
     local_smoothness : float
@@ -108,7 +111,7 @@ class ExtractConfig:
     click_edges: float = 3.0
     click_colour: float = 25.0
     local_reach: float = 3.0
-    local_min: int = 15
+    local_min: int = 60
     local_iterations: int = 2
     local_smoothness: float = 0.5
     refine_iterations: int = 1
