@@ -41,8 +41,8 @@ from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.io import to_uint8
-from zoopraxis.still._graphcut import (HARD, ColourModel, Cut, Palette, colour_cut, colour_cuts, edge_weights,
-                                        gradient_magnitude, min_cut)
+from zoopraxis.still._graphcut import (ColourModel, Cut, Palette, colour_cut, colour_cuts, edge_weights,
+                                        gradient_magnitude, iterate_colour_cut)
 from zoopraxis.still._strokes import Polyline, claim_clicks, edge_cost, stroke_mask
 
 
@@ -274,20 +274,8 @@ def click_cuts(img: np.ndarray, mask: np.ndarray, box_only: np.ndarray,
         pal = Palette(win)
         fg_model = ColourModel.from_pixels(pal.pixels[lab.ravel()], components[0])
         bg_model = ColourModel.from_pixels(pal.pixels[~lab.ravel()], components[1])
-        weights = edge_weights(win, smoothness)
-        cut = lab
-        for _ in range(iterations):
-            cost_fg = pal.cost(fg_model).reshape(lab.shape)
-            cost_bg = pal.cost(bg_model).reshape(lab.shape)
-            cost_fg[hard_bg] = HARD
-            cost_bg[hard_bg] = 0.0
-            cost_bg[hard_fg] = HARD
-            cost_fg[hard_fg] = 0.0
-            cut, _ = min_cut(weights, cost_fg, cost_bg)
-            if not cut.any() or cut.all():
-                break
-            pal.refit(fg_model, cut.ravel())
-            pal.refit(bg_model, ~cut.ravel())
+        cut = iterate_colour_cut(pal, edge_weights(win, smoothness), np.ones(lab.shape, bool), hard_fg, hard_bg,
+                                 fg_model, bg_model, iterations, 0.0, 0.0).mask
         out[r0:r1, c0:c1] = (cut | lab) if want else (cut & lab)
     return out
 

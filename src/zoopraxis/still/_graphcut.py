@@ -288,7 +288,7 @@ def colour_cut(
             start = start & (cost > np.quantile(cost[start], init_quantile)) | fixed_fg
     fg_model = ColourModel.from_pixels(pal.pixels[start.ravel()], components[0])
     weights = edge_weights(img, smoothness)
-    return _iterate(pal, weights, inside, fixed_fg, fixed_bg, fg_model, bg_model, iterations, extra_fg, extra_bg)
+    return iterate_colour_cut(pal, weights, inside, fixed_fg, fixed_bg, fg_model, bg_model, iterations, extra_fg, extra_bg)
 
 
 def colour_cuts(img: np.ndarray, inside: np.ndarray, starts, *, iterations: int,
@@ -311,15 +311,18 @@ def colour_cuts(img: np.ndarray, inside: np.ndarray, starts, *, iterations: int,
                 start = inside & (cost > np.quantile(cost[inside], quantile))
             fg_first[quantile] = ColourModel.from_pixels(pal.pixels[start.ravel()], components[0])
         weights = {o: smoothness * wgt for o, wgt in unit.items()}
-        runs.append(_iterate(pal, weights, inside, none, none, copy.deepcopy(fg_first[quantile]),
+        runs.append(iterate_colour_cut(pal, weights, inside, none, none, copy.deepcopy(fg_first[quantile]),
                              copy.deepcopy(bg_first), iterations, 0.0, 0.0))
     return runs
 
 
-def _iterate(pal: Palette, weights: dict, inside: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray,
+def iterate_colour_cut(pal: Palette, weights: dict, inside: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray,
              fg_model: ColourModel, bg_model: ColourModel, iterations: int,
              extra_fg: np.ndarray | float, extra_bg: np.ndarray | float) -> Cut:
-    """GrabCut's alternation from the first colour models (which it refits in place)."""
+    """GrabCut's alternation of min-cuts and refits from the first colour models (refitted in
+    place). ``weights`` from :func:`edge_weights`; pixels outside ``inside`` or in
+    ``fixed_bg`` are background, those in ``fixed_fg`` foreground; ``extra_*`` as for
+    :func:`colour_cut`."""
     h, w = inside.shape
     outside = ~inside | fixed_bg
     fg, energy = None, np.inf
