@@ -449,12 +449,21 @@ def _skeleton_graph(sk: np.ndarray) -> _Graph:
     return _Graph(node_rc, edges, adj)
 
 
+def _ends(g: _Graph) -> list[int]:
+    """The skeleton's end nodes (degree 1)."""
+    return [n for n in g.adj if len(g.adj[n]) == 1]
+
+
+def _is_low(g: _Graph, n: int, height: int) -> bool:
+    """Whether node ``n`` lies in the lowest :data:`FEET_BAND` of the silhouette (where a side
+    view's legs end on the ground)."""
+    return bool(g.node_rc[n][0] >= (1 - FEET_BAND) * height)
+
+
 def _body_ends(g: _Graph, a: int, b: int, pred: dict, height: int) -> tuple[int, int, dict]:
-    """The longest path between skeleton ends that are not feet (ends in the lowest
-    :data:`FEET_BAND` of the silhouette: a side view's legs end on the ground), or the
+    """The longest path between skeleton ends that are not feet (:func:`_is_low`), or the
     given ``a``, ``b`` when fewer than two such ends remain (a snake, a top view)."""
-    ends = [n for n in g.adj if len(g.adj[n]) == 1]
-    body = [n for n in ends if g.node_rc[n][0] < (1 - FEET_BAND) * height]
+    body = [n for n in _ends(g) if not _is_low(g, n, height)]
     if len(body) < 2:
         return a, b, pred
     best = (-1.0, a, b, pred)
@@ -470,7 +479,7 @@ def _hangs(g: _Graph, n: int, height: int) -> bool:
     """Whether the skeleton end ``n`` is a hanging foot: in the lowest :data:`FEET_BAND`, and
     its path toward the far end of the graph rises nearly straight up for
     :data:`HANG_SPAN` of the silhouette's height (a leg seen from the side)."""
-    if g.node_rc[n][0] < (1 - FEET_BAND) * height:
+    if not _is_low(g, n, height):
         return False
     dist, pred = _farthest(g, n)
     far = max(dist, key=dist.get)
@@ -488,11 +497,9 @@ def _side_view(g: _Graph, a: int, b: int, height: int) -> bool:
     """``axis="auto"``: a side view of an animal on legs, whose longest path runs into a leg:
     two or more skeleton ends hang (:func:`_hangs`) and the longest path ends in the lowest
     :data:`FEET_BAND`."""
-    low = (1 - FEET_BAND) * height
-    if max(g.node_rc[a][0], g.node_rc[b][0]) < low:
+    if not (_is_low(g, a, height) or _is_low(g, b, height)):
         return False
-    ends = [n for n in g.adj if len(g.adj[n]) == 1]
-    return sum(_hangs(g, n, height) for n in ends) >= 2
+    return sum(_hangs(g, n, height) for n in _ends(g)) >= 2
 
 
 def _farthest(g: _Graph, start: int, blocked: set[int] = frozenset(), weight: dict | None = None) -> tuple[dict, dict]:
