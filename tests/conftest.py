@@ -22,6 +22,31 @@ def data_dir() -> Path:
     return DATA
 
 
+@pytest.fixture
+def deep(tmp_path, monkeypatch) -> Path:
+    """A temporary folder whose path is over 100 characters long, with the terminal 40
+    columns wide: a command-line error must still be one line that names its input."""
+    monkeypatch.setenv("COLUMNS", "40")
+    d = tmp_path / ("a-folder-with-a-rather-long-name-" * 3) / "and-deeper-still"
+    d.mkdir(parents=True)
+    assert len(str(d)) > 100
+    return d
+
+
+def one_line_error(capsys, *words: str) -> str:
+    """The command's stderr after an error: exactly one line ``zoopraxis: <input>: <problem>``
+    holding every one of ``words``; nothing on stdout (no progress, no partial report)."""
+    captured = capsys.readouterr()
+    lines = captured.err.splitlines()
+    assert len(lines) == 1, captured.err
+    line = lines[0]
+    assert line.startswith("zoopraxis: ") and ": " in line[len("zoopraxis: "):], line
+    for word in words:
+        assert word in line, (word, line)
+    assert captured.out == "", captured.out
+    return line
+
+
 def disk(shape=(60, 80), centre=(40.0, 30.0), radius=15.0) -> np.ndarray:
     """A filled disc mask; centre is (x, y)."""
     rr, cc = np.mgrid[: shape[0], : shape[1]]

@@ -3,7 +3,7 @@ import shutil
 
 import numpy as np
 import pytest
-from conftest import disk
+from conftest import disk, one_line_error
 from PIL import Image
 
 from zoopraxis.cli.main import main
@@ -96,9 +96,12 @@ def test_bad_inputs_exit_2_with_one_line(tmp_path, capsys):
     _bad(tmp_path, capsys, [str(tmp_path / "missing")], "not a folder")
 
 
-def test_usage_errors_exit_2(tmp_path, capsys):
-    _ellipses(tmp_path / "m")
-    assert main(["order", str(tmp_path / "m"), "--cycle", "sideways"]) == 2
+def test_usage_errors_exit_2(deep, capsys):
+    _ellipses(deep / "m")
+    assert main(["order", str(deep / "m"), "--cycle", "sideways"]) == 2
+    one_line_error(capsys, "--cycle", "sideways")
+    assert main(["order", str(deep / "m"), "--points", "many"]) == 2
+    one_line_error(capsys, "--points", "many")
 
 
 def test_aux_file(tmp_path, capsys):
@@ -111,7 +114,13 @@ def test_aux_file(tmp_path, capsys):
     assert "00[0]" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("args", [["--help"], ["order", "--help"], ["eval", "--help"]])
-def test_help(args, capsys):
-    assert main(args) == 0
-    assert "Example" in capsys.readouterr().out or True
+COMMANDS = ["order", "new", "extract", "import-masks", "morph", "refine", "render", "animate", "demo", "skeleton",
+            "model3d", "eval order", "eval extract", "eval interp", "eval bullseye"]
+
+
+@pytest.mark.parametrize("args", [[], ["eval"], *([*c.split(), ] for c in COMMANDS)], ids=["zoopraxis", "eval", *COMMANDS])
+def test_help_shows_an_example(args, capsys):
+    assert main([*args, "--help"]) == 0
+    out = capsys.readouterr().out
+    assert "Example: zoopraxis " in " ".join(out.split()), out  # (rich may wrap the line)
+    assert "Usage: zoopraxis" in out

@@ -47,7 +47,8 @@ def test_frame_anchors():
     assert len(anchors) == 8 and {tuple(p) for p in anchors} >= {(0.0, 0.0), (20.0, 10.0), (10.0, 0.0)}
 
 
-def test_cli_morph(tmp_path, capsys):
+def test_cli_morph(tmp_path, deep, capsys):
+    from conftest import one_line_error
     from PIL import Image
 
     from zoopraxis.cli.main import main
@@ -62,13 +63,19 @@ def test_cli_morph(tmp_path, capsys):
     assert names[0] == "a-b-01.png" and names[-1] == "a-b-10.png" and len(names) == 10
     xs = [np.nonzero(np.asarray(Image.open(out / n))[..., 3] > 127)[1].mean() for n in names]
     assert all(x1 > x0 for x0, x1 in zip(xs, xs[1:]))  # the animal moves right, frame by frame
-    Image.fromarray(a[..., :3]).save(tmp_path / "flat.png")
-    bad = tmp_path / "bad"
-    assert main(["morph", str(tmp_path / "flat.png"), str(tmp_path / "b.png"), "--out", str(bad)]) == 2
-    assert "no alpha" in capsys.readouterr().err and not bad.exists()
-    Image.fromarray(np.zeros((50, 50, 4), np.uint8)).save(tmp_path / "small.png")
-    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "--out", str(bad)]) == 2
-    assert "one size" in capsys.readouterr().err and not bad.exists()
+    capsys.readouterr()
+    # errors: one line naming the file, however long its path and narrow the terminal
+    flat = deep / "flat.png"
+    Image.fromarray(a[..., :3]).save(flat)
+    bad = deep / "bad"
+    assert main(["morph", str(flat), str(tmp_path / "b.png"), "--out", str(bad)]) == 2
+    one_line_error(capsys, str(flat), "no alpha")
+    assert not bad.exists()
+    small = deep / "small.png"
+    Image.fromarray(np.zeros((50, 50, 4), np.uint8)).save(small)
+    assert main(["morph", str(tmp_path / "a.png"), str(small), "--out", str(bad)]) == 2
+    one_line_error(capsys, "one size")
+    assert not bad.exists()
 
 
 def test_gallop_in_betweens_beat_nearest_frame_and_dissolve():

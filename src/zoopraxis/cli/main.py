@@ -22,7 +22,8 @@ app = typer.Typer(
     no_args_is_help=True,
     help="Bring animals in pictures to life.\n\nExample: zoopraxis order masks/ --plot graph.png",
 )
-eval_app = typer.Typer(no_args_is_help=True, help="Evaluations on real data.")
+eval_app = typer.Typer(no_args_is_help=True, help="Evaluations on real data.\n\n"
+                       "Example: zoopraxis eval order ../shared/data/muybridge/horse_gallop --draws 40")
 app.add_typer(eval_app, name="eval")
 
 
@@ -65,16 +66,25 @@ def _parse_head(head: str) -> str | tuple[float, float]:
 
 @contextmanager
 def _progress(label: str):
-    """A progress bar on stderr, as a ``progress(done, total)`` callback."""
-    with typer.progressbar(length=100, label=label, file=sys.stderr) as bar:
-        shown = [0]
+    """A progress bar on stderr, as a ``progress(done, total)`` callback.
 
-        def progress(done: int, total: int) -> None:
-            now = int(100 * done / max(total, 1))
-            bar.update(now - shown[0])
-            shown[0] = now
+    The bar (and its label) appears with the first report, so that a stage refusing its
+    input before any work says only its one-line error.
+    """
+    state: dict = {"bar": None, "shown": 0}
 
+    def progress(done: int, total: int) -> None:
+        if state["bar"] is None:
+            state["bar"] = typer.progressbar(length=100, label=label, file=sys.stderr).__enter__()
+        now = int(100 * done / max(total, 1))
+        state["bar"].update(now - state["shown"])
+        state["shown"] = now
+
+    try:
         yield progress
+    finally:
+        if state["bar"] is not None:
+            state["bar"].__exit__(None, None, None)
 
 
 def _read_aux(path: Path | None):
@@ -205,7 +215,7 @@ def extract(
         from zoopraxis.still import ProposalConfig
 
         if box or fg or bg or out:
-            raise typer.BadParameter("--box, --fg, --bg and --out are for a picture; a project keeps them in project.json")
+            raise typer.BadParameter(f"{source}: --box, --fg, --bg and --out are for a picture; a project keeps them in project.json")
         result = extract_project(source, force=force, propose=ProposalConfig() if auto else None)
         done, skipped = result.done, result.skipped
         if result.proposals is not None:
@@ -215,13 +225,13 @@ def extract(
                  if e.id in done or e.id in skipped}
     else:
         if auto:
-            raise typer.BadParameter("--auto is for a project folder (zoopraxis new PROJECT PICTURE first)")
+            raise typer.BadParameter(f"{source}: --auto is for a project folder (zoopraxis new PROJECT PICTURE first)")
         from zoopraxis.io import read_picture
         from zoopraxis.still import assign_strokes, check_box, extract_many
         from zoopraxis.still.files import write_extractions
 
         if not box or out is None:
-            raise typer.BadParameter("a picture needs at least one --box and --out")
+            raise typer.BadParameter(f"{source}: a picture needs at least one --box and --out")
         picture = read_picture(source)
         boxes = []
         for text in box:
@@ -315,6 +325,9 @@ def morph(
         if pic.alpha is None:
             raise typer.BadParameter(f"{path}: has no alpha channel; morph needs RGBA cut-outs (alpha = the animal)")
         pictures.append(pic.rgba8())
+    (h0, w0), (h1, w1) = (p.shape[:2] for p in pictures)
+    if (h0, w0) != (h1, w1):
+        raise typer.BadParameter(f"{dst}: is {w1}x{h1} but {src} is {w0}x{h0} (W x H); morph needs pictures of one size")
     times = [k / (frames + 1) for k in range(1, frames + 1)]
     result = morph_frames(pictures[0], pictures[1], times, n_points=points, names=(str(src), str(dst)))
     width = len(str(frames))
@@ -403,9 +416,10 @@ def render(
     if size is not None:
         try:
             wh = tuple(int(v) for v in size.lower().split("x"))
-            assert len(wh) == 2 and min(wh) > 0
-        except (ValueError, AssertionError):
-            raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}") from None
+        except ValueError:
+            wh = ()
+        if len(wh) != 2 or min(wh) <= 0:
+            raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}")
     settings = RenderSettings(fps=fps, seconds=seconds, rate=rate, blur_samples=blur, size=wh, loop=loop)
     with _progress("rendering") as progress:
         written = render_project(project, formats, settings=settings, out=out, progress=progress)
@@ -447,11 +461,15 @@ def demo(
 
     Writes OUT/animation.gif, OUT/animation.mp4, OUT/motion.json, OUT/graph.png, OUT/herd.png
     (the still) and OUT/project/ (the project folder, to open and change).
+
+    Example: zoopraxis demo --out demo-out --seconds 4
     """
     import time
 
     from zoopraxis.demo import run_demo
 
+    if not seconds > 0:
+        raise typer.BadParameter(f"--seconds: expected more than 0, got {seconds}")
     t0 = time.perf_counter()
     made = run_demo(out, seconds=seconds)
     result = made["cycle"]
@@ -617,17 +635,105 @@ def eval_bullseye(
     _write_report(json_out, report)
 
 
+def _one_line(text: str) -> str:
+    """``text`` on one line: its lines joined, runs of blanks made one space."""
+    return " ".join(str(text).split())
+
+
+def _param_name(param) -> str:
+    """How the user wrote a parameter: ``--cycle`` for an option, ``SOURCE`` for an argument."""
+    opts = [o for o in getattr(param, "opts", None) or [] if o.startswith("-")]
+    if opts:
+        return max(opts, key=len)
+    return (getattr(param, "name", None) or "argument").upper()
+
+
+def _command_name(ctx) -> str:
+    """The subcommand a usage error is about (``order``, ``eval extract``), or ``zoopraxis``."""
+    path = ctx.command_path if ctx is not None else ""
+    return path.partition(" ")[2] or "zoopraxis"
+
+
+def _given(argv: list[str], param) -> str | None:
+    """The value the user gave an option on the command line (its last one), if any."""
+    opts = [o for o in getattr(param, "opts", None) or [] if o.startswith("-")]
+    value = None
+    for k, arg in enumerate(argv):
+        for opt in opts:
+            if arg == opt and k + 1 < len(argv):
+                value = argv[k + 1]
+            elif arg.startswith(opt + "="):
+                value = arg[len(opt) + 1:]
+    return value
+
+
+def usage_line(exc: Exception, argv: list[str] | None = None) -> str:
+    """One line ``zoopraxis: <input>: <problem>`` for a command-line usage error: a bad
+    option value, a missing argument, an unknown option or command, an extra argument.
+
+    The parser's own rendering (a usage text and a box drawn to the terminal's width) is
+    never used: it breaks a long path or message over several lines.
+    """
+    from typer._click import exceptions as ce
+
+    message = _one_line(getattr(exc, "message", None) or str(exc))
+    if message.startswith("Value error, "):
+        message = message[len("Value error, "):]
+    if message[:2].istitle():  # "No such command": our messages start in lower case
+        message = message[0].lower() + message[1:]
+    ctx = getattr(exc, "ctx", None)
+    command = _command_name(ctx)
+    help_hint = f" (see zoopraxis {command} --help)" if command != "zoopraxis" else " (see zoopraxis --help)"
+    if isinstance(exc, ce.MissingParameter):
+        param = exc.param
+        kind = exc.param_type or (getattr(param, "param_type_name", None) if param is not None else None) or "parameter"
+        what = _param_name(param) if param is not None else command
+        return f"zoopraxis: {what}: missing {kind}{help_hint}"
+    if isinstance(exc, ce.BadParameter):
+        if exc.param is not None:
+            value = _given(argv or [], exc.param)
+            if value is not None and value not in message:
+                message = f"{message.rstrip('.')} (got {value!r})"
+            return f"zoopraxis: {_param_name(exc.param)}: {message}"
+        if exc.param_hint is not None:
+            hint = exc.param_hint if isinstance(exc.param_hint, str) else " / ".join(exc.param_hint)
+            return f"zoopraxis: {hint}: {message}"
+        return f"zoopraxis: {message}"  # ours: the message starts with the option or the file
+    if isinstance(exc, ce.NoSuchOption):
+        also = f"; did you mean {', '.join(sorted(exc.possibilities))}?" if exc.possibilities else ""
+        return f"zoopraxis: {exc.option_name}: no such option for zoopraxis {command}{also}{help_hint}"
+    if isinstance(exc, ce.BadOptionUsage):
+        return f"zoopraxis: {exc.option_name}: {message}"
+    if isinstance(exc, ce.FileError):
+        return f"zoopraxis: {exc.filename}: {message}"
+    return f"zoopraxis: {command}: {message}{help_hint if isinstance(exc, ce.UsageError) else ''}"
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point: run the app, turning bad input into one line and exit code 2."""
+    """Entry point: run the app, turning every error a user can cause (bad input, a bad
+    option value, a usage error) into one line ``zoopraxis: <input>: <problem>`` on stderr
+    and exit code 2, whatever the terminal's width. Help stays rich."""
+    from typer._click import exceptions as ce
+
+    argv = list(sys.argv[1:] if argv is None else argv)
     logging.basicConfig(level=logging.WARNING, format="zoopraxis: %(message)s")
     try:
-        app(args=argv, prog_name="zoopraxis", standalone_mode=True)
-    except SystemExit as exc:  # usage errors exit 2 here, --help 0
-        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+        code = app(args=argv, prog_name="zoopraxis", standalone_mode=False)
+    except ce.NoArgsIsHelpError as exc:  # a bare command group: its help, not an error
+        typer.echo(exc.ctx.get_help())
+        return 0
+    except ce.ClickException as exc:
+        typer.echo(usage_line(exc, argv), err=True)
+        return 2 if isinstance(exc, ce.UsageError) else exc.exit_code
     except ZoopraxisError as exc:
-        typer.echo(f"zoopraxis: {exc}", err=True)
+        typer.echo(f"zoopraxis: {_one_line(exc)}", err=True)
         return 2
-    return 0
+    except typer.Abort:
+        typer.echo("zoopraxis: aborted", err=True)
+        return 1
+    except SystemExit as exc:
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    return code if isinstance(code, int) else 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,90 @@
+"""Every error of the command line is one line ``zoopraxis: <input>: <problem>`` on stderr
+and exit code 2, whatever the terminal's width and however long the paths: bad option
+values, usage errors (a missing argument, an unknown option or command, an extra
+argument) and our own errors. Nothing is printed before it (no progress bar, no report)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import one_line_error
+from PIL import Image
+
+from zoopraxis.cli.main import main
+
+
+def _masks(folder, n=4):
+    folder.mkdir(parents=True, exist_ok=True)
+    rr, cc = np.mgrid[:80, :100]
+    for k in range(n):
+        m = ((cc - 50) / (20 + 3 * k)) ** 2 + ((rr - 40) / 12) ** 2 <= 1
+        Image.fromarray(m.astype(np.uint8) * 255).save(folder / f"{k:02d}.png")
+    return folder
+
+
+USAGE = [  # (arguments, words the line must hold); {d} is the deep folder
+    (["order", "{d}/m", "--cycle", "sideways"], ["--cycle", "'sideways'", "half", "full"]),
+    (["order"], ["SOURCE", "missing argument", "zoopraxis order --help"]),
+    (["order", "{d}/m", "--bogus"], ["--bogus", "no such option"]),
+    (["order", "{d}/m", "--seed", "abc"], ["--seed", "integer"]),
+    (["order", "{d}/m", "{d}/extra"], ["order", "extra argument", "{d}/extra"]),
+    (["eval", "nosuch"], ["eval", "no such command 'nosuch'"]),
+    (["model3d", "{d}/x.png", "--out"], ["--out", "requires an argument"]),
+    (["morph", "{d}/a.png", "{d}/b.png", "--frames", "0", "--out", "{d}/o"], ["--frames", "at least 1"]),
+    (["render", "{d}/p", "--size", "big"], ["--size", "WxH", "'big'"]),
+    (["demo", "--seconds", "0", "--out", "{d}/demo"], ["--seconds", "more than 0"]),
+    (["extract", "{d}/herd.jpg"], ["{d}/herd.jpg", "--box"]),
+    (["skeleton", "{d}/m/00.png", "--head", "up,down", "--json", "{d}/s.json"], ["--head", "'up,down'"]),
+]
+
+INPUT = [  # our own errors: the input they name
+    (["order", "{d}/missing"], ["{d}/missing", "not a folder"]),
+    (["render", "{d}/nonexist"], ["{d}/nonexist", "not a zoopraxis project"]),
+    (["animate", "{d}/nonexist"], ["{d}/nonexist", "not a zoopraxis project"]),
+    (["refine", "{d}/nonexist"], ["{d}/nonexist", "not a zoopraxis project"]),
+    (["import-masks", "{d}/nonexist", "{d}/m"], ["{d}/nonexist", "not a zoopraxis project"]),
+    (["extract", "{d}/nonexist.jpg", "--box", "1,2,30,40", "--out", "{d}/o"], ["{d}/nonexist.jpg", "no such file"]),
+    (["new", "{d}/proj", "{d}/nonexist.jpg"], ["{d}/nonexist.jpg", "no such file"]),
+    (["skeleton", "{d}/nonexist.png", "--json", "{d}/s.json"], ["{d}/nonexist.png", "no such file"]),
+    (["model3d", "{d}/nonexist.png", "--mask", "{d}/m/00.png", "--out", "{d}/a.glb"], ["{d}/nonexist.png"]),
+    (["eval", "order", "{d}/m"], ["{d}/m/cycle.json"]),
+    (["eval", "extract", "{d}/m"], ["{d}/m", "frames"]),
+    (["eval", "interp", "{d}/m"], ["{d}/m", "frames"]),
+    (["eval", "bullseye", "{d}/m"], ["{d}/m", "shapes"]),
+]
+
+
+@pytest.mark.parametrize("args, words", USAGE + INPUT, ids=[" ".join(a[:2]) for a, _ in USAGE + INPUT])
+def test_every_error_is_one_line_naming_its_input(deep, capsys, args, words):
+    _masks(deep / "m")
+    fill = [a.replace("{d}", str(deep)) for a in args]
+    assert main(fill) == 2
+    line = one_line_error(capsys, *(w.replace("{d}", str(deep)) for w in words))
+    assert "rendering" not in line and "Usage" not in line and "│" not in line
+    assert not (deep / "o").exists() and not (deep / "demo").exists() and not (deep / "s.json").exists()
+
+
+def test_the_installed_command_at_40_columns(deep):
+    """The real entry point, in a terminal 40 columns wide (the parser's own usage box
+    would wrap the message over several lines)."""
+    _masks(deep / "m")
+    env = {**os.environ, "COLUMNS": "40", "TERM": "xterm-256color", "FORCE_COLOR": "1"}
+    code = "import sys; from zoopraxis.cli.main import main; sys.exit(main())"
+    for args, words in ((["order", str(deep / "m"), "--cycle", "sideways"], ["--cycle", "sideways"]),
+                        (["render", str(deep / "nonexist")], [str(deep / "nonexist")])):
+        run = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, env=env, timeout=120)
+        assert run.returncode == 2 and run.stdout == "", run.stdout
+        assert run.stderr.count("\n") == 1 and run.stderr.startswith("zoopraxis: "), run.stderr
+        assert all(w in run.stderr for w in words), run.stderr
+
+
+def test_help_stays_rich_and_bare_groups_show_it(capsys):
+    assert main(["order", "--help"]) == 0
+    out = capsys.readouterr().out
+    assert "--cycle" in out and "Example" in out
+    assert main([]) == 0 and "order" in capsys.readouterr().out
+    assert main(["eval"]) == 0 and "bullseye" in capsys.readouterr().out
