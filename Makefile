@@ -24,13 +24,13 @@ demo: setup
 
 # The validators the export tests run (issue 6): Khronos' glTF validator (npm, pinned) and
 # tovrmlx3d from Debian's view3dscene. Installed where missing; a failed install is said
-# loudly and those tests skip with the reason.
+# loudly and those tests skip with the reason, except in CI (CI=true), where they fail.
 $(TOOLS):
 	@command -v tovrmlx3d >/dev/null || { apt-get update -qq && apt-get install -y -qq --no-install-recommends view3dscene; } \
-	  || echo "make: WARNING: could not install view3dscene (tovrmlx3d); the VRML validation tests will skip"
+	  || echo "make: WARNING: could not install view3dscene (tovrmlx3d); the VRML validation tests will skip (fail with CI=true)"
 	@test -d tests/export/node_modules/gltf-validator || npm ls -g gltf-validator >/dev/null 2>&1 \
 	  || (cd tests/export && npm install --no-save --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10) \
-	  || echo "make: WARNING: could not install gltf-validator (npm); the glTF validation tests will skip"
+	  || echo "make: WARNING: could not install gltf-validator (npm); the glTF validation tests will skip (fail with CI=true)"
 	@touch $(TOOLS)
 
 test: setup $(TOOLS)

@@ -14,12 +14,28 @@ import pytest  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
+#: CI sets CI=true: there everything a test needs must be present (.ci/run, make test).
+IN_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes")
+
+
+def skip_or_fail(reason: str) -> None:
+    """A test that cannot run here: skipped with ``reason`` on a user's machine, but a
+    failure in CI (``CI=true``), where the real data and the validators must be present."""
+    if IN_CI:
+        pytest.fail(f"{reason}; CI=true requires it (see .ci/run and make test)", pytrace=False)
+    pytest.skip(reason)
+
+
+def need_folder(path: Path, what: str) -> Path:
+    """``path`` if it is a folder, else :func:`skip_or_fail` naming ``what`` is missing."""
+    if not Path(path).is_dir():
+        skip_or_fail(f"{what} not found at {path}")
+    return Path(path)
+
 
 @pytest.fixture(scope="session")
 def data_dir() -> Path:
-    if not DATA.is_dir():
-        pytest.skip(f"real data not found at {DATA}")
-    return DATA
+    return need_folder(DATA, "real data (../shared/data beside the checkout)")
 
 
 @pytest.fixture

@@ -17,6 +17,7 @@ import pytest
 
 from zoopraxis.export import encode_glb, encode_gltf, write_model
 
+from conftest import skip_or_fail
 from export_models import any_mesh, arc_mesh, camel_mesh, snake_mesh  # noqa: F401 (fixtures)
 
 HERE = Path(__file__).resolve().parent
@@ -212,10 +213,10 @@ def _node_path() -> str | None:
 def test_khronos_validator_finds_no_issue(snake_mesh, camel_mesh, arc_mesh, tmp_path):
     node = shutil.which("node")
     if node is None:
-        pytest.skip("node is not installed: the Khronos glTF-Validator runs on node (apt-get install nodejs npm)")
+        skip_or_fail("node is not installed: the Khronos glTF-Validator runs on node (apt-get install nodejs npm)")
     where = _node_path()
     if where is None:
-        pytest.skip("gltf-validator is not installed: npm install -g gltf-validator@2.0.0-dev.3.10")
+        skip_or_fail("gltf-validator is not installed: npm install -g gltf-validator@2.0.0-dev.3.10")
     files = []
     for name, mesh in (("snake", snake_mesh), ("camel", camel_mesh), ("arc", arc_mesh)):
         for suffix in (".glb", ".gltf"):

@@ -13,6 +13,7 @@ import pytest
 from zoopraxis.export import write_model
 from zoopraxis.export.vrml import HEADER, Node, Route, Scene, encode_vrml, format_scene, vrml_name
 
+from conftest import skip_or_fail
 from export_models import any_mesh, arc_mesh, camel_mesh, snake_mesh  # noqa: F401 (fixtures)
 
 TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[{}\[\]]|[^\s,{}\[\]]+')
@@ -145,7 +146,7 @@ def test_scene_graph_writer_leaves_room_for_animation():
 def test_tovrmlx3d_reads_it_without_a_message(snake_mesh, camel_mesh, tmp_path):
     exe = shutil.which("tovrmlx3d")
     if exe is None:
-        pytest.skip("tovrmlx3d is not installed (Debian: apt-get install view3dscene)")
+        skip_or_fail("tovrmlx3d is not installed (Debian: apt-get install view3dscene)")
     for name, mesh in (("snake", snake_mesh), ("camel", camel_mesh)):
         path = write_model(tmp_path / f"{name}.wrl", mesh)
         run = subprocess.run([exe, str(path)], capture_output=True, text=True, timeout=120)
