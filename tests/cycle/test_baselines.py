@@ -1,7 +1,7 @@
 import networkx as nx
 import numpy as np
 
-from zoopraxis.cycle import random_order, shortest_path_order, spectral_order, tour_order
+from zoopraxis.cycle import shortest_path_order, spectral_order, tour_order
 from zoopraxis.cycle._baselines import _tour_length, knn_graph
 
 
@@ -42,14 +42,42 @@ def test_shortest_path_matches_networkx():
     assert loop[0] == a and b in loop and len(set(loop)) == len(loop)
 
 
-def test_two_opt_never_lengthens_and_open_paths_keep_ends():
-    rng = np.random.default_rng(4)
-    x = rng.random((15, 2))
-    d = np.linalg.norm(x[:, None] - x[None], axis=2)
-    order = tour_order(d, range(15), 2, 9, closed=False)
-    assert order[0] == 2 and order[-1] == 9 and sorted(order) == list(range(15))
-    rnd = random_order(range(15), 2, 9, closed=False, rng=0)
-    assert _tour_length(d, order, False) <= _tour_length(d, rnd, False)
+def _no_improving_move(d, order, closed):
+    n = len(order)
+    for i in range(1, n - (0 if closed else 1) - 1):
+        for j in range(i + 1, n - (0 if closed else 1)):
+            a, b, c, e = order[i - 1], order[i], order[j], order[(j + 1) % n]
+            if d[a, c] + d[b, e] < d[a, b] + d[c, e] - 1e-9:
+                return False
+    return True
+
+
+def test_two_opt_never_lengthens_the_tour_it_was_given_and_open_paths_keep_ends(monkeypatch):
+    import zoopraxis.cycle._baselines as baselines
+
+    given = []
+    real = baselines.two_opt
+
+    def spy(d, order, *, closed):
+        given.append(list(order))
+        return real(d, order, closed=closed)
+
+    monkeypatch.setattr(baselines, "two_opt", spy)
+    shorter = 0
+    for seed in range(12):
+        x = np.random.default_rng(seed).random((15, 2))
+        d = np.linalg.norm(x[:, None] - x[None], axis=2)
+        for closed in (False, True):
+            given.clear()
+            order = tour_order(d, range(15), 2, 9, closed=closed)
+            (before,) = given  # the nearest-neighbour tour, before 2-opt
+            assert sorted(order) == sorted(before) == list(range(15)) and order[0] == before[0] == 2
+            if not closed:
+                assert order[-1] == before[-1] == 9
+            assert _tour_length(d, order, closed) <= _tour_length(d, before, closed) + 1e-12
+            shorter += _tour_length(d, order, closed) < _tour_length(d, before, closed) - 1e-9
+            assert _no_improving_move(d, order, closed)  # 2-opt ran to its end
+    assert shorter >= 12  # and it does shorten most nearest-neighbour tours of random points
 
 
 def test_knn_graph_is_connected_and_symmetric():

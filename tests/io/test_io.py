@@ -1,3 +1,4 @@
+import json
 import os
 
 import numpy as np
@@ -36,11 +37,48 @@ def test_masks_subfolder_and_duplicates(tmp_path):
         read_masks_folder(tmp_path)
 
 
-def test_atomic_json_is_deterministic_and_leaves_no_temp(tmp_path):
+def test_atomic_json_is_deterministic(tmp_path):
     p = tmp_path / "sub" / "o.json"
     atomic_write_json(p, {"b": 1, "a": [1.5]})
     assert p.read_text() == '{\n  "a": [\n    1.5\n  ],\n  "b": 1\n}\n'
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError):  # NaN is refused before anything is written
         atomic_write_json(p, {"x": float("nan")})
-    assert p.read_text().startswith("{")  # old content kept
     assert os.listdir(p.parent) == ["o.json"]
+
+
+def test_a_failure_while_writing_keeps_the_old_file_and_no_temporary(tmp_path, monkeypatch):
+    """The disk fails after the new bytes went out but before they are safe (fsync raises):
+    the bytes were in a temporary file beside the target, never in the target itself; the
+    old file is intact and the temporary file is gone."""
+    import zoopraxis.io._atomic as atomic
+
+    p = tmp_path / "o.json"
+    atomic_write_json(p, {"old": True})
+    old = p.read_bytes()
+    seen = {}
+    real_fsync = os.fsync
+
+    def failing_fsync(fd):
+        seen["files"] = sorted(os.listdir(tmp_path))
+        seen["target"] = p.read_bytes()
+        seen["temp"] = [(tmp_path / n).read_bytes() for n in seen["files"] if n != "o.json"]
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(atomic.os, "fsync", failing_fsync)
+    with pytest.raises(OSError, match="No space left"):
+        atomic_write_json(p, {"new": [1, 2, 3]})
+    monkeypatch.setattr(atomic.os, "fsync", real_fsync)
+    assert len(seen["files"]) == 2 and seen["target"] == old  # written beside it, not into it
+    assert seen["temp"] == [atomic.encode_json({"new": [1, 2, 3]})]
+    assert p.read_bytes() == old and os.listdir(tmp_path) == ["o.json"]
+    # the same with a writer that fills a temporary path itself (ffmpeg)
+    from zoopraxis.io._atomic import atomic_output
+
+    with pytest.raises(RuntimeError, match="encoder died"):
+        with atomic_output(p, suffix=".json") as tmp:
+            assert tmp.parent == p.parent and tmp != p
+            tmp.write_bytes(b"half a fi")
+            raise RuntimeError("encoder died")
+    assert p.read_bytes() == old and os.listdir(tmp_path) == ["o.json"]
+    atomic_write_json(p, {"new": 1})  # and a write that succeeds replaces it whole
+    assert json.loads(p.read_text()) == {"new": 1} and os.listdir(tmp_path) == ["o.json"]
