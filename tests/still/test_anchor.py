@@ -236,6 +236,6 @@ def test_camel_support_feet_are_planted_badja_paws(data_dir):
             gap = np.linalg.norm(joints[fa] - xy, axis=1)
             paw = int(np.argmin(gap))
             assert gap[paw] < 22, (fa, xy, gap)
-            assert world[paw] < 8, (fa, paw, world)
+            assert world[paw] < 5, (fa, paw, world)  # measured 1.5-3.5 px
             checked += 1
     assert checked >= 6
