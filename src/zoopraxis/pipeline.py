@@ -8,7 +8,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +33,7 @@ from zoopraxis.shape import (
     DEFAULT_TRIM,
     AuxiliaryContour,
     ShapeContextConfig,
-    describe_masks,
+    describe_silhouettes,
     distance_matrix,
 )
 
@@ -51,10 +51,17 @@ def order_masks(
     fill: bool = True,
     trim: float = DEFAULT_TRIM,
     names: Mapping[str, str] | None = None,
+    max_border: float | None = None,
+    one_animal: bool | Collection[str] = False,
 ) -> MotionCycle:
     """Contours, shape contexts, Eq. 1 distances and the motion cycle of a set of masks.
 
     Conventions: masks are ``bool`` arrays indexed ``[row, col]``, keyed by snapshot id.
+    A silhouette in pieces is every piece's outline; where it runs along the picture's edge
+    that run is left out, up to ``max_border`` of the outline; ``one_animal`` (all masks, or
+    these ids) accepts pieces that look like two animals (:func:`zoopraxis.shape.mask_contour`).
+    The result's ``settings["silhouettes"]`` says, per snapshot, what was done to its
+    silhouette where anything was.
 
     Raises
     ------
@@ -65,8 +72,8 @@ def order_masks(
     """
     if len(masks) < 3:
         raise SnapshotSetError(f"expected at least 3 snapshots to order, got {len(masks)}")
-    descs = describe_masks(
-        masks, n_points=n_points, auxiliary=auxiliary, names=names,
+    descs, contours = describe_silhouettes(
+        masks, n_points=n_points, auxiliary=auxiliary, names=names, max_border=max_border, one_animal=one_animal,
         config=ShapeContextConfig(rotation_invariant=rotation_invariant),
     )
     d = distance_matrix(list(descs.values()), metric=metric, trim=trim)
@@ -80,6 +87,7 @@ def order_masks(
         "n_points": n_points, "metric": metric, "trim": trim,
         "rotation_invariant": rotation_invariant,
         "auxiliary_contours": sum(len(v) for v in (auxiliary or {}).values()),
+        "silhouettes": {sid: c.note() for sid, c in contours.items() if c.note()},
     }
     return dataclasses.replace(result, settings={**result.settings, **shape_settings})
 
@@ -122,6 +130,9 @@ def order_folder(
         aux = {sid: [AuxiliaryContour(c["label"], c["xy"]) for c in items]
                for sid, items in project.auxiliary.items() if sid in masks}
         options.setdefault("auxiliary", aux or None)
+        options.setdefault("one_animal", {s.id for s in project.snapshots if s.one_animal})
+        if options.get("max_border") is None:
+            options["max_border"] = project.max_border
         result = order_masks(masks, names=names, cycle=cycle or project.cycle,
                              seed=project.seed if seed is None else seed, **options)
         return result, masks

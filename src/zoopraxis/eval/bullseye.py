@@ -130,7 +130,7 @@ def evaluate_bullseye(
 ) -> dict:
     """Bullseye retrieval score of the Eq. 1 shape distance on MPEG-7 CE-Shape-1 part B.
 
-    Each mask is padded, traced (``allow_border=True``, the largest component kept) and
+    Each mask is padded, traced (the largest piece alone, ``pieces="largest"``, the standard protocol) and
     resampled to 100 outline points; the Eq. 1 distances are computed once with
     x-axis-relative and once with tangent-relative (rotation invariant) shape contexts.
 
@@ -201,8 +201,8 @@ def evaluate_bullseye(
         contour = mask_contour(
             np.pad(mask, _PAD),
             n_points=N_POINTS,
-            allow_border=True,
-            max_other_fraction=1.0,
+            border="keep",
+            pieces="largest",
             name=str(path),
         )
         several += contour.dropped_components > 0

@@ -119,7 +119,8 @@ def evaluate_sequence(
         Histogram distance inside Eq. 1 (see :func:`zoopraxis.shape.snapshot_distance`).
     ranges : sequence of (first, last), keyword-only
         Draw only from these frames instead of ``cycle.json``'s ``periodic_ranges`` (for
-        instance one viewpoint of a turning animal).
+        instance one viewpoint of a turning animal). A sequence that ``cycle.json`` calls not
+        usable is then scored all the same (its result has ``"unusable": reason``).
     period_key : str, optional
         Which period of ``cycle.json`` to score against; default ``silhouette_period_frames``
         when present (the silhouettes repeat then), else ``period_frames``.
@@ -133,8 +134,9 @@ def evaluate_sequence(
     folder = Path(folder)
     info = read_cycle(folder)
     name = folder.name
-    if not info.get("usable"):
-        return {"name": name, "skipped": info.get("reason", "cycle.json says it is not usable")}
+    unusable = None if info.get("usable") else info.get("reason", "cycle.json says it is not usable")
+    if unusable is not None and ranges is None:
+        return {"name": name, "skipped": unusable}
     closed = info["cycle"] == "full"
     key = period_key or ("silhouette_period_frames" if info.get("silhouette_period_frames") else "period_frames")
     period = float(info[key])
@@ -207,6 +209,7 @@ def evaluate_sequence(
         "period_key": key,
         "period": period,
         "frames_in_range": len(in_range),
+        **({"unusable": unusable} if unusable is not None else {}),
         "describe_seconds": describe_s,
         "auto_correct": float(np.mean([r["auto_cycle"] == info["cycle"] for r in rows])),
         "converged": float(np.mean([r["converged"] for r in rows])),
@@ -242,6 +245,8 @@ def evaluate_order(
             g["name"] = f"{r['name']}@gait"
             g["reported_only"] = True
             seqs.append(g)
+        if "unusable" in r:  # scored on frames asked for: not part of the shared mean
+            r["reported_only"] = True
     scored = [s for s in seqs if "skipped" not in s and not s.get("reported_only")]
     overall = {
         m: float(np.mean([s["summary"][m]["score"] for s in scored])) if scored else float("nan")
@@ -281,5 +286,6 @@ def format_table(report: dict) -> str:
         lines.append(f"{s['name']}: truth {s['cycle']}, auto right in {s['auto_correct']:.0%} of draws; "
                      f"annealing converged in {s['converged']:.0%}; scored against {s['period_key']} = {s['period']:g}")
     if any(s.get("reported_only") for s in report["sequences"]):
-        lines.append("* scored against the gait period, reported only (not in the mean)")
+        lines.append("* scored against the gait period, or on frames that cycle.json calls not usable: "
+                     "reported only (not in the mean)")
     return "\n".join(lines)

@@ -44,6 +44,9 @@ class SnapshotEntry:
         Stroke radius in pixels.
     excluded : bool
         Occluded or unwanted: kept in the project, left out of the inference.
+    one_animal : bool
+        Its mask is one animal however its pieces lie (two large pieces far apart are
+        otherwise refused as two animals in one mask).
     """
 
     id: str
@@ -53,6 +56,7 @@ class SnapshotEntry:
     bg: tuple[tuple[tuple[float, float], ...], ...] = ()
     brush: float = 4.0
     excluded: bool = False
+    one_animal: bool = False
 
     @property
     def mask(self) -> str:
@@ -212,6 +216,9 @@ class Project:
     feet_pairs : tuple of (int, int)
         The diagonal pairs among the marked feet, by number (``((0, 3), (1, 2))`` for the
         order above); only they anchor. Empty: any two feet on the ground.
+    max_border : float or None
+        The largest share of a silhouette's outline that may lie on the picture's edge
+        (:func:`zoopraxis.shape.mask_contour`); None: its default.
     """
 
     root: Path
@@ -225,6 +232,7 @@ class Project:
     animation: Animation = field(default_factory=Animation)
     feet: dict = field(default_factory=dict)
     feet_pairs: tuple[tuple[int, int], ...] = ()
+    max_border: float | None = None
 
     @property
     def file(self) -> Path:
@@ -252,6 +260,7 @@ class Project:
             "animation": self.animation.to_json(),
             "feet": {k: [list(p) for p in v] for k, v in sorted(self.feet.items())},
             "feet_pairs": [list(p) for p in self.feet_pairs],
+            **({"max_border": self.max_border} if self.max_border is not None else {}),
         }
 
 
@@ -264,6 +273,7 @@ def _snapshot_json(s: SnapshotEntry) -> dict:
         "bg": [[list(p) for p in line] for line in s.bg],
         "brush": s.brush,
         "excluded": s.excluded,
+        **({"one_animal": True} if s.one_animal else {}),
     }
 
 
@@ -329,7 +339,8 @@ def parse_project(doc, root: Path) -> Project:
     file = Path(root) / PROJECT_FILE
     r = _Reader(file)
     r.obj(doc, "", {"schema_version", "images", "snapshots"},
-          {"cycle", "seed", "auxiliary", "stable_region", "appearance_regions", "animation", "feet", "feet_pairs"})
+          {"cycle", "seed", "auxiliary", "stable_region", "appearance_regions", "animation", "feet", "feet_pairs",
+           "max_border"})
     doc = _upgrade(doc, file)
     images = tuple(r.typed(v, f"images[{k}]", str, "a file name")
                    for k, v in enumerate(r.typed(doc["images"], "images", list, "a list")))
@@ -340,7 +351,7 @@ def parse_project(doc, root: Path) -> Project:
     seen = set()
     for k, raw in enumerate(r.typed(doc["snapshots"], "snapshots", list, "a list")):
         w = f"snapshots[{k}]"
-        r.obj(raw, w, {"id", "image"}, {"box", "fg", "bg", "brush", "excluded"})
+        r.obj(raw, w, {"id", "image"}, {"box", "fg", "bg", "brush", "excluded", "one_animal"})
         sid = r.typed(raw["id"], f"{w}.id", str, "a string")
         if not _ID.match(sid):
             r.fail(f"{w}.id", f"{sid!r} is not a valid id (letters, digits, _ . -, at most 64)")
@@ -366,7 +377,8 @@ def parse_project(doc, root: Path) -> Project:
         if brush <= 0:
             r.fail(f"{w}.brush", f"expected a radius > 0, got {brush}")
         excluded = r.typed(raw.get("excluded", False), f"{w}.excluded", bool, "true or false")
-        snaps.append(SnapshotEntry(sid, image, box, strokes["fg"], strokes["bg"], brush, excluded))
+        one_animal = r.typed(raw.get("one_animal", False), f"{w}.one_animal", bool, "true or false")
+        snaps.append(SnapshotEntry(sid, image, box, strokes["fg"], strokes["bg"], brush, excluded, one_animal))
     cycle = r.typed(doc.get("cycle", "auto"), "cycle", str, "a string")
     if cycle not in CYCLES:
         r.fail("cycle", f"expected one of {', '.join(CYCLES)}, got {cycle!r}")
@@ -387,8 +399,14 @@ def parse_project(doc, root: Path) -> Project:
                f"reference), got {regions['appearance_regions'].snapshot!r} and {regions['stable_region'].snapshot!r}")
     animation = _animation(r, doc.get("animation", {}), seen)
     feet, pairs = _feet(r, doc.get("feet", {}), doc.get("feet_pairs", []), seen)
+    max_border = doc.get("max_border")
+    if max_border is not None:
+        max_border = r.number(max_border, "max_border")
+        if not 0 <= max_border <= 1:
+            r.fail("max_border", f"expected a share in [0, 1], got {max_border}")
     return Project(root=Path(root), images=images, snapshots=tuple(snaps), cycle=cycle, seed=seed,
-                   auxiliary=aux, animation=animation, feet=feet, feet_pairs=pairs, **regions)
+                   auxiliary=aux, animation=animation, feet=feet, feet_pairs=pairs, max_border=max_border,
+                   **regions)
 
 
 def _feet(r: _Reader, raw, raw_pairs, ids: set[str]) -> tuple[dict, tuple[tuple[int, int], ...]]:

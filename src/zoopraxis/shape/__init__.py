@@ -6,6 +6,7 @@ top-left pixel, y down; masks are ``bool`` arrays indexed ``[row, col]``.
 
 from zoopraxis.shape._contour import (
     AuxiliaryContour,
+    MAX_BORDER,
     Contour,
     Shape,
     build_shape,
@@ -15,7 +16,7 @@ from zoopraxis.shape._contour import (
 )
 from zoopraxis.shape._chain import carry, chain_outlines, outline_at, outline_map
 from zoopraxis.shape._context import ShapeContextConfig, shape_context
-from zoopraxis.shape._snapshots import describe_masks
+from zoopraxis.shape._snapshots import describe_masks, describe_silhouettes
 from zoopraxis.shape._matching import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -30,6 +31,7 @@ from zoopraxis.shape._matching import (
 __all__ = [
     "DEFAULT_METRIC",
     "DEFAULT_TRIM",
+    "MAX_BORDER",
     "AuxiliaryContour",
     "Contour",
     "Correspondence",
@@ -42,6 +44,7 @@ __all__ = [
     "correspondences",
     "describe",
     "describe_masks",
+    "describe_silhouettes",
     "distance_matrix",
     "mask_contour",
     "outline_at",

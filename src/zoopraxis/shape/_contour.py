@@ -8,41 +8,93 @@ and start at their leftmost point (the topmost of ties).
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
 from zoopraxis.errors import ConfigError, MaskError
-
-log = logging.getLogger(__name__)
 
 #: Label of the outer contour's points in a :class:`Shape`.
 OUTLINE = "outline"
 
 
+#: Pieces smaller than this many pixels, or than ``SPECK_FRACTION`` of the largest piece,
+#: are specks (segmentation noise, a hair's tip): they are dropped, and counted.
+SPECK_PIXELS = 20
+SPECK_FRACTION = 0.005
+#: Two pieces look like two animals when the smaller has at least this share of the
+#: larger's area and lies farther from it than ``APART`` times its own equivalent diameter.
+SIMILAR_AREA = 1 / 3
+APART = 1.0
+#: Default share of the outline's length that may lie on the picture's edge.
+MAX_BORDER = 0.25
+
+
 @dataclass(frozen=True)
 class Contour:
-    """The outer boundary of a silhouette, resampled uniformly by arc length.
+    """The outline of a silhouette of one or more pieces, resampled uniformly by arc length.
+
+    An animal seen behind a post, a rope or a branch is cut into pieces; its outline is every
+    piece's outer boundary, joined into one closed sequence: each further piece is spliced
+    into the outline at the point nearest to it (a keyhole, of zero length: no point is put
+    on it), so the points go round the first piece, round the second from its nearest point
+    and back, and on. Points are shared out in proportion to each piece's outline length.
+    Where the silhouette runs along the picture's edge (a tail cut off by the frame) that run
+    of the outline is, with ``border="omit"``, likewise given no points: it is the frame's
+    shape, not the animal's.
+
+    Conventions: ``(x, y)`` float64 pixels, origin at the centre of the top-left pixel;
+    every piece is traced clockwise on screen; the sequence starts at its leftmost point
+    (the topmost of ties).
 
     Attributes
     ----------
     xy : (n, 2) float64
-        Points ``(x, y)``, clockwise on screen, starting at the leftmost point.
+        The points, in outline order.
     area : int
-        Pixels of the component that was traced.
+        Pixels of the pieces kept (their holes filled when ``fill_holes``).
+    piece : (n,) intp
+        The piece each point lies on, 0 the largest.
+    pieces : int
+        Pieces kept.
     dropped_components : int
-        Smaller, separate components of the mask that were left out.
+        Specks left out (see ``SPECK_PIXELS``, ``SPECK_FRACTION``).
     dropped_area : int
         Their pixels.
+    border_fraction : float
+        Share of the traced outline's length that lies on the picture's edge.
+    border_omitted : bool
+        Whether that run was given no points.
     """
 
     xy: np.ndarray
     area: int
+    piece: np.ndarray | None = None
+    pieces: int = 1
     dropped_components: int = 0
     dropped_area: int = 0
+    border_fraction: float = 0.0
+    border_omitted: bool = False
+
+    def __post_init__(self) -> None:
+        if self.piece is None:
+            object.__setattr__(self, "piece", np.zeros(len(self.xy), dtype=np.intp))
+
+    def note(self) -> str | None:
+        """One line on what was done to the silhouette (pieces joined, specks dropped, the
+        picture's edge left out), or None when it was one clean piece."""
+        said = []
+        if self.pieces > 1:
+            said.append(f"{self.pieces} pieces joined into one outline")
+        if self.dropped_components:
+            said.append(f"{self.dropped_components} speck(s) of {self.dropped_area} px dropped")
+        if self.border_fraction > 0:
+            said.append(f"{self.border_fraction:.0%} of the outline on the picture's edge"
+                        + (" left out" if self.border_omitted else " kept"))
+        return "; ".join(said) or None
 
 
 @dataclass(frozen=True)
@@ -92,12 +144,20 @@ class Shape:
         ``label_names[0] == "outline"``.
     tangents : (m,) float64
         Tangent direction of the curve at each point, radians, ``atan2(dy, dx)``.
+    pieces : (m,) intp, optional
+        The silhouette piece each outline point lies on (:attr:`Contour.piece`), -1 for
+        auxiliary points; default all 0 (one piece).
     """
 
     xy: np.ndarray
     labels: np.ndarray
     label_names: tuple[str, ...]
     tangents: np.ndarray
+    pieces: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.pieces is None:
+            object.__setattr__(self, "pieces", np.where(np.asarray(self.labels) == 0, 0, -1).astype(np.intp))
 
     @property
     def n_outline(self) -> int:
@@ -163,89 +223,209 @@ def _as_mask(mask: np.ndarray, name: str) -> np.ndarray:
     return mask
 
 
+def _pieces(mask: np.ndarray, name: str, one_animal: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Labels of the mask's 8-connected pieces, the areas of those kept (largest first) and
+    of the specks dropped; refuses pieces that look like two animals unless ``one_animal``."""
+    labels, count = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
+    areas = np.bincount(labels.ravel())[1:]
+    order = np.argsort(areas, kind="stable")[::-1]
+    largest = areas[order[0]]
+    speck = areas[order] < max(SPECK_PIXELS, SPECK_FRACTION * largest)
+    speck[0] = False
+    kept, specks = order[~speck], order[speck]
+    if not one_animal and len(kept) > 1:
+        for k, lab in enumerate(kept[1:], start=1):
+            if areas[lab] < SIMILAR_AREA * largest:
+                break  # sorted by area: the rest are smaller still
+            larger = np.isin(labels, kept[:k] + 1)
+            gap = float(ndimage.distance_transform_edt(~larger)[labels == lab + 1].min()) - 1.0
+            diameter = 2.0 * np.sqrt(areas[lab] / np.pi)
+            if gap > APART * diameter:
+                raise MaskError(
+                    f"{name}: two pieces of similar size lie far apart ({areas[order[0]]} and {areas[lab]} px, "
+                    f"{gap:.0f} px between them), which looks like two animals; split it into one mask per "
+                    "animal, or take it as one animal with --one-animal (project.json: \"one_animal\": true "
+                    "on the snapshot)"
+                )
+    relabel = np.zeros(count + 1, dtype=np.intp)
+    relabel[kept + 1] = np.arange(1, len(kept) + 1)
+    return relabel[labels], areas[kept], areas[specks]
+
+
+def _on_edge(xy: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Per segment ``i -> i + 1`` of a closed pixel contour: does it run along one edge of
+    a picture of ``shape`` (rows, cols)?"""
+    h, w = shape
+    a, b = xy, np.roll(xy, -1, axis=0)
+    return (((a[:, 0] == 0) & (b[:, 0] == 0)) | ((a[:, 0] == w - 1) & (b[:, 0] == w - 1))
+            | ((a[:, 1] == 0) & (b[:, 1] == 0)) | ((a[:, 1] == h - 1) & (b[:, 1] == h - 1)))
+
+
+def _splice(loops: list[np.ndarray], weights: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One closed sequence through every loop: each further loop (nearest first) is spliced
+    in at the point of the sequence nearest to it, entered and left there by segments of
+    weight 0. Returns the vertices, the weight of each segment ``i -> i + 1`` and each
+    vertex's loop.
+
+    The splices are the edges of the loops' minimum spanning tree (by gap), and the result
+    is the boundary walk of the loops joined by them, so the same pieces give the same
+    cyclic sequence whichever loop comes first. Where many pairs of points are nearly as
+    near (two straight edges of a post), the splice is the pair nearest to the midpoint of
+    the two loops' centres, not whichever pair the trace met first."""
+    xy, wt = loops[0], weights[0]
+    owner = np.zeros(len(xy), dtype=np.intp)
+    centre = [loop.mean(axis=0) for loop in loops]
+    todo = list(range(1, len(loops)))
+    while todo:
+        tree = cKDTree(xy)
+        gaps = [tree.query(loops[k])[0].min() for k in todo]
+        k = todo.pop(int(np.argmin(gaps)))
+        d, near = tree.query(loops[k])
+        ties = np.flatnonzero(d <= d.min() + 1.5)
+        middle = (centre[k] + np.array([centre[o] for o in owner[near[ties]]])) / 2
+        off = np.linalg.norm((loops[k][ties] + xy[near[ties]]) / 2 - middle, axis=1)
+        j = int(ties[np.argmin(off)])
+        i = int(near[j])
+        ring = np.roll(loops[k], -j, axis=0)
+        ring_wt = np.roll(weights[k], -j)
+        # ... xy[i] -> ring[0] ... ring[-1] -> ring[0] -> xy[i] (a copy) -> xy[i + 1] ...
+        xy = np.vstack([xy[: i + 1], ring, ring[:1], xy[i : i + 1], xy[i + 1 :]])
+        wt = np.concatenate([wt[:i], [0.0], ring_wt, [0.0], wt[i:]])
+        owner = np.concatenate([owner[: i + 1], np.full(len(ring) + 1, k), owner[i : i + 1], owner[i + 1 :]])
+    return xy, wt, owner
+
+
+def _resample_weighted(xy: np.ndarray, weight: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` points equally spaced along a closed polygon whose segment ``i -> i + 1`` counts
+    ``weight[i]`` times its length (0: no point falls on it); returns the points and the
+    segment each lies on."""
+    nxt = np.roll(xy, -1, axis=0)
+    length = np.hypot(*(nxt - xy).T) * weight
+    s = np.concatenate([[0.0], np.cumsum(length)])
+    if s[-1] <= 0:
+        raise MaskError("contour has zero length")
+    t = np.arange(n) * (s[-1] / n)
+    seg = np.clip(np.searchsorted(s, t, side="right") - 1, 0, len(xy) - 1)
+    while True:  # a point at the end of a segment belongs to the next one of positive length
+        stuck = length[seg] <= 0
+        if not stuck.any():
+            break
+        seg[stuck] = (seg[stuck] + 1) % len(xy)
+    f = np.clip((t - s[seg]) / length[seg], 0.0, 1.0)[:, None]
+    return (1 - f) * xy[seg] + f * nxt[seg], seg
+
+
 def mask_contour(
     mask: np.ndarray,
     *,
     n_points: int = 100,
     fill_holes: bool = True,
-    allow_border: bool = False,
-    max_other_fraction: float = 0.25,
+    border: str = "omit",
+    max_border: float | None = None,
+    one_animal: bool = False,
+    pieces: str = "all",
     name: str = "mask",
 ) -> Contour:
-    """Trace the outer boundary of a silhouette and resample it uniformly by arc length.
+    """Trace the outline of a silhouette (every piece of it) and resample it by arc length.
 
     Conventions: ``mask`` is indexed ``[row, col]``; the contour is ``(x, y)`` float64 pixels,
-    clockwise on screen, starting at its leftmost point (the topmost of ties).
+    each piece clockwise on screen, starting at the leftmost point (the topmost of ties).
+    See :class:`Contour` for how pieces are joined and the picture's edge is left out.
 
     Parameters
     ----------
     mask : (H, W) bool
         ``True`` on the animal.
     n_points : int, keyword-only
-        Points on the returned contour.
+        Points on the returned contour, shared out between the pieces by outline length.
     fill_holes : bool, keyword-only
         Fill interior holes first (segmentation masks often have dotted holes).
-    allow_border : bool, keyword-only
-        Accept a silhouette that touches the picture border (it is cut off by the frame, so
-        its shape is not the animal's); by default that is an error.
-    max_other_fraction : float, keyword-only
-        Separate components smaller than this fraction of the largest are dropped (and
-        counted in the result); a larger one means the mask holds several animals, an error.
+    border : {"omit", "keep"}, keyword-only
+        ``"omit"``: where the silhouette runs along the picture's edge (the frame cuts the
+        animal off), that run of the outline gets no points, and a silhouette with more than
+        ``max_border`` of its outline there is refused. ``"keep"``: the edge is outline like
+        any other (a cut-out cropped to its silhouette, a mask to be warped whole).
+    max_border : float, keyword-only
+        With ``border="omit"``, the largest share of the outline's length that may lie on the
+        picture's edge; None: ``MAX_BORDER``.
+    one_animal : bool, keyword-only
+        Take every piece as part of one animal, even two large pieces far apart (which are
+        otherwise refused as two animals in one mask).
+    pieces : {"all", "largest"}, keyword-only
+        ``"largest"`` traces the largest piece alone (the others count as dropped).
     name : str, keyword-only
         How errors name the mask (for instance its file name).
 
     Raises
     ------
     MaskError
-        Empty mask, a silhouette touching the border, several comparable components.
+        An empty mask, pieces that look like two animals, too much of the outline on the
+        picture's edge.
     """
     mask = _as_mask(mask, name)
+    if border not in ("omit", "keep"):
+        raise ConfigError(f"border: expected 'omit' or 'keep', got {border!r}")
+    if pieces not in ("all", "largest"):
+        raise ConfigError(f"pieces: expected 'all' or 'largest', got {pieces!r}")
+    max_border = MAX_BORDER if max_border is None else float(max_border)
+    if not 0 <= max_border <= 1:
+        raise ConfigError(f"max_border: expected a share in [0, 1], got {max_border}")
     if not mask.any():
         raise MaskError(f"{name}: the mask is empty (no pixel is set)")
-    labels, count = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
-    areas = np.bincount(labels.ravel())[1:]
-    order = np.argsort(areas)[::-1]
-    keep = order[0] + 1
-    others = areas[order[1:]]
-    if others.size and others[0] > max_other_fraction * areas[order[0]]:
+    if fill_holes:  # first, so a piece inside another's hole is part of it
+        mask = ndimage.binary_fill_holes(mask)
+    labels, kept, specks = _pieces(mask, name, one_animal or pieces == "largest")
+    if pieces == "largest":
+        specks = np.concatenate([kept[1:], specks])
+        kept = kept[:1]
+        labels = np.where(labels == 1, 1, 0)
+    shape = mask.shape
+    loops, weights, on_edge = [], [], 0.0
+    total = 0.0
+    for k in range(1, len(kept) + 1):
+        found, _ = cv2.findContours(np.pad((labels == k).astype(np.uint8), 1), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        if not found:
+            continue
+        xy = max(found, key=len)[:, 0, :].astype(np.float64) - 1.0  # undo the padding
+        if len(xy) < 3:
+            if k == 1:
+                raise MaskError(f"{name}: the silhouette is too small to trace ({int(kept[0])} px); "
+                                "expected a shape at least a few pixels across")
+            continue
+        if _signed_area(xy) < 0:
+            xy = xy[::-1]
+        seg = np.hypot(*(np.roll(xy, -1, axis=0) - xy).T)
+        edge = _on_edge(xy, shape)
+        on_edge += float(seg[edge].sum())
+        total += float(seg.sum())
+        w = np.ones(len(xy))
+        if border == "omit":
+            w[edge] = 0.0
+        loops.append(xy)
+        weights.append(w)
+    fraction = on_edge / total if total > 0 else 0.0
+    if border == "omit" and fraction > max_border:
         raise MaskError(
-            f"{name}: the mask has {count} separate components and the second largest "
-            f"({others[0]} px) is {others[0] / areas[order[0]]:.0%} of the largest; "
-            "expected one animal per mask (split it into one mask per animal)"
+            f"{name}: {fraction:.0%} of the silhouette's outline lies on the picture's edge, so the frame "
+            f"cuts off much of the animal; at most {max_border:.0%} is accepted (raise it with --max-border)"
         )
-    component = labels == keep
-    if others.size:
-        log.info("%s: kept the largest component (%d px), dropped %d smaller one(s) of %d px in all",
-                 name, areas[order[0]], others.size, others.sum())
-    if not allow_border and (
-        component[0].any() or component[-1].any() or component[:, 0].any() or component[:, -1].any()
-    ):
-        raise MaskError(
-            f"{name}: the silhouette touches the picture border, so the frame cuts its shape; "
-            "pad the picture or pass allow_border=True"
-        )
-    if fill_holes:
-        component = ndimage.binary_fill_holes(component)
-    img = np.pad(component.astype(np.uint8), 1)
-    found, _ = cv2.findContours(img, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-    if not found:
-        raise MaskError(f"{name}: no contour could be traced")
-    xy = max(found, key=len)[:, 0, :].astype(np.float64) - 1.0  # undo the padding
-    if len(xy) < 3:
-        raise MaskError(
-            f"{name}: the silhouette is too small to trace ({int(areas[keep - 1])} px); "
-            "expected a shape at least a few pixels across"
-        )
-    if _signed_area(xy) < 0:
-        xy = xy[::-1]
-    xy = resample_closed(xy, n_points)
+    if len(loops) == 1 and not (border == "omit" and on_edge > 0):
+        xy = resample_closed(loops[0], n_points)
+        owner = np.zeros(n_points, dtype=np.intp)
+    else:
+        joined, wt, vertex_owner = _splice(loops, weights)
+        xy, seg = _resample_weighted(joined, wt, n_points)
+        owner = vertex_owner[seg]
     start = np.lexsort((xy[:, 1], xy[:, 0]))[0]
-    xy = np.roll(xy, -start, axis=0)
     return Contour(
-        xy=xy,
-        area=int(areas[keep - 1]),
-        dropped_components=int(others.size),
-        dropped_area=int(others.sum()),
+        xy=np.roll(xy, -start, axis=0),
+        area=int(kept.sum()),
+        piece=np.roll(owner, -start).astype(np.intp),
+        pieces=len(loops),
+        dropped_components=int(len(specks)),
+        dropped_area=int(specks.sum()),
+        border_fraction=fraction,
+        border_omitted=border == "omit" and on_edge > 0,
     )
 
 
@@ -254,6 +434,17 @@ def _tangents(xy: np.ndarray, closed: bool) -> np.ndarray:
         d = np.roll(xy, -1, axis=0) - np.roll(xy, 1, axis=0)
     else:
         d = np.gradient(xy, axis=0)
+    return np.arctan2(d[:, 1], d[:, 0])
+
+
+def _outline_tangents(xy: np.ndarray, piece: np.ndarray) -> np.ndarray:
+    """Tangents of a closed outline of pieces: at a piece's first and last point the
+    difference is taken within the piece, not across the splice to the next."""
+    i = np.arange(len(xy))
+    prev, nxt = np.roll(i, 1), np.roll(i, -1)
+    prev = np.where(piece[prev] == piece, prev, i)
+    nxt = np.where(piece[nxt] == piece, nxt, i)
+    d = xy[nxt] - xy[prev]
     return np.arctan2(d[:, 1], d[:, 0])
 
 
@@ -280,9 +471,10 @@ def build_shape(
     xy = outline.xy if isinstance(outline, Contour) else np.asarray(outline, dtype=np.float64)
     if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) < 3:
         raise ConfigError(f"outline: expected (n, 2) points with n >= 3, got shape {xy.shape}")
+    pieces = [outline.piece if isinstance(outline, Contour) else np.zeros(len(xy), dtype=np.intp)]
     parts = [xy]
     labels = [np.zeros(len(xy), dtype=np.intp)]
-    tangents = [_tangents(xy, closed=True)]
+    tangents = [_outline_tangents(xy, pieces[0])]
     names = [OUTLINE]
     if spacing is None:
         spacing = _arc_lengths(xy, closed=True)[-1] / len(xy)
@@ -295,9 +487,11 @@ def build_shape(
         parts.append(pts)
         labels.append(np.full(k, names.index(aux.label), dtype=np.intp))
         tangents.append(_tangents(pts, closed=False))
+        pieces.append(np.full(k, -1, dtype=np.intp))
     return Shape(
         xy=np.vstack(parts),
         labels=np.concatenate(labels),
         label_names=tuple(names),
         tangents=np.concatenate(tangents),
+        pieces=np.concatenate(pieces),
     )

@@ -342,6 +342,50 @@ def _ordered_pairs(cost: np.ndarray, shift: int, band: int) -> np.ndarray:
     return (pick + shift) % n
 
 
+#: Cost added to a pair of outline points on pieces that were paired with other pieces.
+_OTHER_PIECE = 10.0
+#: Pieces whose centres (relative to their silhouette's box) lie farther apart are not paired.
+_PIECE_REACH = 0.35
+
+
+def piece_pairs(a: Shape, b: Shape) -> list[tuple[int, int]]:
+    """Which outline pieces of two silhouettes are the same part of the animal (an animal
+    behind a post in two snapshots: its head and its body on either side).
+
+    Each piece is placed by the centre of its outline points in its silhouette's box (0 to 1
+    across each side); pieces are paired by least total distance (an assignment), and a pair
+    farther apart than ``_PIECE_REACH`` is not kept. One piece each: ``[(0, 0)]``.
+    """
+    def centres(s: Shape) -> np.ndarray:
+        on = s.labels == 0
+        xy, piece = s.xy[on], s.pieces[on]
+        lo, size = xy.min(0), np.maximum(np.ptp(xy, axis=0), 1e-9)
+        return np.array([(xy[piece == k].mean(0) - lo) / size for k in range(piece.max() + 1)])
+
+    ca, cb = centres(a), centres(b)
+    if len(ca) == 1 and len(cb) == 1:
+        return [(0, 0)]
+    d = np.linalg.norm(ca[:, None, :] - cb[None, :, :], axis=2)
+    ia, ib = linear_sum_assignment(d)
+    return [(int(i), int(j)) for i, j in zip(ia, ib) if d[i, j] <= _PIECE_REACH]
+
+
+def _piece_cost(a: Shape, b: Shape, na: int, nb: int) -> np.ndarray | None:
+    """``(na, nb)`` extra cost of pairing outline points across pieces that were paired
+    with other pieces (:func:`piece_pairs`); None for one piece each."""
+    if a.pieces[:na].max() == 0 and b.pieces[:nb].max() == 0:
+        return None
+    pairs = piece_pairs(a, b)
+    partner_a = np.full(a.pieces[:na].max() + 1, -1)
+    partner_b = np.full(b.pieces[:nb].max() + 1, -1)
+    for i, j in pairs:
+        partner_a[i], partner_b[j] = j, i
+    pa, pb = a.pieces[:na], b.pieces[:nb]
+    known = (partner_a[pa] >= 0)[:, None] | (partner_b[pb] >= 0)[None, :]
+    same = partner_a[pa][:, None] == pb[None, :]
+    return np.where(known & ~same, _OTHER_PIECE, 0.0)
+
+
 def correspondences(
     a: Descriptor, b: Descriptor, *, method: str = "assignment"
 ) -> Correspondence:
@@ -361,6 +405,8 @@ def correspondences(
         ``"ordered"``: like ``"cyclic"``, then each stretch of the outline may slide along
         the other (a monotone alignment within an eighth of the outline of the shift), so a
         leg can pair with a longer or shorter leg; one b point per a point, in order.
+        Outlines in pieces (an animal behind a post) pair each piece with its counterpart
+        (:func:`piece_pairs`) wherever contour order allows.
 
     References
     ----------
@@ -378,9 +424,13 @@ def correspondences(
             raise ConfigError(
                 f"method={method!r}: both outlines need the same number of points, got {na} and {nb}"
             )
-        s = _cyclic_shift(cost[:na, :nb])
+        outline = cost[:na, :nb]
+        extra = _piece_cost(a.shape, b.shape, na, nb)
+        if extra is not None:  # pieces of the outline pair with their own counterparts
+            outline = outline + extra
+        s = _cyclic_shift(outline)
         ia = np.arange(na)
-        ib = (ia + s) % na if method == "cyclic" else _ordered_pairs(cost[:na, :nb], s, max(1, na // 8))
+        ib = (ia + s) % na if method == "cyclic" else _ordered_pairs(outline, s, max(1, na // 8))
         if len(a.histograms) > na and len(b.histograms) > nb:
             xa, xb = linear_sum_assignment(cost[na:, nb:])
             ia = np.concatenate([ia, xa + na])

@@ -6,26 +6,30 @@ Conventions: masks are ``bool`` arrays indexed ``[row, col]``; auxiliary contour
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 
 import numpy as np
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.shape._context import ShapeContextConfig
-from zoopraxis.shape._contour import AuxiliaryContour, build_shape, mask_contour
+from zoopraxis.shape._contour import AuxiliaryContour, Contour, build_shape, mask_contour
 from zoopraxis.shape._matching import Descriptor, describe
 
 
-def describe_masks(
+def describe_silhouettes(
     masks: Mapping[str, np.ndarray],
     *,
     n_points: int = 100,
     config: ShapeContextConfig = ShapeContextConfig(),
     auxiliary: Mapping[str, Sequence[AuxiliaryContour]] | None = None,
-    allow_border: bool = False,
+    border: str = "omit",
+    max_border: float | None = None,
+    one_animal: bool | Collection[str] = False,
     names: Mapping[str, str] | None = None,
-) -> dict[str, Descriptor]:
-    """Contour (``n_points`` outline points), auxiliary contours and shape context of each mask.
+) -> tuple[dict[str, Descriptor], dict[str, Contour]]:
+    """Contour (``n_points`` outline points, every piece of the silhouette), auxiliary
+    contours and shape context of each mask; returns the descriptors and the contours
+    (whose :meth:`~zoopraxis.shape.Contour.note` says what was done to each silhouette).
 
     Parameters
     ----------
@@ -35,23 +39,35 @@ def describe_masks(
     config : ShapeContextConfig, keyword-only
     auxiliary : mapping of id to sequence of AuxiliaryContour, keyword-only
         Labelled polylines of some snapshots (paper Fig. 5).
-    allow_border : bool, keyword-only
-        Accept silhouettes cut by the picture border.
+    border, max_border : keyword-only
+        What to do where a silhouette runs along the picture's edge
+        (:func:`zoopraxis.shape.mask_contour`): by default that run gets no points, and a
+        silhouette with more than ``max_border`` of its outline there is refused.
+    one_animal : bool or collection of ids, keyword-only
+        Masks (all, or these ids) taken as one animal however their pieces lie.
     names : mapping of id to str, keyword-only
         How errors name each snapshot (for instance its file); default the id.
 
     Raises
     ------
     MaskError
-        Naming the snapshot id whose mask is unusable.
+        Naming the snapshot whose mask is unusable.
     """
     auxiliary = auxiliary or {}
     unknown = sorted(set(auxiliary) - set(masks))
     if unknown:
         raise ConfigError(f"auxiliary contours: no snapshot named {', '.join(map(repr, unknown))}")
-    out = {}
+    descriptors, contours = {}, {}
     for sid, mask in masks.items():
-        contour = mask_contour(mask, n_points=n_points, allow_border=allow_border, name=(names or {}).get(sid, str(sid)))
+        whole = one_animal if isinstance(one_animal, bool) else sid in one_animal
+        contour = mask_contour(mask, n_points=n_points, border=border, max_border=max_border, one_animal=whole,
+                               name=(names or {}).get(sid, str(sid)))
         shape = build_shape(contour, tuple(auxiliary.get(sid, ())))
-        out[sid] = describe(shape, config=config)
-    return out
+        descriptors[sid] = describe(shape, config=config)
+        contours[sid] = contour
+    return descriptors, contours
+
+
+def describe_masks(masks: Mapping[str, np.ndarray], **options) -> dict[str, Descriptor]:
+    """The descriptors of :func:`describe_silhouettes` (same options) alone."""
+    return describe_silhouettes(masks, **options)[0]

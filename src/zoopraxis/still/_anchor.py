@@ -188,7 +188,7 @@ def find_feet(points: np.ndarray | None, mask: np.ndarray, *, n_feet: int = 4, r
     if not len(rows):
         raise ConfigError(f"{name}: the silhouette is empty; feet need an animal")
     height = float(rows[-1] - rows[0] + 1)
-    outline = mask_contour(alpha, n_points=int(dense), allow_border=True, name=name).xy
+    outline = mask_contour(alpha, n_points=int(dense), border="keep", one_animal=True, name=name).xy
     k = len(outline)
     y = outline[:, 1]
     peaks, _ = find_peaks(np.concatenate([y, y, y]), prominence=max(prominence * height, 1e-9))

@@ -289,7 +289,8 @@ def refine_sequence(
 
     outlines, descriptors = [], []
     for s in snapshots:
-        contour = mask_contour(s.rgba[..., 3] > 127, n_points=config.n_points, allow_border=True, name=s.id)
+        contour = mask_contour(s.rgba[..., 3] > 127, n_points=config.n_points, border="keep",
+                               one_animal=True, name=s.id)  # ordering refused two animals
         outlines.append(contour.xy + np.asarray(s.origin, dtype=np.float64))
         descriptors.append(describe(build_shape(contour),
                                     config=ShapeContextConfig(rotation_invariant=config.rotation_invariant)))

@@ -36,10 +36,12 @@ def frame_anchors(shape: tuple[int, int]) -> np.ndarray:
 
 
 def outline_pairs(src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, method: str = "ordered",
-                  names: tuple[str, str] = ("SRC", "DST")) -> tuple[np.ndarray, np.ndarray]:
+                  one_animal: bool = False, names: tuple[str, str] = ("SRC", "DST")) -> tuple[np.ndarray, np.ndarray]:
     """Corresponding outline points ``(n, 2)`` of two RGBA pictures' silhouettes, in contour
-    order (:func:`zoopraxis.shape.correspondences` with ``method``)."""
-    contours = [mask_contour(p[..., 3] > 127, n_points=n_points, allow_border=True, name=n)
+    order (:func:`zoopraxis.shape.correspondences` with ``method``). A silhouette in pieces
+    (an animal behind a post) is every piece's outline (:func:`zoopraxis.shape.mask_contour`);
+    the picture's edge is outline like any other, since the whole silhouette is warped."""
+    contours = [mask_contour(p[..., 3] > 127, n_points=n_points, border="keep", one_animal=one_animal, name=n)
                 for p, n in zip((src, dst), names)]
     da, db = (describe(build_shape(c)) for c in contours)
     pairs = correspondences(da, db, method=method)
@@ -76,6 +78,8 @@ class Morph:
     pairs : ((n, 2), (n, 2)) arrays, optional, keyword-only
         Corresponding points ``(x, y)`` to use instead of pairing the outlines (e.g. the
         chained correspondences of a refined sequence).
+    one_animal : bool, keyword-only
+        Take a silhouette whose pieces look like two animals as one.
     names : (str, str), keyword-only
         How errors name the two pictures.
 
@@ -84,12 +88,12 @@ class Morph:
     ConfigError
         Pictures that are not RGBA or differ in size.
     MaskError
-        An empty silhouette.
+        An empty silhouette, or one whose pieces look like two animals.
     """
 
     def __init__(self, src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, smoothing: float = 100.0,
                  step: int = 8, pairing: str = "ordered", pairs: tuple[np.ndarray, np.ndarray] | None = None,
-                 dissolve: float = 1.0, names: tuple[str, str] = ("SRC", "DST")):
+                 dissolve: float = 1.0, one_animal: bool = False, names: tuple[str, str] = ("SRC", "DST")):
         for p, n in zip((src, dst), names):
             if p.ndim != 3 or p.shape[2] != 4:
                 raise ConfigError(f"{n}: expected an RGBA picture (alpha = the animal), got shape {p.shape}")
@@ -100,7 +104,7 @@ class Morph:
             raise ConfigError(f"morph: dissolve must lie in (0, 1], got {dissolve}")
         self.dissolve = float(dissolve)
         if pairs is None:
-            pairs = outline_pairs(src, dst, n_points=n_points, method=pairing, names=names)
+            pairs = outline_pairs(src, dst, n_points=n_points, method=pairing, one_animal=one_animal, names=names)
         self.pairs = (np.asarray(pairs[0], np.float64), np.asarray(pairs[1], np.float64))
         self.shape = src.shape[:2]
         self.smoothing = float(smoothing)
@@ -139,7 +143,8 @@ class Morph:
 
 
 def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points: int = 100,
-          smoothing: float = 100.0, step: int = 8, pairing: str = "ordered", names: tuple[str, str] = ("SRC", "DST")) -> list[np.ndarray]:
+          smoothing: float = 100.0, step: int = 8, pairing: str = "ordered", one_animal: bool = False,
+          names: tuple[str, str] = ("SRC", "DST")) -> list[np.ndarray]:
     """In-between pictures of ``src`` and ``dst`` at each ``t`` of ``times`` (0 < t < 1):
     :meth:`Morph.at` for each (see :class:`Morph` for the parameters).
 
@@ -148,11 +153,12 @@ def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points:
     ConfigError
         Pictures that are not RGBA or differ in size, a ``t`` outside (0, 1).
     MaskError
-        An empty silhouette.
+        An empty silhouette, or one whose pieces look like two animals.
     """
     if any(not 0 < t < 1 for t in times):
         raise ConfigError(f"morph: every t must lie in (0, 1), got {list(times)}")
-    m = Morph(src, dst, n_points=n_points, smoothing=smoothing, step=step, pairing=pairing, names=names)
+    m = Morph(src, dst, n_points=n_points, smoothing=smoothing, step=step, pairing=pairing,
+              one_animal=one_animal, names=names)
     return [m.at(t) for t in times]
 
 
