@@ -58,13 +58,19 @@ def carry(u: np.ndarray, knots: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
     return np.interp(np.mod(u, n), x, y) % n
 
 
-def outline_at(xy: np.ndarray, u: np.ndarray) -> np.ndarray:
+def outline_at(xy: np.ndarray, u: np.ndarray, pieces: np.ndarray | None = None) -> np.ndarray:
     """Points ``(x, y)`` at fractional positions ``u`` of the closed contour ``xy`` (n, 2),
-    linear between neighbours."""
+    linear between neighbours. With ``pieces`` (the piece of each point,
+    :attr:`zoopraxis.shape.Contour.piece`), a position between two points on different
+    pieces goes to the nearer of the two, not onto the gap between the pieces."""
     n = len(xy)
     u = np.mod(np.asarray(u, dtype=np.float64), n)
     i = np.floor(u).astype(np.intp)
-    f = (u - i)[..., None]
+    f = u - i
+    if pieces is not None:
+        pieces = np.asarray(pieces)
+        f = np.where(pieces[i % n] != pieces[(i + 1) % n], np.round(f), f)
+    f = f[..., None]
     return (1 - f) * xy[i % n] + f * xy[(i + 1) % n]
 
 

@@ -287,11 +287,12 @@ def refine_sequence(
         clock[name] = now - clock.pop("last", clock["start"])
         clock["last"] = now
 
-    outlines, descriptors = [], []
+    outlines, pieces, descriptors = [], [], []
     for s in snapshots:
         contour = mask_contour(s.rgba[..., 3] > 127, n_points=config.n_points, border="keep",
                                one_animal=True, name=s.id)  # ordering refused two animals
         outlines.append(contour.xy + np.asarray(s.origin, dtype=np.float64))
+        pieces.append(contour.piece)
         descriptors.append(describe(build_shape(contour),
                                     config=ShapeContextConfig(rotation_invariant=config.rotation_invariant)))
     if steps is None:
@@ -299,7 +300,7 @@ def refine_sequence(
     positions = np.vstack([chain_outlines(descriptors[:n_path], reference), np.zeros((n - n_path, len(outlines[0])))])
     for k in range(n_path, n):
         positions[k] = carry(positions[branches[k]], outline_map(descriptors[branches[k]], descriptors[k]))
-    tracks = np.stack([outline_at(xy, u) for xy, u in zip(outlines, positions)])  # picture coordinates
+    tracks = np.stack([outline_at(xy, u, p) for xy, u, p in zip(outlines, positions, pieces)])  # picture coordinates
     lap("correspondences")
 
     model = config.pose
