@@ -4,8 +4,9 @@ Protocol (issue 4): hold out frame ``t``, morph frames ``t - k`` and ``t + k`` (
 picture: the frame with its ground-truth mask as alpha) and compare the silhouette
 (``alpha > 0.5``) of the middle in-between with the ground-truth mask of ``t``: IoU, for
 ``k = 1, 2, 3``. Beside it, two baselines: the nearest frame (the better of the two inputs'
-masks) and a plain cross-dissolve of the two inputs. Frames whose mask the morph cannot
-use (empty, or several comparable pieces) are skipped and counted.
+masks) and a plain cross-dissolve of the two inputs. A mask in pieces (an animal behind
+a post) is morphed whole; frames whose mask the morph cannot use (empty, or pieces that look
+like two animals) are skipped and counted.
 
 Conventions: masks ``bool`` ``[row, col]``.
 """
