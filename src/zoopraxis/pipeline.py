@@ -130,7 +130,8 @@ def order_folder(
         aux = {sid: [AuxiliaryContour(c["label"], c["xy"]) for c in items]
                for sid, items in project.auxiliary.items() if sid in masks}
         options.setdefault("auxiliary", aux or None)
-        options.setdefault("one_animal", {s.id for s in project.snapshots if s.one_animal})
+        if options.get("one_animal") is not True:  # the snapshots flagged in project.json
+            options["one_animal"] = {s.id for s in project.snapshots if s.one_animal}
         if options.get("max_border") is None:
             options["max_border"] = project.max_border
         result = order_masks(masks, names=names, cycle=cycle or project.cycle,
