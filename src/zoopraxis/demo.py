@@ -31,6 +31,7 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.io import Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, read_picture, to_uint8
+from zoopraxis.still import edge_matte
 
 WIDTH, HEIGHT = 960, 540
 HORIZON = 250
@@ -132,7 +133,9 @@ class Herd:
 
 def compose_herd(photos: dict[str, np.ndarray], background: np.ndarray, *, seed: int = SEED) -> Herd:
     """Place every photographed horse on ``background`` at one of the :data:`ROWS`, in a
-    shuffled order (so neighbours are in unrelated phases), farther ones first."""
+    shuffled order (so neighbours are in unrelated phases), farther ones first. Each horse is
+    lifted off its white page by an edge matte (:func:`zoopraxis.still.edge_matte`), so the
+    page leaves no light outline on the field."""
     rng = np.random.default_rng(seed)
     names = list(photos)
     rng.shuffle(names)
@@ -146,11 +149,17 @@ def compose_herd(photos: dict[str, np.ndarray], background: np.ndarray, *, seed:
             name = names[k]
             k += 1
             rgb, mask = _clean_photo(photos[name])
-            ys, xs = np.nonzero(mask)
+            # the white page out of the horse's edge pixels; these plates blur an edge over
+            # about 5 px and photo_mask sits in its light end, so the band reaches 6 px in
+            # (ring minus interior of the 13 mattes: 0.030 with inside=4, -0.016 with 6)
+            matte = edge_matte(rgb, mask, inside=6)
+            ys, xs = np.nonzero(matte.alpha > 0)
             y0, y1, x0, x1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
-            crop = cv2.resize(rgb[y0:y1, x0:x1], None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-            inner = cv2.erode(mask[y0:y1, x0:x1].astype(np.uint8), np.ones((3, 3), np.uint8)).astype(np.float32)
-            alpha = cv2.resize(inner, (crop.shape[1], crop.shape[0]), interpolation=cv2.INTER_AREA)
+            sub = matte.rgba()[y0:y1, x0:x1]
+            sub[..., :3] *= sub[..., 3:]  # premultiplied, so the resize mixes no colour of the page
+            small = cv2.resize(sub, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+            alpha = small[..., 3]
+            crop = small[..., :3]
             ch, cw = alpha.shape
             left = int(np.clip(round(cx - cw / 2), 4, w - cw - 4))  # whole horses: none cut by the frame
             top = int(round(row - ch))
@@ -158,7 +167,7 @@ def compose_herd(photos: dict[str, np.ndarray], background: np.ndarray, *, seed:
             l1, t1 = min(left + cw, w), min(top + ch, h)
             a = alpha[t0 - top : t1 - top, l0 - left : l1 - left, None]
             region = out[t0:t1, l0:l1]
-            region[:] = a * crop[t0 - top : t1 - top, l0 - left : l1 - left] + (1 - a) * region
+            region[:] = crop[t0 - top : t1 - top, l0 - left : l1 - left] + (1 - a) * region
             full = np.zeros((h, w), bool)
             full[t0:t1, l0:l1] = a[..., 0] > 0.2  # thin legs: every pixel the horse touches
             ids.append(f"horse-{name}")

@@ -25,7 +25,7 @@ import numpy as np
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.fingerprints import order_inputs, refine_inputs
 from zoopraxis.io import Project, atomic_write_bytes, atomic_write_json, load_project, read_mask, read_picture, to_uint8
-from zoopraxis.still import ExtractConfig, RefineConfig, Refined, SnapshotCrop, mask_box, refine_sequence, soft_alpha
+from zoopraxis.still import RefineConfig, Refined, SnapshotCrop, edge_matte, mask_box, refine_sequence
 from zoopraxis.still.files import encode_png
 
 REFINED = Path("out") / "refined"
@@ -58,8 +58,10 @@ class ProjectRefinement:
 
 
 def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
-    """A project snapshot cut out of its picture: RGBA with the edge-aware soft alpha of
-    extraction, cropped to the mask with a small margin, and where that crop sits."""
+    """A project snapshot cut out of its picture: RGBA with the edge matte of its cut-out
+    (:func:`zoopraxis.still.edge_matte`: soft alpha and the animal's own colours in a band
+    along the mask's boundary), cropped to the mask with a small margin, and where that
+    crop sits."""
     entry = project.snapshot(sid)
     mask_path = project.root / entry.mask
     if not mask_path.is_file():
@@ -77,9 +79,7 @@ def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
     h, w = mask.shape
     x0, y0 = max(0, x0 - CROP_MARGIN), max(0, y0 - CROP_MARGIN)
     x1, y1 = min(w - 1, x1 + CROP_MARGIN), min(h - 1, y1 + CROP_MARGIN)
-    rgb8 = to_uint8(rgb[y0 : y1 + 1, x0 : x1 + 1])
-    alpha = soft_alpha(rgb8, mask[y0 : y1 + 1, x0 : x1 + 1], ExtractConfig().feather)
-    rgba = np.dstack([rgb8, to_uint8(alpha)])
+    rgba = to_uint8(edge_matte(rgb, mask).rgba()[y0 : y1 + 1, x0 : x1 + 1])
     return SnapshotCrop(sid, rgba, (float(x0), float(y0)))
 
 

@@ -1,4 +1,5 @@
-"""Writing extractions: ``masks/<id>.png`` (1-bit) and ``snapshots/<id>.png`` (RGBA cut-out).
+"""Writing extractions: ``masks/<id>.png`` (1-bit) and ``snapshots/<id>.png`` (RGBA cut-out
+with a soft alpha and the animal's own colours in a narrow band along the mask's edge).
 
 Everything is encoded in memory first, then written atomically, so a failure leaves no
 half-written file.
@@ -27,20 +28,33 @@ def encode_png(array: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
-def cutout_rgba(rgb: np.ndarray, alpha: np.ndarray) -> np.ndarray:
-    """uint8 RGBA of the picture with the soft alpha, cropped to the alpha's bounding box."""
-    rows = np.flatnonzero((alpha > 0).any(axis=1))
-    cols = np.flatnonzero((alpha > 0).any(axis=0))
-    sl = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
-    out = np.dstack([rgb[sl], alpha[sl][..., None]])
-    return to_uint8(out)
+def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.ndarray:
+    """uint8 RGBA cut-out of the animal ``mask`` marks in the picture ``rgb``, cropped to the
+    matte's bounding box (grown by ``margin`` transparent pixels, within the picture).
+
+    The alpha is the edge matte of :func:`zoopraxis.still.edge_matte`: 1 inside, 0 outside,
+    soft only in a narrow band along the mask's boundary; the colours are the picture's
+    inside and the estimated foreground colours in the band and beyond it, so the cut-out
+    laid over another background carries none of the old one. ``mask`` is not changed.
+    Conventions: ``rgb`` float in [0, 1] or uint8, ``[row, col]``; ``mask`` bool, its size.
+    """
+    from zoopraxis.still._matte import edge_matte
+
+    matte = edge_matte(rgb, mask)
+    rows = np.flatnonzero((matte.alpha > 0).any(axis=1))
+    cols = np.flatnonzero((matte.alpha > 0).any(axis=0))
+    h, w = mask.shape
+    sl = (slice(max(0, rows[0] - margin), min(h, rows[-1] + 1 + margin)),
+          slice(max(0, cols[0] - margin), min(w, cols[-1] + 1 + margin)))
+    return to_uint8(matte.rgba()[sl])
 
 
 def write_extractions(
     mask_dir: str | os.PathLike, cut_dir: str | os.PathLike, rgb: np.ndarray, results: dict
 ) -> None:
-    """Write each extraction's mask (in the picture's frame) to ``mask_dir/<id>.png`` and its
-    cropped RGBA cut-out to ``cut_dir/<id>.png``; every file is encoded before any is written.
+    """Write each extraction's mask (in the picture's frame) to ``mask_dir/<id>.png`` (1-bit,
+    as it is) and its cropped RGBA cut-out with an edge matte (:func:`cutout_rgba`) to
+    ``cut_dir/<id>.png``; every file is encoded before any is written.
 
     ``rgb`` is one picture for all results, or a dict of pictures keyed like ``results``.
     """
@@ -48,7 +62,7 @@ def write_extractions(
     for sid, r in results.items():
         picture = rgb[sid] if isinstance(rgb, dict) else rgb
         files[Path(mask_dir) / f"{sid}.png"] = encode_png(r.mask)
-        files[Path(cut_dir) / f"{sid}.png"] = encode_png(cutout_rgba(picture, r.alpha))
+        files[Path(cut_dir) / f"{sid}.png"] = encode_png(cutout_rgba(picture, r.mask))
     for path, data in files.items():
         atomic_write_bytes(path, data)
 
