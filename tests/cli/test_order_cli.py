@@ -65,16 +65,17 @@ def test_bad_inputs_exit_2_with_one_line(tmp_path, capsys):
     shutil.copytree(good, d)
     _save(d, "03.png", np.zeros((80, 100), bool))
     assert "03.png" in _bad(tmp_path, capsys, [str(d)], "empty")
-    # touching the border
+    # cut in half by the picture's edge (a nose a few pixels into it is accepted: see below)
     d = tmp_path / "border"
     shutil.copytree(good, d)
-    _save(d, "01.png", disk((80, 100), (5.0, 40.0), 15.0))
-    assert "01.png" in _bad(tmp_path, capsys, [str(d)], "border")
+    _save(d, "01.png", disk((80, 100), (1.0, 40.0), 15.0))
+    assert "01.png" in _bad(tmp_path, capsys, [str(d)], "picture's edge")
+    assert "--max-border" in _bad(tmp_path, capsys, [str(d)], "at most 25%")
     # two animals in one mask
     d = tmp_path / "two"
     shutil.copytree(good, d)
-    _save(d, "02.png", disk((80, 100), (30.0, 40.0), 10.0) | disk((80, 100), (70.0, 40.0), 10.0))
-    assert "02.png" in _bad(tmp_path, capsys, [str(d)], "components")
+    _save(d, "02.png", disk((80, 100), (20.0, 40.0), 10.0) | disk((80, 100), (80.0, 40.0), 10.0))
+    assert "--one-animal" in _bad(tmp_path, capsys, [str(d)], "02.png: two pieces")
     # fewer than 3
     d = tmp_path / "few"
     _ellipses(d, n=2)
@@ -94,6 +95,29 @@ def test_bad_inputs_exit_2_with_one_line(tmp_path, capsys):
     _bad(tmp_path, capsys, [str(tmp_path / "nothing")], "no masks found")
     # not a folder
     _bad(tmp_path, capsys, [str(tmp_path / "missing")], "not a folder")
+
+
+def test_pieces_and_the_edge_are_accepted_and_said_once(tmp_path, capsys):
+    """A mask cut by an occluder, one a few pixels into the picture's edge, and two far
+    pieces with --one-animal: ordered, each said once in the output and in motion.json."""
+    d = tmp_path / "m"
+    _ellipses(d)
+    post = disk((80, 100), (50.0, 40.0), 22.0)
+    post[:, 48:53] = False
+    _save(d, "01.png", post)
+    _save(d, "02.png", disk((80, 100), (12.0, 40.0), 15.0))  # 3 px into the left edge
+    out = tmp_path / "motion.json"
+    assert main(["order", str(d), "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    notes = json.loads(out.read_text())["settings"]["silhouettes"]
+    assert set(notes) == {"01", "02"}
+    assert "2 pieces" in notes["01"] and "picture's edge left out" in notes["02"]
+    assert text.count("silhouette 01:") == 1 and text.count("silhouette 02:") == 1
+    _save(d, "03.png", disk((80, 100), (20.0, 40.0), 10.0) | disk((80, 100), (75.0, 40.0), 10.0))
+    assert main(["order", str(d), "--json", str(out)]) == 2
+    capsys.readouterr()
+    assert main(["order", str(d), "--json", str(out), "--one-animal"]) == 0
+    assert "2 pieces" in json.loads(out.read_text())["settings"]["silhouettes"]["03"]
 
 
 def test_usage_errors_exit_2(deep, capsys):

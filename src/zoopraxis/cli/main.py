@@ -107,6 +107,8 @@ def order(
     metric: Metric = typer.Option(Metric.hellinger, help="Histogram distance inside Eq. 1 (euclidean = the paper's literal norm)."),
     fill: bool = typer.Option(True, help="Put back snapshots the Eq. 5 path misses (--no-fill: the paper's path alone)."),
     trim: float = typer.Option(0.3, help="Share of best-matched points left out of Eq. 1's means (0 = the paper's plain mean)."),
+    one_animal: bool = typer.Option(False, "--one-animal", help="Take every mask as one animal, even one whose pieces look like two (similar size, far apart)."),
+    max_border: Optional[float] = typer.Option(None, help="Largest share of a silhouette's outline that may lie on the picture's edge (default 0.25, or the project's max_border); that run of the outline is left out of the shape."),
 ) -> None:
     """Order the snapshots of SOURCE into a motion cycle and write motion.json.
 
@@ -114,7 +116,6 @@ def order(
     """
     from zoopraxis.pipeline import order_folder
 
-    logging.getLogger("zoopraxis.shape").setLevel(logging.INFO)  # say which specks were dropped
     from zoopraxis.io import is_project
 
     if json_out is None:
@@ -124,6 +125,7 @@ def order(
         source, cycle=cycle.value if cycle else None, seed=seed, n_points=points,
         rotation_invariant=rotation_invariant, auxiliary=_read_aux(aux),
         paper_schedule=schedule is Schedule.paper, metric=metric.value, fill=fill, trim=trim,
+        one_animal=one_animal, max_border=max_border,
     )
     from zoopraxis.io import atomic_write_bytes, atomic_write_json
 
@@ -157,6 +159,8 @@ def _summary(result, json_out: Path, plot: Path | None) -> None:
     e = result.energy
     typer.echo(f"energy:    {e.total:.4f} (local {e.local:.4f}, uniformity {e.uniformity:.4f}, distinction {e.distinction:.4f})")
     typer.echo(f"converged: {'yes' if result.converged else 'NO (restarts disagree; try another seed)'}")
+    for sid, note in result.settings.get("silhouettes", {}).items():
+        typer.echo(f"silhouette {sid}: {note}")
     typer.echo(f"wrote:     {json_out}" + (f", {plot}" if plot else ""))
 
 
@@ -306,6 +310,7 @@ def morph(
     frames: int = typer.Option(8, help="In-between pictures to write (not counting SRC and DST)."),
     out: Path = typer.Option(..., help="Folder for the in-betweens."),
     points: int = typer.Option(100, help="Outline points paired between the two silhouettes."),
+    one_animal: bool = typer.Option(False, "--one-animal", help="Take a silhouette whose pieces look like two animals as one."),
 ) -> None:
     """Thin-plate-spline morph: N in-between RGBA pictures, the k-th at t = k / (N + 1).
 
@@ -329,7 +334,8 @@ def morph(
     if (h0, w0) != (h1, w1):
         raise typer.BadParameter(f"{dst}: is {w1}x{h1} but {src} is {w0}x{h0} (W x H); morph needs pictures of one size")
     times = [k / (frames + 1) for k in range(1, frames + 1)]
-    result = morph_frames(pictures[0], pictures[1], times, n_points=points, names=(str(src), str(dst)))
+    result = morph_frames(pictures[0], pictures[1], times, n_points=points, one_animal=one_animal,
+                          names=(str(src), str(dst)))
     width = len(str(frames))
     for k, picture in enumerate(result, start=1):
         atomic_write_bytes(out / f"{src.stem}-{dst.stem}-{k:0{width}d}.png", encode_png(picture))
@@ -568,6 +574,7 @@ def eval_order(
     draws: int = typer.Option(200, help="Random draws per sequence (200: the score of one seed varies by about 0.005; 40 gives about 0.01)."),
     seed: int = typer.Option(0, help="Seed of the draws."),
     json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
+    frames: Optional[str] = typer.Option(None, help="FIRST-LAST: draw from these frames instead of cycle.json's periodic ranges; scores a sequence cycle.json calls not usable too (reported, not in the mean)."),
 ) -> None:
     """Score our ordering and every baseline on sequences with a known cycle (DESIGN.md protocol).
 
@@ -575,7 +582,15 @@ def eval_order(
     """
     from zoopraxis.eval.order import evaluate_order, format_table
 
-    report = evaluate_order(dirs, draws=draws, seed=seed, progress=lambda s: typer.echo(s, err=True))
+    options = {}
+    if frames is not None:
+        first, _, last = frames.partition("-")
+        if not (first.isdigit() and last.isdigit() and int(first) <= int(last)):
+            from zoopraxis.errors import ConfigError
+
+            raise ConfigError(f"--frames: expected FIRST-LAST frame numbers, FIRST <= LAST, got {frames!r}")
+        options["ranges"] = [(int(first), int(last))]
+    report = evaluate_order(dirs, draws=draws, seed=seed, progress=lambda s: typer.echo(s, err=True), **options)
     typer.echo(format_table(report))
     _write_report(json_out, report)
 

@@ -1,0 +1,24 @@
+"""`eval order --frames`: a sequence that cycle.json calls unusable scored on the frames asked
+for (DAVIS rhino behind its tree trunk, issue 12), reported apart from the shared mean."""
+
+from conftest import one_line_error
+
+from zoopraxis.cli.main import main
+from zoopraxis.eval.order import evaluate_order
+
+
+def test_rhino_behind_the_trunk_is_scored(data_dir):
+    rhino = data_dir / "davis" / "rhino"
+    assert "skipped" in evaluate_order([rhino], draws=1)["sequences"][0]
+    rep = evaluate_order([rhino], draws=4, ranges=[(36, 79)])
+    s = rep["sequences"][0]
+    assert s["reported_only"] and "trunk" in s["unusable"] and s["frames_in_range"] == 44
+    # every draw ordered (no mask refused), far better than chance (measured 0.961 on these 4
+    # draws, random 0.55)
+    assert len(s["draws"]) == 4
+    assert s["summary"]["ours"]["score"] > 0.85 > s["summary"]["random"]["score"] + 0.2
+
+
+def test_bad_frames_option(data_dir, capsys):
+    assert main(["eval", "order", str(data_dir / "davis" / "rhino"), "--frames", "40-3"]) == 2
+    one_line_error(capsys, "--frames", "40-3")
