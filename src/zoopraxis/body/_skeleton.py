@@ -1070,7 +1070,7 @@ def heading_point(masks: Sequence[np.ndarray], *, min_shift: float = 1.0, name: 
     shift = cents[1] - cents[0]
     norm = float(np.linalg.norm(shift))
     if norm < min_shift:
-        raise MaskError(f"{name}: the animal's centroid moves {norm:.2f} px, less than min_shift={min_shift}; "
-                        "give masks further apart in time or pass head= yourself")
+        raise MaskError(f"{name}: the animal's centroid moves {norm:.2f} px, less than {min_shift} px; "
+                        "give masks further apart in time, or name the head's side yourself (--head)")
     p = cents[1] + shift / norm * float(sum(first.shape))
     return (float(p[0]), float(p[1]))
