@@ -26,23 +26,53 @@ def _scene(tmp_path):
     return body
 
 
+def _size(path):
+    """The model's extent (x, y, z) in metres, read back from the file (one part)."""
+    if path.suffix in (".glb", ".gltf"):
+        g = pygltflib.GLTF2.load(str(path))
+        acc = g.accessors[g.meshes[0].primitives[0].attributes.POSITION]
+        return np.subtract(acc.max, acc.min), acc.count
+    text = path.read_text()
+    if path.suffix == ".obj":
+        v = [line.split()[1:4] for line in text.splitlines() if line.startswith("v ")]
+    else:  # VRML: the numbers of Coordinate { point [ ... ] }
+        block = text.split("point [", 1)[1].split("]", 1)[0]
+        v = [line.replace(",", " ").split() for line in block.splitlines() if line.strip()]
+    v = np.array(v, float)
+    return v.max(axis=0) - v.min(axis=0), len(v)
+
+
 @pytest.mark.parametrize("suffix", [".glb", ".gltf", ".wrl", ".obj"])
 def test_model3d_from_background_every_format(tmp_path, capsys, suffix):
-    _scene(tmp_path)
+    body = _scene(tmp_path)
     out = tmp_path / f"model{suffix}"
     code = main(["model3d", str(tmp_path / "animal.png"), "--background", str(tmp_path / "empty.png"),
                  "--no-parts", "--points", "12", "--rings", "8", "--eccentricity", "0.5", "--out", str(out)])
     assert code == 0, capsys.readouterr().err
     assert "1 part(s): body" in capsys.readouterr().out
-    if suffix == ".glb":
-        g = pygltflib.GLTF2.load_from_bytes(out.read_bytes())
-        assert g.accessors[g.meshes[0].primitives[0].attributes.POSITION].count == 12 * 8 + 2
-    elif suffix == ".gltf":
+    if suffix == ".gltf":
         assert json.loads(out.read_text())["asset"]["version"] == "2.0"
     elif suffix == ".wrl":
         assert out.read_text().startswith("#VRML V2.0 utf8\n")
-    else:
-        assert sum(line.startswith("v ") for line in out.read_text().splitlines()) == 12 * 8 + 2
+    size, count = _size(out)
+    assert count == 12 * 8 + 2  # 12 rings of 8 and the two end points
+    # the model has the silhouette's size at 0.01 m a pixel: 128 x 36 px (the bar found by
+    # background subtraction), and its depth is 0.5 of the bar's 14 px thickness
+    ys, xs = np.nonzero(body)
+    assert size[0] == pytest.approx(0.01 * (xs.max() - xs.min()), rel=0.03)
+    assert size[1] == pytest.approx(0.01 * (ys.max() - ys.min()), rel=0.06)
+    assert size[2] == pytest.approx(0.5 * 0.01 * 14, rel=0.15)
+
+
+def test_every_format_holds_the_same_model(tmp_path, capsys):
+    _scene(tmp_path)
+    sizes = []
+    for suffix in (".glb", ".gltf", ".wrl", ".obj"):
+        out = tmp_path / f"model{suffix}"
+        assert main(["model3d", str(tmp_path / "animal.png"), "--background", str(tmp_path / "empty.png"),
+                     "--no-parts", "--points", "12", "--rings", "8", "--out", str(out)]) == 0
+        sizes.append(_size(out)[0])
+    assert np.allclose(sizes, sizes[0], atol=1e-5), sizes
 
 
 def test_model3d_real_camel_with_parts(data_dir, tmp_path, capsys):

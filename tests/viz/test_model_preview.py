@@ -6,6 +6,7 @@ import io
 
 import cv2
 import numpy as np
+import pytest
 from PIL import Image
 
 from zoopraxis.body import articulate, clean_mask, skeleton
@@ -60,15 +61,45 @@ def test_depth_buffer_shows_the_nearer_part():
     assert mid.mean() > 0.5
 
 
+def _drawn(panel):
+    """Width over height of what is drawn in colour in a panel (the titles are black)."""
+    ink = panel.max(-1) - panel.min(-1) > 30
+    rows, cols = np.flatnonzero(ink.sum(1) > 1), np.flatnonzero(ink.sum(0) > 1)
+    return (cols[-1] - cols[0]) / (rows[-1] - rows[0]), ink
+
+
 def test_preview_png_and_cli(tmp_path, data_dir, capsys):
     m = read_mask(data_dir / "davis" / "camel" / "masks" / "00020.png")
-    png = model_preview(body_mesh(skeleton(m, points=20), name="camel"), size=(640, 300))
+    mesh = body_mesh(skeleton(m, points=20), name="camel")
+    png = model_preview(mesh, size=(640, 300))
     im = Image.open(io.BytesIO(png))
     assert im.size == (640, 300)
-    assert np.asarray(im.convert("L")).std() > 10  # not a blank page
+    rgb = np.asarray(im.convert("RGB")).astype(int)
+    front, turned = rgb[:, :320], rgb[:, 320:]
+    # as photographed, the model is drawn with its own width over height (measured 2.22
+    # against the mesh's 2.26); turned 55 degrees it looks far narrower (0.91)
+    ext = mesh.bounds[1] - mesh.bounds[0]
+    aspect, ink = _drawn(front)
+    assert aspect == pytest.approx(ext[0] / ext[1], rel=0.05)
+    assert _drawn(turned)[0] < 0.6 * aspect
+    assert ink.mean() > 0.1  # a body, not an outline
     d = data_dir / "davis" / "camel"
     out, prev = tmp_path / "camel.obj", tmp_path / "camel.png"
     assert main(["model3d", str(d / "frames" / "00020.jpg"), "--mask", str(d / "masks" / "00020.png"),
                  "--out", str(out), "--preview", str(prev)]) == 0
+    # the model's size is the silhouette's at 0.01 m a pixel (measured 2.33 x 1.93 m against
+    # 2.42 x 1.92: the ellipse sections round off the ends)
+    v = np.array([[float(x) for x in line.split()[1:4]] for line in out.read_text().splitlines()
+                  if line.startswith("v ")])
+    size = v.max(axis=0) - v.min(axis=0)
+    ys, xs = np.nonzero(clean_mask(m))
+    assert size[0] == pytest.approx(0.01 * (xs.max() - xs.min()), rel=0.06)
+    assert size[1] == pytest.approx(0.01 * (ys.max() - ys.min()), rel=0.04)
+    assert 0.2 < size[2] < size[1]  # some depth, less than its height
     with Image.open(prev) as im:
-        assert im.size == (960, 420) and out.exists()
+        assert im.size == (960, 420)
+        rgb = np.asarray(im.convert("RGB")).astype(int)
+    aspect, ink = _drawn(rgb[:, :480])
+    assert aspect == pytest.approx(size[0] / size[1], rel=0.05)  # the model that was written
+    colours = {tuple(c) for c in (rgb[:, :480][ink] // 32)}
+    assert len(colours) >= 8  # a colour per part, shaded
