@@ -121,3 +121,35 @@ def cut_out(rgb, mask, sid, pad=6):
     x0, y0 = max(0, x0 - pad), max(0, y0 - pad)
     rgba = np.dstack([np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8), mask.astype(np.uint8) * 255])
     return SnapshotCrop(sid, rgba[y0 : y1 + pad + 1, x0 : x1 + pad + 1].copy(), (float(x0), float(y0)))
+
+
+def extents(mask: np.ndarray, least: int = 3):
+    """``(x0, x1, y0, y1)`` of the columns and rows holding more than ``least`` pixels of
+    ``mask``; None when it is empty."""
+    cols, rows = np.flatnonzero(mask.sum(0) > least), np.flatnonzero(mask.sum(1) > least)
+    return None if not len(cols) else (int(cols[0]), int(cols[-1]), int(rows[0]), int(rows[-1]))
+
+
+def where_the_motion_says(root: Path, frames, fps: float, *, dark: int = 128) -> list[tuple]:
+    """For each rendered frame of a project's single individual: ``(expected, seen, inside)``
+    extents (:func:`extents`) of the snapshot the individual shows at that time, warped by
+    its motion's transform (rest placement moved along the trajectory), and of the dark
+    pixels of the frame (animals dark on a light background); ``inside``: the expected
+    animal lies between the frame's left and right edges. Exact for frames that fall on a snapshot."""
+    import cv2
+
+    from zoopraxis.rendering import prepare_scene
+
+    scene = prepare_scene(root)
+    (ind,) = scene.individuals
+    h, w = frames[0].shape[:2]
+    out = []
+    for k, frame in enumerate(frames):
+        a, b, s = ind.pose_at(k / fps)
+        alpha = scene.library.pictures[a if s < 0.5 else b][..., 3] > 127
+        m = ind.transform_at(k / fps)
+        expected = cv2.warpAffine(alpha.astype(np.uint8), m[:2], (w, h), flags=cv2.INTER_NEAREST) > 0
+        e = extents(expected)
+        inside = e is not None and e[0] > 0 and e[1] < w - 1
+        out.append((e, extents(frame[..., :3].mean(-1) < dark), inside))
+    return out

@@ -9,6 +9,7 @@ from PIL import Image
 from conftest import GALLOP_FRAMES
 
 from zoopraxis.cli.main import main
+from zoopraxis.errors import InputFileError
 from zoopraxis.io import Region, load_project, save_project
 
 def _files(folder):
@@ -84,8 +85,8 @@ def test_region_schema_errors_name_the_key(gallop):
            ({"snapshot": "h00000", "polygons": []}, "at least one polygon"),
            ({"snapshot": "h00000"}, "polygons: missing")]
     for region, why in bad:
-        with pytest.raises(Exception, match=why):
+        with pytest.raises(InputFileError, match=why):
             parse_project({**doc, "stable_region": region}, gallop)
-    with pytest.raises(Exception, match="must be the snapshot of stable_region"):
+    with pytest.raises(InputFileError, match="must be the snapshot of stable_region"):
         parse_project({**doc, "stable_region": {"snapshot": "h00000", "polygons": [[[0, 0], [9, 0], [0, 9]]]},
                        "appearance_regions": {"snapshot": "h00002", "polygons": [[[0, 0], [9, 0], [0, 9]]]}}, gallop)

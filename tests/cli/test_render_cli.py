@@ -2,7 +2,10 @@
 
 import numpy as np
 
+from conftest import where_the_motion_says
+
 from zoopraxis.cli.main import main
+from zoopraxis.errors import InputFileError
 from zoopraxis.io import read_animation
 
 
@@ -16,7 +19,7 @@ def test_render_writes_clips_that_move_and_loop(gallop, capsys):
     frames, fps = read_animation(gallop / "out" / "animation.apng")
     assert len(frames) == 20 and abs(fps - 10) < 1e-6 and frames[0].shape[:2] == (300, 400)
     seq, _ = read_animation(gallop / "out" / "frames")
-    assert len(seq) == 20 and np.array_equal(seq[0], frames[0])
+    assert len(seq) == 20 and all(np.array_equal(a, b) for a, b in zip(seq, frames))  # the same frames
     steps = [np.abs(a.astype(int) - b.astype(int)).mean() for a, b in zip(frames[:-1], frames[1:])]
     assert min(steps) > 0  # every frame moves
     wrap = np.abs(frames[-1].astype(int) - frames[0].astype(int)).mean()
@@ -26,6 +29,16 @@ def test_render_writes_clips_that_move_and_loop(gallop, capsys):
     assert abs(wrap - steps[0]) <= 0.1 * steps[0] and wrap <= 1.05 * max(steps)
     gif, _ = read_animation(gallop / "out" / "animation.gif")
     assert len(gif) == 20
+    # the GIF holds the same pictures in the same order (a palette of 256 colours: a little
+    # off): each of its frames is nearest its own, and far from the frames half a cycle away
+    off = np.array([[np.abs(g[..., :3].astype(int) - f[..., :3].astype(int)).mean() for f in frames] for g in gif])
+    own = np.diag(off)
+    assert own.max() < 4.0, own  # measured 2.6-2.7 levels of 255
+    for k in range(20):
+        assert own[k] <= off[k].min() + 1e-9 and own[k] < 0.25 * off[k, (k + 5) % 20], (k, off[k])
+    # no trajectory: the horse gallops where it stands, so frames a whole cycle apart (10)
+    # show the same pose at the same place
+    assert max(np.abs(frames[k].astype(int) - frames[k + 10].astype(int)).mean() for k in range(10)) < 0.5
 
 
 def test_render_refuses_an_unknown_format(gallop, capsys):
@@ -59,10 +72,10 @@ def test_render_follows_the_project_trajectory(gallop, capsys):
     doc["animation"]["individuals"][ref]["end"] = "bounce"
     import pytest
 
-    with pytest.raises(Exception, match=f"animation.individuals.{ref}.end"):
+    with pytest.raises(InputFileError, match=f"animation.individuals.{ref}.end"):
         parse_project(doc, gallop)
     doc["animation"]["individuals"] = {"nobody": {}}
-    with pytest.raises(Exception, match="no snapshot has this id"):
+    with pytest.raises(InputFileError, match="no snapshot has this id"):
         parse_project(doc, gallop)
 
 
@@ -129,7 +142,7 @@ def test_render_over_a_given_background(gallop, capsys):
 
     from zoopraxis.io import parse_project
 
-    with pytest.raises(Exception, match="animation.background"):
+    with pytest.raises(InputFileError, match="animation.background"):
         parse_project(doc, gallop)
 
 
@@ -161,17 +174,32 @@ def test_marked_feet_anchor_the_walk(gallop, capsys):
         assert len(track.feet[k]) == 2
         assert np.abs(np.sort(track.feet[k].xy[:, 0]) - np.sort(canvas[sid][:, 0])).max() < 6.0
     ref = doc["reference"]
-    walk = Motion(trajectory=((0.0, 150.0), (1000.0, 150.0)), anchor=True)
-    save_project(replace(project, animation=Animation(fps=5, seconds=0.4, blur=1, individuals={ref: walk})))
+    # every frame on a snapshot: as many frames a second as the loop has steps (rate 1)
+    steps = len(json.loads((gallop / "out" / "motion.json").read_text())["sequences"][ref]["loop"])
+    walk = Motion(trajectory=((0.0, 150.0), (1000.0, 150.0)), anchor=True, offset=100.0)
+    save_project(replace(project, animation=Animation(fps=steps, seconds=1.0, blur=1, individuals={ref: walk})))
     assert main(["render", str(gallop), "--format", "apng"]) == 0
+    frames, fps = read_animation(gallop / "out" / "animation.apng")
+    assert len(frames) == steps
+    # the horse is where its anchored walk puts it: each frame's horse has the extent of
+    # its snapshot moved along the trajectory (measured: within 1 px while it is in the
+    # picture, up to 9 px at the tail once its head has left it)
+    checks = where_the_motion_says(gallop, frames, fps)
+    inside = [(e, seen) for e, seen, whole in checks if whole]
+    assert len(inside) >= 2
+    for e, seen in inside:
+        assert np.abs(np.subtract(e, seen)).max() <= 2, (e, seen)
+    tails = [(e[0], seen[0]) for e, seen, _ in checks if e is not None and e[0] < frames[0].shape[1] - 60]
+    assert len(tails) >= 4 and all(abs(a - b) <= 12 for a, b in tails), tails
+    assert all(b[1] > a[1] for a, b in zip(tails, tails[1:]))  # on to the right, frame by frame
     # bad marks name the key
     raw = json.loads((gallop / "project.json").read_text())
     raw["feet"][ref] = raw["feet"][ref][:1]
-    with pytest.raises(Exception, match="same number of feet"):
+    with pytest.raises(InputFileError, match="same number of feet"):
         parse_project(raw, gallop)
     raw = json.loads((gallop / "project.json").read_text())
     raw["feet_pairs"] = [[0, 5]]
-    with pytest.raises(Exception, match="feet_pairs"):
+    with pytest.raises(InputFileError, match="feet_pairs"):
         parse_project(raw, gallop)
 
 
