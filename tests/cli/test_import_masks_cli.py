@@ -41,7 +41,11 @@ def test_round_trip_and_imported_masks_stay(tmp_path, pics, capsys):
         assert (mask == exported[s.id]).all()
         assert s.box == tuple(float(v) for v in mask_box(mask)) and s.image == "sky0.png"
         cut = np.asarray(Image.open(b.root / "out" / "snapshots" / f"{s.id}.png"))
-        assert cut.shape == (*np.ptp(np.argwhere(mask), axis=0) + 1, 4)
+        # the mask's box grown by the edge matte's 3 px outside band, within the picture
+        (r0, c0), (r1, c1) = np.argwhere(mask).min(axis=0), np.argwhere(mask).max(axis=0)
+        h, w = mask.shape
+        assert cut.shape == (min(h - 1, r1 + 3) - max(0, r0 - 3) + 1, min(w - 1, c1 + 3) - max(0, c0 - 3) + 1, 4)
+        assert ((cut[..., 3] > 0) & (cut[..., 3] < 255)).any() and (cut[..., 3] == 255).sum() <= mask.sum()
 
     # a later extract leaves the imported masks alone ...
     before = _state(b.root)

@@ -30,7 +30,8 @@ def encode_png(array: np.ndarray) -> bytes:
 
 def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.ndarray:
     """uint8 RGBA cut-out of the animal ``mask`` marks in the picture ``rgb``, cropped to the
-    matte's bounding box (grown by ``margin`` transparent pixels, within the picture).
+    box of the mask and its band (the mask's box grown by the band's outside width, 3 px;
+    then by ``margin`` transparent pixels, within the picture).
 
     The alpha is the edge matte of :func:`zoopraxis.still.edge_matte`: 1 inside, 0 outside,
     soft only in a narrow band along the mask's boundary; the colours are the picture's
@@ -41,8 +42,9 @@ def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.nda
     from zoopraxis.still._matte import edge_matte
 
     matte = edge_matte(rgb, mask)
-    rows = np.flatnonzero((matte.alpha > 0).any(axis=1))
-    cols = np.flatnonzero((matte.alpha > 0).any(axis=0))
+    extent = matte.band | (matte.alpha > 0)  # the mask and its band: the mask's box grown by 3 px
+    rows = np.flatnonzero(extent.any(axis=1))
+    cols = np.flatnonzero(extent.any(axis=0))
     h, w = mask.shape
     sl = (slice(max(0, rows[0] - margin), min(h, rows[-1] + 1 + margin)),
           slice(max(0, cols[0] - margin), min(w, cols[-1] + 1 + margin)))
