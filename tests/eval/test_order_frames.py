@@ -22,3 +22,16 @@ def test_rhino_behind_the_trunk_is_scored(data_dir):
 def test_bad_frames_option(data_dir, capsys):
     assert main(["eval", "order", str(data_dir / "davis" / "rhino"), "--frames", "40-3"]) == 2
     one_line_error(capsys, "--frames", "40-3")
+
+
+def test_ordering_behind_a_post_and_a_rope(data_dir):
+    """--occlude cuts every gallop mask into 4-7 pieces; the order stays right."""
+    from zoopraxis.eval.order import occluded
+    from zoopraxis.io import list_mask_files, read_mask
+    from zoopraxis.shape import mask_contour
+
+    gallop = data_dir / "muybridge" / "horse_gallop"
+    masks = occluded({k: read_mask(p) for k, p in list_mask_files(gallop).items()})
+    assert all(mask_contour(m).pieces >= 4 for m in masks.values())
+    s = evaluate_order([gallop], draws=3, occlude=True)["sequences"][0]["summary"]
+    assert s["ours"]["score"] == 1.0 and s["ours"]["covers"] == 1.0  # measured 1.0 (40 draws too)

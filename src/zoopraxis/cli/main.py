@@ -44,6 +44,21 @@ class Schedule(str, Enum):
     paper = "paper"
 
 
+_INPUT: list[Path] = []  # the input of the command running now, for errors that do not name one
+
+
+def _about(path: Path) -> None:
+    """Record the command's main input: an error whose message names no input of its own
+    (``expected at least 3 snapshots``) is said about this one."""
+    _INPUT[:] = [path]
+
+
+def _names_input(message: str) -> bool:
+    """Whether a message starts with what it is about (``masks/03.png: ...``, ``--box: ...``)."""
+    head, sep, _ = message.partition(": ")
+    return bool(sep) and " " not in head.strip()
+
+
 def _write_report(json_out: Path | None, report: dict) -> None:
     if json_out is not None:
         from zoopraxis.io import atomic_write_json
@@ -87,6 +102,18 @@ def _progress(label: str):
             state["bar"].__exit__(None, None, None)
 
 
+def _formats(text: str) -> list[str]:
+    """``--format``: comma-separated clip formats, each one the render writes."""
+    from zoopraxis.rendering import FORMATS
+
+    formats = [f.strip().lower() for f in text.split(",") if f.strip()]
+    unknown = [f for f in formats if f not in FORMATS]
+    if unknown or not formats:
+        got = f"unknown format {unknown[0]!r}" if unknown else f"no format in {text!r}"
+        raise typer.BadParameter(f"--format: {got} (expected a comma-separated list of {', '.join(FORMATS)})")
+    return formats
+
+
 def _read_aux(path: Path | None):
     from zoopraxis.io import read_auxiliary
 
@@ -114,6 +141,7 @@ def order(
 
     Example: zoopraxis order ../shared/data/muybridge/horse_gallop --json motion.json --plot graph.png
     """
+    _about(source)
     from zoopraxis.pipeline import order_folder
 
     from zoopraxis.io import is_project
@@ -173,6 +201,7 @@ def new(
 
     Example: zoopraxis new myherd herd.jpg
     """
+    _about(project)
     from zoopraxis.io import create_project
 
     p = create_project(project, images)
@@ -211,6 +240,7 @@ def extract(
 
     Example: zoopraxis extract myflock --auto --sheet sheet.png
     """
+    _about(source)
     from zoopraxis.io import atomic_write_bytes, is_project
     from zoopraxis.still.files import contact_sheet, encode_png
 
@@ -293,6 +323,7 @@ def import_masks(
 
     Example: zoopraxis import-masks myherd ~/gimp-masks --image herd.jpg
     """
+    _about(project)
     from zoopraxis.mask_import import import_masks as run
 
     result = run(project, source, image=image)
@@ -368,6 +399,7 @@ def refine(
 
     Example: zoopraxis refine examples/herd
     """
+    _about(project)
     from zoopraxis.refinement import refine_project
     from zoopraxis.still import RefineConfig
 
@@ -415,9 +447,10 @@ def render(
 
     Example: zoopraxis render examples/flock --format gif,mp4,webp --seconds 2 --rate 1.5
     """
+    _about(project)
     from zoopraxis.rendering import RenderSettings, render_project
 
-    formats = [f.strip() for f in format.split(",") if f.strip()]
+    formats = _formats(format)
     wh = None
     if size is not None:
         try:
@@ -445,9 +478,10 @@ def animate(
 
     Example: zoopraxis animate examples/flock
     """
+    _about(project)
     from zoopraxis.animate import animate_project
 
-    formats = [f.strip() for f in format.split(",") if f.strip()]
+    formats = _formats(format)  # before any stage runs
     with _progress("rendering") as progress:
         result = animate_project(project, formats, progress=progress)
     typer.echo(f"ran:        {' '.join(result.ran)}")
@@ -504,6 +538,7 @@ def skeleton_cmd(
 
     Example: zoopraxis skeleton snake.png --points 30 --json skeleton.json
     """
+    _about(mask)
     from zoopraxis.body import skeleton
     from zoopraxis.io import read_mask
 
@@ -532,6 +567,7 @@ def model3d(
 
     Example: zoopraxis model3d goat.jpg --background empty.jpg --points 30 --out goat.glb --preview goat.png
     """
+    _about(image)
     from zoopraxis.body import articulate, skeleton, subtract_background
     from zoopraxis.body._mesh import body_mesh
     from zoopraxis.errors import ConfigError, MaskError
@@ -575,6 +611,7 @@ def eval_order(
     seed: int = typer.Option(0, help="Seed of the draws."),
     json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
     frames: Optional[str] = typer.Option(None, help="FIRST-LAST: draw from these frames instead of cycle.json's periodic ranges; scores a sequence cycle.json calls not usable too (reported, not in the mean)."),
+    occlude: bool = typer.Option(False, help="Put a post and a rope, still in the picture, in front of every mask first (animals cut into pieces)."),
 ) -> None:
     """Score our ordering and every baseline on sequences with a known cycle (DESIGN.md protocol).
 
@@ -582,7 +619,7 @@ def eval_order(
     """
     from zoopraxis.eval.order import evaluate_order, format_table
 
-    options = {}
+    options = {"occlude": True} if occlude else {}
     if frames is not None:
         first, _, last = frames.partition("-")
         if not (first.isdigit() and last.isdigit() and int(first) <= int(last)):
@@ -731,6 +768,7 @@ def main(argv: list[str] | None = None) -> int:
     from typer._click import exceptions as ce
 
     argv = list(sys.argv[1:] if argv is None else argv)
+    _INPUT.clear()
     logging.basicConfig(level=logging.WARNING, format="zoopraxis: %(message)s")
     try:
         code = app(args=argv, prog_name="zoopraxis", standalone_mode=False)
@@ -741,7 +779,10 @@ def main(argv: list[str] | None = None) -> int:
         typer.echo(usage_line(exc, argv), err=True)
         return 2 if isinstance(exc, ce.UsageError) else exc.exit_code
     except ZoopraxisError as exc:
-        typer.echo(f"zoopraxis: {_one_line(exc)}", err=True)
+        message = _one_line(exc)
+        if not _names_input(message) and _INPUT:
+            message = f"{_INPUT[0]}: {message}"
+        typer.echo(f"zoopraxis: {message}", err=True)
         return 2
     except typer.Abort:
         typer.echo("zoopraxis: aborted", err=True)

@@ -98,6 +98,24 @@ def _entry(order_idx, phases_all, closed: bool, input_gap: float) -> dict:
     }
 
 
+def occluded(masks: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The masks seen behind a post and a rope that stand still in the picture: the post a
+    column band 4% as wide as the union of the masks' boxes, 45% of the way across it; the
+    rope a row band 2% as high, 75% of the way down (through the legs of a side view).
+    Conventions: masks ``bool`` ``[row, col]``."""
+    rc = np.argwhere(np.any(np.stack(list(masks.values())), axis=0))
+    (r0, c0), (r1, c1) = rc.min(0), rc.max(0)
+    col, width = int(c0 + 0.45 * (c1 - c0)), max(2, int(0.04 * (c1 - c0)))
+    row, height = int(r0 + 0.75 * (r1 - r0)), max(2, int(0.02 * (r1 - r0)))
+    out = {}
+    for k, m in masks.items():
+        m = m.copy()
+        m[:, col : col + width] = False
+        m[row : row + height, :] = False
+        out[k] = m
+    return out
+
+
 def evaluate_sequence(
     folder: str | Path,
     *,
@@ -108,6 +126,7 @@ def evaluate_sequence(
     n_points: int = 100,
     metric: str = DEFAULT_METRIC,
     ranges: Sequence[tuple[int, int]] | None = None,
+    occlude: bool = False,
 ) -> dict:
     """Run the protocol on one sequence folder (``masks/`` and ``cycle.json``).
 
@@ -121,6 +140,9 @@ def evaluate_sequence(
         Draw only from these frames instead of ``cycle.json``'s ``periodic_ranges`` (for
         instance one viewpoint of a turning animal). A sequence that ``cycle.json`` calls not
         usable is then scored all the same (its result has ``"unusable": reason``).
+    occlude : bool, keyword-only
+        Put a post and a rope in front of every mask (:func:`occluded`) first: ordering of
+        animals cut into pieces.
     period_key : str, optional
         Which period of ``cycle.json`` to score against; default ``silhouette_period_frames``
         when present (the silhouettes repeat then), else ``period_frames``.
@@ -146,6 +168,8 @@ def evaluate_sequence(
     spans = info["periodic_ranges"] if ranges is None else ranges
     in_range = [f for f in frames if any(lo <= f <= hi for lo, hi in spans)]
     masks = {f"{f:05d}": read_mask(files[f"{f:05d}"]) for f in in_range}
+    if occlude:
+        masks = occluded(masks)
     t0 = time.perf_counter()
     descs = describe_masks(masks, n_points=n_points)
     d_all = distance_matrix(list(descs.values()), metric=metric)
