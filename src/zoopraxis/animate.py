@@ -7,8 +7,8 @@ again only when that changed:
   :func:`zoopraxis.pipeline.extract_project`);
 - order: the masks of the snapshots that take part, the cycle type, the seed and the
   auxiliary contours (``inputs`` in ``out/motion.json``);
-- refine: the motion path, those masks, the stable and appearance regions (``inputs`` in
-  ``out/refined/refined.json``);
+- refine: the motion path, those masks and their pictures in ``images/``, the stable and
+  appearance regions (``inputs`` in ``out/refined/refined.json``);
 - render: always (it is the product, and the settings are cheap to change).
 
 The fingerprints are :mod:`zoopraxis.fingerprints`; ``zoopraxis order`` and ``zoopraxis

@@ -29,11 +29,20 @@ def order_inputs(project: Project) -> str:
 
 
 def refine_inputs(project: Project, motion: dict) -> str:
-    """Fingerprint of what refinement reads."""
+    """Fingerprint of what refinement reads: the motion path and tree, the regions, and per
+    snapshot its mask and the picture in ``images/`` its cut-out is taken from."""
     regions = [None if r is None else r.to_json() for r in (project.stable_region, project.appearance_regions)]
     parts = [motion.get("order"), motion.get("tree"), regions]
+    pictures: dict[str, str] = {}
+    known = {s.id: s for s in project.snapshots}
     for sid in motion.get("snapshots", []):
         mask = project.root / "masks" / f"{sid}.png"
         if mask.is_file():
             parts += [sid, mask.read_bytes()]
+        entry = known.get(sid)
+        if entry is not None:
+            picture = project.root / "images" / entry.image
+            if entry.image not in pictures:
+                pictures[entry.image] = _digest([picture.read_bytes()]) if picture.is_file() else "missing"
+            parts += [entry.image, pictures[entry.image]]
     return _digest(parts)
