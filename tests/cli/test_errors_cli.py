@@ -58,6 +58,16 @@ INPUT = [  # our own errors: the input they name
 ]
 
 
+def test_an_evaluation_checks_every_sequence_before_scoring_any(data_dir, deep, capsys):
+    """A good sequence then a bad one: refused in one line, before the good one's progress."""
+    good = data_dir / "davis" / "bear"  # cycle.json, frames/*.jpg
+    for cmd, words in (("order", ["cycle.json"]), ("extract", ["frames/*.jpg"]), ("interp", ["frames/*.jpg"])):
+        assert main(["eval", cmd, str(good), str(deep)]) == 2
+        one_line_error(capsys, str(deep), *words)
+    assert main(["eval", "order", str(good), str(deep / "missing")]) == 2
+    one_line_error(capsys, str(deep / "missing"), "not a folder")
+
+
 @pytest.mark.parametrize("args, words", USAGE + INPUT, ids=[" ".join(a[:2]) for a, _ in USAGE + INPUT])
 def test_every_error_is_one_line_naming_its_input(deep, capsys, args, words):
     _masks(deep / "m")

@@ -114,6 +114,22 @@ def _formats(text: str) -> list[str]:
     return formats
 
 
+def _sequences(dirs: list[Path], need: str) -> list[Path]:
+    """Sequence folders for an evaluation, each checked before any is scored (so that a bad
+    one is refused in one line, not after the others' progress): ``need`` is ``cycle.json``
+    or ``frames``."""
+    from zoopraxis.errors import InputFileError
+
+    for d in dirs:
+        if not d.is_dir():
+            raise InputFileError(f"{d}: not a folder (expected a sequence folder with frames/ and masks/)")
+        if need == "cycle.json" and not (d / "cycle.json").is_file():
+            raise InputFileError(f"{d / 'cycle.json'}: no such file (a sequence needs cycle.json to be scored)")
+        if need == "frames" and not any((d / "frames").glob("*.jpg")):
+            raise InputFileError(f"{d}: no frames/*.jpg found")
+    return dirs
+
+
 def _read_aux(path: Path | None):
     from zoopraxis.io import read_auxiliary
 
@@ -619,6 +635,7 @@ def eval_order(
     """
     from zoopraxis.eval.order import evaluate_order, format_table
 
+    dirs = _sequences(dirs, "cycle.json")
     options = {"occlude": True} if occlude else {}
     if frames is not None:
         first, _, last = frames.partition("-")
@@ -645,6 +662,7 @@ def eval_extract(
     """
     from zoopraxis.eval.extract import evaluate_extract, format_extract
 
+    dirs = _sequences(dirs, "frames")
     report = evaluate_extract(dirs, step=step, max_strokes=strokes,
                               progress=lambda s: typer.echo(s, err=True))
     typer.echo(format_extract(report))
@@ -663,6 +681,7 @@ def eval_interp(
     """
     from zoopraxis.eval.interp import evaluate_interp, format_interp
 
+    dirs = _sequences(dirs, "frames")
     report = evaluate_interp(dirs, step=step, progress=lambda s: typer.echo(s, err=True))
     typer.echo(format_interp(report))
     _write_report(json_out, report)
