@@ -33,3 +33,26 @@ def test_protocol_on_a_synthetic_scene():
     for method in (ours_method, plain_grabcut):
         r = run_clicks(method, rgb, gt, max_strokes=3)
         assert len(r["iou"]) == 4 and r["iou"][0] > 0.9 and r["noc85"] == 0
+
+
+def test_table_puts_grabcut_beside_ours_and_splits_tuned_from_held_out():
+    from zoopraxis.eval.extract import format_extract, mean_summary
+
+    def summ(box):
+        return {"iou": [box] + [box + 0.01 * k for k in range(1, 11)], "noc85": 3.0, "seconds": 0.5}
+
+    seqs = [{"name": n, "frames": [], "summary": {"ours": summ(a), "grabcut": summ(b)}}
+            for n, a, b in (("bear", 0.8, 0.7), ("rhino", 0.6, 0.7), ("camel", 0.7, 0.6))]
+    report = {"protocol": {"methods": ["ours", "grabcut"]}, "sequences": seqs}
+    report["mean"] = mean_summary(report, ["bear", "rhino", "camel"])
+    assert report["mean"]["ours"]["iou"][0] == pytest.approx(0.7)
+    text = format_extract(report, tuned_on=("bear", "camel"))
+    lines = text.splitlines()
+    head = lines[0].split()
+    assert head[1:3] == ["ours", "box"] and head[3:5] == ["grabcut", "box"]  # box-only figures side by side
+    rhino = next(line for line in lines if line.startswith("rhino"))
+    assert rhino.split()[1:3] == ["0.600", "0.700"]
+    tuned = next(line for line in lines if line.startswith("mean tuned"))
+    held = next(line for line in lines if line.startswith("mean held out"))
+    assert tuned.split()[3:5] == ["0.750", "0.650"] and held.split()[3:5] == ["0.600", "0.700"]
+    assert "bear *" in text and "rhino *" not in text

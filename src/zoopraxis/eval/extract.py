@@ -123,7 +123,8 @@ def evaluate_extract(
 ) -> dict:
     """Run the protocol on every ``step``-th frame of each sequence folder (``frames/*.jpg``
     with ``masks/*.png``)."""
-    report = {"protocol": {"step": step, "max_strokes": max_strokes, "pad": 0.1, "target": TARGET_IOU},
+    report = {"protocol": {"step": step, "max_strokes": max_strokes, "pad": 0.1, "target": TARGET_IOU,
+                           "methods": list(methods)},
               "sequences": []}
     for folder in map(Path, folders):
         frames = sorted((folder / "frames").glob("*.jpg"))[::step]
@@ -149,33 +150,55 @@ def evaluate_extract(
         if progress:
             progress(f"{folder.name}: {len(seq['frames'])} frames, " + ", ".join(
                 f"{m} {seq['summary'][m]['iou'][0]:.3f}" for m in methods))
-    report["mean"] = {
-        m: {
-            "iou": [float(v) for v in np.mean([s["summary"][m]["iou"] for s in report["sequences"]], axis=0)],
-            "noc85": float(np.mean([s["summary"][m]["noc85"] for s in report["sequences"]])),
-            "seconds": float(np.mean([s["summary"][m]["seconds"] for s in report["sequences"]])),
-        }
-        for m in methods
-    }
+    report["mean"] = mean_summary(report, [s["name"] for s in report["sequences"]])
     return report
 
 
-def format_extract(report: dict) -> str:
-    """Per-sequence table: IoU from the box, after 1/3/5 strokes, NoC@85, seconds."""
+def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> str:
+    """Per-sequence table: IoU from the box (each method's side by side), after 1/3/5 strokes,
+    NoC@85, seconds per box-only snapshot; the mean over all sequences and, when some of them
+    are in ``tuned_on`` (default: :data:`zoopraxis.still._extract.TUNED_ON`, the sequences the
+    extraction's settings were chosen on), the means over those and over the held-out rest."""
+    from zoopraxis.still._extract import TUNED_ON
+
+    tuned_on = TUNED_ON if tuned_on is None else tuple(tuned_on)
     methods = list(report["mean"])
-    head = f"{'sequence':14s}" + "".join(
-        f"{m + ' box':>12s}{'1':>6s}{'3':>6s}{'5':>6s}{'NoC85':>7s}{'s':>6s}" for m in methods)
+    head = f"{'sequence':16s}" + "".join(f"{m + ' box':>13s}" for m in methods) + "".join(
+        f"{m + ' 1':>{len(m) + 4}s}{'3':>6s}{'5':>6s}{'NoC85':>7s}{'s':>6s}" for m in methods)
     lines = [head, "-" * len(head)]
 
     def row(name, summ):
-        out = f"{name:14s}"
+        out = f"{name:16s}" + "".join(f"{summ[m]['iou'][0]:13.3f}" for m in methods)
         for m in methods:
             s = summ[m]
-            out += f"{s['iou'][0]:12.3f}{s['iou'][1]:6.3f}{s['iou'][3]:6.3f}{s['iou'][5]:6.3f}{s['noc85']:7.2f}{s['seconds']:6.2f}"
+            out += (f"{s['iou'][1]:{len(m) + 4}.3f}{s['iou'][3]:6.3f}{s['iou'][5]:6.3f}{s['noc85']:7.2f}"
+                    f"{s['seconds']:6.2f}")
         return out
 
     for s in report["sequences"]:
-        lines.append(row(s["name"], s["summary"]))
+        mark = " *" if s["name"] in tuned_on else ""
+        lines.append(row(s["name"] + mark, s["summary"]))
     lines.append("-" * len(head))
     lines.append(row("mean", report["mean"]))
+    names = [s["name"] for s in report["sequences"]]
+    tuned = [n for n in names if n in tuned_on]
+    if tuned:
+        for label, part in (("mean tuned *", tuned), ("mean held out", [n for n in names if n not in tuned_on])):
+            if part:
+                lines.append(row(label, mean_summary(report, part)))
+        lines.append("* the extraction's settings were chosen on these sequences (zoopraxis.still._extract.TUNED_ON)")
     return "\n".join(lines)
+
+
+def mean_summary(report: dict, names: Sequence[str]) -> dict:
+    """Per method, the mean over the named sequences of their summaries (IoU after each
+    stroke, NoC@85, seconds)."""
+    seqs = [s for s in report["sequences"] if s["name"] in set(names)]
+    return {
+        m: {
+            "iou": [float(v) for v in np.mean([s["summary"][m]["iou"] for s in seqs], axis=0)],
+            "noc85": float(np.mean([s["summary"][m]["noc85"] for s in seqs])),
+            "seconds": float(np.mean([s["summary"][m]["seconds"] for s in seqs])),
+        }
+        for m in report["protocol"]["methods"]
+    }
