@@ -146,3 +146,19 @@ def test_colour_cut_and_the_background_start():
         one = colour_cut(img, inside, none, none, smoothness=lam, iterations=4, init_quantile=q)
         assert np.array_equal(cut.mask, one.mask)
         assert cut.energy == pytest.approx(one.energy, rel=1e-12) and cut.margin == pytest.approx(one.margin, rel=1e-12)
+
+
+def test_choose_cut_takes_the_outline_on_the_edges():
+    """Of two cuts of a disc, the one whose outline lies on the disc's edge wins over one
+    that takes a ring of the ground with it (its outline lies on flat ground), whatever
+    their colour margins say."""
+    rng = np.random.default_rng(4)
+    h, w = 80, 80
+    rr, cc = np.mgrid[:h, :w]
+    disc = (cc - 40) ** 2 + (rr - 40) ** 2 <= 20**2
+    img = np.clip(rng.normal(100, 3, (h, w, 3)) + 80 * disc[..., None], 0, 255)
+    inside = np.zeros((h, w), bool)
+    inside[10:71, 10:71] = True
+    loose = (cc - 40) ** 2 + (rr - 40) ** 2 <= 26**2
+    runs = [Cut(loose, 0.0, 1000.0), Cut(disc, 0.0, 0.01)]  # margins would pick the loose one
+    assert choose_cut(img, inside, runs) == 1
