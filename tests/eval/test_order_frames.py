@@ -35,3 +35,14 @@ def test_ordering_behind_a_post_and_a_rope(data_dir):
     assert all(mask_contour(m).pieces >= 4 for m in masks.values())
     s = evaluate_order([gallop], draws=3, occlude=True)["sequences"][0]["summary"]
     assert s["ours"]["score"] == 1.0 and s["ours"]["covers"] == 1.0  # measured 1.0 (40 draws too)
+
+
+def test_report_with_nothing_in_the_mean_is_written(data_dir, tmp_path, capsys):
+    import json
+
+    out = tmp_path / "rhino.json"
+    assert main(["eval", "order", str(data_dir / "davis" / "rhino"), "--frames", "60-79", "--draws", "1",
+                 "--json", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["mean"]["ours"] is None and doc["sequences"][0]["reported_only"]
+    assert "mean" in capsys.readouterr().out

@@ -273,7 +273,7 @@ def evaluate_order(
             r["reported_only"] = True
     scored = [s for s in seqs if "skipped" not in s and not s.get("reported_only")]
     overall = {
-        m: float(np.mean([s["summary"][m]["score"] for s in scored])) if scored else float("nan")
+        m: float(np.mean([s["summary"][m]["score"] for s in scored])) if scored else None  # JSON has no NaN
         for m in METHODS
     }
     return {"protocol": {"draws": draws, "seed": seed, "n": [12, 30], "min_returned": MIN_RETURNED,
@@ -294,7 +294,8 @@ def format_table(report: dict) -> str:
         tag = f"{s['name']}{' *' if s.get('reported_only') else ''}"
         lines.append(tag.ljust(width) + "".join(f"{s['summary'][c]['score']:14.3f}" for c in cols))
     lines.append("-" * len(head))
-    lines.append("mean".ljust(width) + "".join(f"{report['mean'][c]:14.3f}" for c in cols))
+    lines.append("mean".ljust(width) + "".join("-".rjust(14) if report["mean"][c] is None else f"{report['mean'][c]:14.3f}"
+                                               for c in cols))
     lines.append("")
     lines.append("per sequence: snapshots returned / fraction of draws covering the cycle "
                  f"(>= {MIN_RETURNED} snapshots, no gap > {MAX_GAP} unless the input has one)")
