@@ -81,4 +81,5 @@ def test_auto_is_for_projects(tmp_path, capsys):
 
 def test_help_has_an_example(capsys):
     assert main(["extract", "--help"]) == 0
-    assert "zoopraxis extract myflock --auto" in capsys.readouterr().out
+    # (rich wraps the help to the terminal's width: COLUMNS=40 in CI)
+    assert "zoopraxis extract myflock --auto" in " ".join(capsys.readouterr().out.split())

@@ -130,7 +130,7 @@ def test_no_masks_and_help(tmp_path, pics, capsys):
     assert main(["import-masks", str(p.root), str(tmp_path / "empty")]) == 2
     assert "no masks found" in capsys.readouterr().err
     assert main(["import-masks", "--help"]) == 0
-    assert "Example: zoopraxis import-masks" in capsys.readouterr().out
+    assert "Example: zoopraxis import-masks" in " ".join(capsys.readouterr().out.split())  # rich wraps help
 
 
 def test_extract_cache_keeps_other_entries(tmp_path, pics):
