@@ -28,10 +28,14 @@ demo: setup
 $(TOOLS):
 	@command -v tovrmlx3d >/dev/null || { apt-get update -qq && apt-get install -y -qq --no-install-recommends view3dscene; } \
 	  || echo "make: WARNING: could not install view3dscene (tovrmlx3d); the VRML validation tests will skip (fail with CI=true)"
+	@command -v npm >/dev/null || { apt-get update -qq && apt-get install -y -qq --no-install-recommends nodejs npm; } \
+	  || echo "make: WARNING: could not install nodejs and npm"
 	@test -d tests/export/node_modules/gltf-validator || npm ls -g gltf-validator >/dev/null 2>&1 \
 	  || (cd tests/export && npm install --no-save --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10) \
 	  || echo "make: WARNING: could not install gltf-validator (npm); the glTF validation tests will skip (fail with CI=true)"
-	@touch $(TOOLS)
+	@# the stamp only when both are there, so a failed install is tried again next time
+	@command -v tovrmlx3d >/dev/null && { test -d tests/export/node_modules/gltf-validator \
+	  || npm ls -g gltf-validator >/dev/null 2>&1; } && touch $(TOOLS) || true
 
 test: setup $(TOOLS)
 	$(BIN)/python -m pytest -q
