@@ -27,8 +27,10 @@ then once more at full resolution in a band around the coarse boundary. Beyond G
   holes (except those a background stroke marks) and gets a soft alpha edge from a guided
   filter (He, Sun and Tang 2013) steered by the picture.
 
-Every setting was chosen on four of the eight shared DAVIS sequences (:data:`TUNED_ON`) and
-is reported on the other four by ``zoopraxis eval extract``.
+The box-only settings (the starts, GrabCut's start, the chooser, ``min_piece``) were chosen
+on four of the eight shared DAVIS sequences (:data:`TUNED_ON`); ``zoopraxis eval extract``
+reports the other four apart. The click settings (``click_*``, ``local_*``) were chosen
+earlier on all eight and are not held out.
 
 Conventions: pictures are RGB float32 in [0, 1], indexed ``[row, col]``; boxes and strokes
 are ``(x, y)`` pixels (origin at the centre of the top-left pixel); a box is
