@@ -628,6 +628,7 @@ def eval_order(
     json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
     frames: Optional[str] = typer.Option(None, help="FIRST-LAST: draw from these frames instead of cycle.json's periodic ranges; scores a sequence cycle.json calls not usable too (reported, not in the mean)."),
     occlude: bool = typer.Option(False, help="Put a post and a rope, still in the picture, in front of every mask first (animals cut into pieces)."),
+    largest_piece: bool = typer.Option(False, help="Trace each mask's largest piece alone, not every piece (for comparison)."),
 ) -> None:
     """Score our ordering and every baseline on sequences with a known cycle (DESIGN.md protocol).
 
@@ -636,7 +637,7 @@ def eval_order(
     from zoopraxis.eval.order import evaluate_order, format_table
 
     dirs = _sequences(dirs, "cycle.json")
-    options = {"occlude": True} if occlude else {}
+    options = {**({"occlude": True} if occlude else {}), **({"pieces": "largest"} if largest_piece else {})}
     if frames is not None:
         first, _, last = frames.partition("-")
         if not (first.isdigit() and last.isdigit() and int(first) <= int(last)):

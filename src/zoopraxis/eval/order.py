@@ -127,6 +127,7 @@ def evaluate_sequence(
     metric: str = DEFAULT_METRIC,
     ranges: Sequence[tuple[int, int]] | None = None,
     occlude: bool = False,
+    pieces: str = "all",
 ) -> dict:
     """Run the protocol on one sequence folder (``masks/`` and ``cycle.json``).
 
@@ -143,6 +144,8 @@ def evaluate_sequence(
     occlude : bool, keyword-only
         Put a post and a rope in front of every mask (:func:`occluded`) first: ordering of
         animals cut into pieces.
+    pieces : {"all", "largest"}, keyword-only
+        Trace every piece of a mask (the default) or its largest piece alone.
     period_key : str, optional
         Which period of ``cycle.json`` to score against; default ``silhouette_period_frames``
         when present (the silhouettes repeat then), else ``period_frames``.
@@ -171,7 +174,7 @@ def evaluate_sequence(
     if occlude:
         masks = occluded(masks)
     t0 = time.perf_counter()
-    descs = describe_masks(masks, n_points=n_points)
+    descs = describe_masks(masks, n_points=n_points, pieces=pieces)
     d_all = distance_matrix(list(descs.values()), metric=metric)
     d_box = bbox_iou_distances(list(masks.values()))
     describe_s = time.perf_counter() - t0

@@ -25,6 +25,7 @@ def describe_silhouettes(
     border: str = "omit",
     max_border: float | None = None,
     one_animal: bool | Collection[str] = False,
+    pieces: str = "all",
     names: Mapping[str, str] | None = None,
 ) -> tuple[dict[str, Descriptor], dict[str, Contour]]:
     """Contour (``n_points`` outline points, every piece of the silhouette), auxiliary
@@ -45,6 +46,8 @@ def describe_silhouettes(
         silhouette with more than ``max_border`` of its outline there is refused.
     one_animal : bool or collection of ids, keyword-only
         Masks (all, or these ids) taken as one animal however their pieces lie.
+    pieces : {"all", "largest"}, keyword-only
+        ``"largest"``: each mask's largest piece alone (for comparison).
     names : mapping of id to str, keyword-only
         How errors name each snapshot (for instance its file); default the id.
 
@@ -61,7 +64,7 @@ def describe_silhouettes(
     for sid, mask in masks.items():
         whole = one_animal if isinstance(one_animal, bool) else sid in one_animal
         contour = mask_contour(mask, n_points=n_points, border=border, max_border=max_border, one_animal=whole,
-                               name=(names or {}).get(sid, str(sid)))
+                               pieces=pieces, name=(names or {}).get(sid, str(sid)))
         shape = build_shape(contour, tuple(auxiliary.get(sid, ())))
         descriptors[sid] = describe(shape, config=config)
         contours[sid] = contour
