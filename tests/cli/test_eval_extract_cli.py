@@ -47,3 +47,14 @@ def test_cli_eval_extract(slice_dirs, tmp_path, capsys):
         for v in (s["iou"][0], s["iou"][1], s["iou"][3], s["iou"][5]):
             assert f"{v:.3f}" in captured.out, (m, v)
     assert "bear" in captured.out and "bear: 1 frames" in captured.err or "bear: 1 frame" in captured.err  # progress on stderr
+
+
+def test_table_with_fewer_than_five_strokes(slice_dirs, tmp_path, capsys):
+    """--strokes 2: the table shows the IoU after 1 stroke and '-' for 3 and 5."""
+    out = tmp_path / "extract.json"
+    assert main(["eval", "extract", *map(str, slice_dirs), "--step", "1", "--strokes", "2", "--json", str(out)]) == 0
+    rep = json.loads(out.read_text())
+    ours = rep["sequences"][0]["summary"]["ours"]
+    assert len(ours["iou"]) == 3
+    row = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("bear"))
+    assert f"{ours['iou'][1]:.3f}" in row and row.split().count("-") == 4  # ours and grabcut, after 3 and 5

@@ -167,12 +167,15 @@ def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> st
         f"{m + ' 1':>{len(m) + 4}s}{'3':>6s}{'5':>6s}{'NoC85':>7s}{'s':>6s}" for m in methods)
     lines = [head, "-" * len(head)]
 
+    def after(iou, k, width):  # the IoU after k strokes, '-' when fewer were simulated
+        return f"{iou[k]:{width}.3f}" if k < len(iou) else "-".rjust(width)
+
     def row(name, summ):
         out = f"{name:16s}" + "".join(f"{summ[m]['iou'][0]:13.3f}" for m in methods)
         for m in methods:
             s = summ[m]
-            out += (f"{s['iou'][1]:{len(m) + 4}.3f}{s['iou'][3]:6.3f}{s['iou'][5]:6.3f}{s['noc85']:7.2f}"
-                    f"{s['seconds']:6.2f}")
+            out += (after(s["iou"], 1, len(m) + 4) + after(s["iou"], 3, 6) + after(s["iou"], 5, 6)
+                    + f"{s['noc85']:7.2f}{s['seconds']:6.2f}")
         return out
 
     for s in report["sequences"]:
