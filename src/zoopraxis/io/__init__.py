@@ -4,9 +4,9 @@ from zoopraxis.io._animation import (
     ANIMATION_FORMATS,
     ANIMATION_SUFFIXES,
     GIF_MAX_FPS,
-    read_animation,
     write_animation,
 )
+from zoopraxis.io._animation_read import read_animation
 from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
 from zoopraxis.io._auxiliary import read_auxiliary
 from zoopraxis.io._project import (
