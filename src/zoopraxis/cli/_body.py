@@ -1,0 +1,93 @@
+"""Commands of the 3D models (Panagiotakis and Tziritas): skeleton, model3d."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from zoopraxis.cli._app import _about, _parse_head, _write_report, app
+
+AXIS_HELP = ("The body axis: auto (body for a side view whose longest path runs into a hanging leg, else longest), "
+             "longest (the paper's), thickest, or body (ends in the lowest quarter are feet, not the body's ends).")
+
+
+@app.command("skeleton")
+def skeleton_cmd(
+    mask: Path = typer.Argument(..., help="A mask picture (white or opaque = the animal)."),
+    points: int = typer.Option(30, "--points", help="K, the number of equally spaced skeleton points (>= 2)."),
+    head: str = typer.Option("left", help="Which end is the head: left, right, top, bottom, or X,Y (the end nearer that point)."),
+    axis: str = typer.Option("auto", help=AXIS_HELP),
+    json_out: Path = typer.Option(..., "--json", help="Where to write the points, radii and spacing."),
+) -> None:
+    """Skeleton points of a silhouette (paper: animal models from images, section 2.2).
+
+    Writes {"points": [[x, y], ...], "radii": [...], "spacing": r} in pixels, head first.
+
+    Example: zoopraxis skeleton snake.png --points 30 --json skeleton.json
+    """
+    _about(mask)
+    from zoopraxis.body import skeleton
+    from zoopraxis.io import read_mask
+
+    where = _parse_head(head)
+    result = skeleton(read_mask(mask), points=points, head=where, axis=axis, name=str(mask))
+    _write_report(json_out, result.to_json())
+    typer.echo(f"wrote: {json_out} ({len(result.points)} points {result.spacing:.2f} px apart)")
+
+
+@app.command("model3d")
+def model3d(
+    image: Path = typer.Argument(..., help="The animal's picture (JPEG, PNG, WebP, TIFF)."),
+    background: Optional[Path] = typer.Option(None, help="The empty scene, same size: the animal is what differs from it."),
+    mask: Optional[Path] = typer.Option(None, help="A mask picture of the animal instead (white or opaque = the animal), same size."),
+    points: int = typer.Option(30, "--points", help="K, skeleton points along the whole body axis (>= 2)."),
+    eccentricity: float = typer.Option(0.7, help="Depth semi-axis of each ellipse section over d(p) (1 = round)."),
+    rings: int = typer.Option(16, "--rings", help="M, vertices on each ellipse section (>= 3)."),
+    parts: bool = typer.Option(True, "--parts/--no-parts", help="Head, body, tail and legs as parts joined at joints, or one axis (a snake)."),
+    head: str = typer.Option("left", help="Which end is the head: left, right, top, bottom, or X,Y (the end nearer that point)."),
+    axis: str = typer.Option("auto", help=AXIS_HELP),
+    scale: float = typer.Option(0.01, help="Metres per pixel."),
+    out: Path = typer.Option(..., "--out", help="The model: .glb, .gltf (buffer embedded), .wrl (VRML 2.0) or .obj."),
+    preview: Optional[Path] = typer.Option(None, help="Also write a PNG of the model rendered from two viewpoints."),
+) -> None:
+    """A 3D model of ellipse sections around skeleton points (paper: animal models from images, 2.2).
+
+    Example: zoopraxis model3d goat.jpg --background empty.jpg --points 30 --out goat.glb --preview goat.png
+    """
+    _about(image)
+    from zoopraxis.body import articulate, skeleton, subtract_background
+    from zoopraxis.body._mesh import body_mesh
+    from zoopraxis.errors import ConfigError, MaskError
+    from zoopraxis.export import model_suffix, write_model
+    from zoopraxis.io import read_mask, read_picture
+
+    model_suffix(out)
+    if (background is None) == (mask is None):
+        raise ConfigError("model3d: give either --background BG or --mask MASK (one of them)")
+    where = _parse_head(head)
+    picture = read_picture(image)
+    if background is not None:
+        bg = read_picture(background)
+        silhouette = subtract_background(picture.rgb, bg.rgb, name=str(image)).mask
+    else:
+        silhouette = read_mask(mask)
+        if silhouette.shape != picture.shape:
+            raise ConfigError(f"--mask: {mask} is {silhouette.shape[1]}x{silhouette.shape[0]} but {image} is "
+                              f"{picture.shape[1]}x{picture.shape[0]} (W x H); give the mask of that picture")
+        if not silhouette.any():
+            raise MaskError(f"--mask: {mask} is empty (no pixel is set)")
+    find = articulate if parts else skeleton
+    body = find(silhouette, points=points, head=where, axis=axis, name=str(mask or image))
+    mesh = body_mesh(body, eccentricity=eccentricity, ring_points=rings, scale=scale, name=image.stem)
+    write_model(out, mesh)
+    size = mesh.bounds[1] - mesh.bounds[0]
+    typer.echo(f"wrote: {out} ({len(mesh.parts)} part(s): {', '.join(mesh.parts)}; {len(mesh.vertices)} vertices, "
+               f"{len(mesh.faces)} triangles; {size[0]:.2f} x {size[1]:.2f} x {size[2]:.2f} m)")
+    if preview is not None:
+        from zoopraxis.io import atomic_write_bytes
+        from zoopraxis.viz import model_preview
+
+        atomic_write_bytes(preview, model_preview(mesh))
+        typer.echo(f"wrote: {preview}")

@@ -1,0 +1,97 @@
+"""``zoopraxis eval``: the evaluations on real data."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from zoopraxis.cli._app import _sequences, _write_report, eval_app
+
+
+@eval_app.command("order")
+def eval_order(
+    dirs: list[Path] = typer.Argument(..., help="Sequence folders with masks/ and cycle.json."),
+    draws: int = typer.Option(200, help="Random draws per sequence (200: the score of one seed varies by about 0.005; 40 gives about 0.01)."),
+    seed: int = typer.Option(0, help="Seed of the draws."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
+    frames: Optional[str] = typer.Option(None, help="FIRST-LAST: draw from these frames instead of cycle.json's periodic ranges; scores a sequence cycle.json calls not usable too (reported, not in the mean)."),
+    occlude: bool = typer.Option(False, help="Put a post and a rope, still in the picture, in front of every mask first (animals cut into pieces)."),
+    largest_piece: bool = typer.Option(False, help="Trace each mask's largest piece alone, not every piece (for comparison)."),
+) -> None:
+    """Score our ordering and every baseline on sequences with a known cycle (DESIGN.md protocol).
+
+    Example: zoopraxis eval order ../shared/data/muybridge/horse_gallop ../shared/data/davis/flamingo
+    """
+    from zoopraxis.eval.order import evaluate_order, format_table
+
+    dirs = _sequences(dirs, "cycle.json")
+    options = {**({"occlude": True} if occlude else {}), **({"pieces": "largest"} if largest_piece else {})}
+    if frames is not None:
+        first, _, last = frames.partition("-")
+        if not (first.isdigit() and last.isdigit() and int(first) <= int(last)):
+            from zoopraxis.errors import ConfigError
+
+            raise ConfigError(f"--frames: expected FIRST-LAST frame numbers, FIRST <= LAST, got {frames!r}")
+        options["ranges"] = [(int(first), int(last))]
+    report = evaluate_order(dirs, draws=draws, seed=seed, progress=lambda s: typer.echo(s, err=True), **options)
+    typer.echo(format_table(report))
+    _write_report(json_out, report)
+
+
+@eval_app.command("extract")
+def eval_extract(
+    dirs: list[Path] = typer.Argument(..., help="Sequence folders with frames/*.jpg and masks/*.png."),
+    step: int = typer.Option(10, help="Use every STEP-th frame."),
+    strokes: int = typer.Option(10, help="Simulated corrective strokes at most (NoC@85 is capped here)."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
+) -> None:
+    """Interactive segmentation protocol: IoU from the box, after each simulated stroke, NoC@85.
+
+    Example: zoopraxis eval extract ../shared/data/davis/bear ../shared/data/davis/rhino
+    """
+    from zoopraxis.eval.extract import evaluate_extract, format_extract
+
+    dirs = _sequences(dirs, "frames")
+    report = evaluate_extract(dirs, step=step, max_strokes=strokes,
+                              progress=lambda s: typer.echo(s, err=True))
+    typer.echo(format_extract(report))
+    _write_report(json_out, report)
+
+
+@eval_app.command("interp")
+def eval_interp(
+    dirs: list[Path] = typer.Argument(..., help="Sequence folders with frames/*.jpg and masks/*.png."),
+    step: int = typer.Option(10, help="Hold out every STEP-th frame."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
+) -> None:
+    """In-betweens against held-out frames: morph t-k and t+k, compare with t (k = 1, 2, 3).
+
+    Example: zoopraxis eval interp ../shared/data/davis/bear ../shared/data/davis/camel
+    """
+    from zoopraxis.eval.interp import evaluate_interp, format_interp
+
+    dirs = _sequences(dirs, "frames")
+    report = evaluate_interp(dirs, step=step, progress=lambda s: typer.echo(s, err=True))
+    typer.echo(format_interp(report))
+    _write_report(json_out, report)
+
+
+@eval_app.command("bullseye")
+def eval_bullseye(
+    root: Path = typer.Argument(Path("../shared/data/mpeg7"), help="MPEG-7 CE-Shape-1 folder (shapes/*.gif)."),
+    classes: int = typer.Option(0, help="Use only the first N classes (0 = all 70)."),
+    one_to_one: int = typer.Option(0, help="Also score the one-to-one matching cost on this many queries (0 = skip)."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write the scores to this JSON file."),
+) -> None:
+    """MPEG-7 bullseye retrieval score of our shape-context distance (Belongie et al.: 76.51%).
+
+    Example: zoopraxis eval bullseye ../shared/data/mpeg7
+    """
+    from zoopraxis.eval.bullseye import evaluate_bullseye, format_bullseye
+
+    report = evaluate_bullseye(root, classes=classes or None, one_to_one_queries=one_to_one,
+                               progress=lambda s: typer.echo(s, err=True))
+    typer.echo(format_bullseye(report))
+    _write_report(json_out, report)
