@@ -22,19 +22,9 @@ from zoopraxis.body._segment import (
     otsu_threshold,
     subtract_background,
 )
-from zoopraxis.body._skeleton import (
-    HEAD_SIDES,
-    Articulation,
-    Joint,
-    Part,
-    Skeleton,
-    articulate,
-    equidistant_points,
-    heading_point,
-    rc_to_xy,
-    skeleton,
-    xy_to_rc,
-)
+from zoopraxis.body._articulate import Articulation, Joint, Part, articulate, heading_point
+from zoopraxis.body._skeleton import HEAD_SIDES, Skeleton, equidistant_points, skeleton
+from zoopraxis.body._skeleton_graph import rc_to_xy, xy_to_rc
 
 __all__ = [
     "Mesh",

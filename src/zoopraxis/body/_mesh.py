@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from zoopraxis.body._skeleton import Articulation, Skeleton
+from zoopraxis.body._articulate import Articulation
+from zoopraxis.body._skeleton import Skeleton
 from zoopraxis.errors import ConfigError
 
 #: Depth semi-axis over the picture-plane semi-axis of each cross-section (1 = circular).
