@@ -150,19 +150,20 @@ def test_every_substantial_piece_stays():
 
 def test_grabcut_start_is_among_the_starts(monkeypatch):
     """GrabCut's own start (OpenCV's weight per full-resolution pixel, scaled to the coarse
-    grid) is one of the cuts the chooser sees, and only when asked for."""
+    grid) is one of the cuts the chooser sees, and only when asked for; the best
+    ``refine_top`` of them are then compared again at full resolution."""
     import zoopraxis.still._extract as ex
 
     seen = []
-    real = ex.choose_cut
+    real = ex.cut_scores
 
     def spy(img, inside, runs, min_fill=0.1):
-        seen.append(len(runs))
+        seen.append((len(runs), img.shape[:2]))
         return real(img, inside, runs, min_fill)
 
-    monkeypatch.setattr(ex, "choose_cut", spy)
+    monkeypatch.setattr(ex, "cut_scores", spy)
     rgb, disc = _scene()
     config = ex.ExtractConfig()
     assert _iou(extract(rgb, (62, 32, 158, 128), config=config).mask, disc) > 0.95
-    extract(rgb, (62, 32, 158, 128), config=ex.ExtractConfig(grabcut_start=False))
-    assert seen == [len(config.starts) + 1, len(config.starts)]
+    extract(rgb, (62, 32, 158, 128), config=ex.ExtractConfig(grabcut_start=False, refine_top=1))
+    assert [n for n, _ in seen] == [len(config.starts) + 1, config.refine_top, len(config.starts)]

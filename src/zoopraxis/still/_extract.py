@@ -3,13 +3,18 @@
 Xu et al. section 3 extracts each snapshot interactively with GrabCut (Rother, Kolmogorov
 and Blake 2004). Here the cut never sees the whole picture: it runs on the box plus a margin
 of context (the background model), first on a copy scaled down to ``coarse_side`` pixels,
-then once more at full resolution in a band around the coarse boundary. Beyond GrabCut:
+then at full resolution. Beyond GrabCut:
 
-- the cut starts several ways (its colour models from the whole box as GrabCut does, or from
-  the part of the box the background explains least; two smoothness weights; and GrabCut's
-  own start with OpenCV's settings, its weight per full-resolution pixel), and the result
-  whose outline follows the picture's edges best wins: the highest boundary contrast
-  (:func:`choose_cut`);
+- the cut starts several ways on the coarse copy (its colour models from the whole box as
+  GrabCut does, or from the part of the box the background explains least; two smoothness
+  weights; and GrabCut's own start with OpenCV's settings, its weight per full-resolution
+  pixel); the two whose outlines follow the picture's edges best (the highest boundary
+  contrast, :func:`cut_scores`) are each refined along their boundary at full resolution and
+  then cut again by GrabCut over the whole box at full resolution, its colour models started
+  from them, and of those two the one of the higher contrast at full resolution wins
+  (:func:`_box_only`): the coarse starts give robustness against the background GrabCut
+  takes from a loose box, the full-resolution cut the detail (legs, ears) the coarse copy
+  has no pixels for;
 - strokes edit the box-only result instead of restarting: the models start from it, and a
   single click claims the region around it that the box-only result got wrong, up to the
   picture's edges and only through colours like the click's own
@@ -27,10 +32,11 @@ then once more at full resolution in a band around the coarse boundary. Beyond G
   holes (except those a background stroke marks) and gets a soft alpha edge from a guided
   filter (He, Sun and Tang 2013) steered by the picture.
 
-The box-only settings (the starts, GrabCut's start, the chooser, ``min_piece``) were chosen
-on four of the eight shared DAVIS sequences (:data:`TUNED_ON`); ``zoopraxis eval extract``
-reports the other four apart. The click settings (``click_*``, ``local_*``) were chosen
-earlier on all eight and are not held out.
+The box-only settings (the starts, GrabCut's start, the chooser, ``min_piece``,
+``refine_top``, ``full_iterations``) were chosen on four of the eight shared DAVIS sequences
+(:data:`TUNED_ON`), every 10th frame from frame 5; ``zoopraxis eval extract`` (every 10th
+frame from frame 0) reports the other four apart. The click settings (``click_*``,
+``local_*``) were chosen earlier on all eight and are not held out.
 
 Conventions: pictures are RGB float32 in [0, 1], indexed ``[row, col]``; boxes and strokes
 are ``(x, y)`` pixels (origin at the centre of the top-left pixel); a box is
@@ -123,6 +129,21 @@ class ExtractConfig:
         Iterations at full resolution in the boundary band (0: upsample the coarse result).
     band : int
         Half-width, in full-resolution pixels, of the band refined around the boundary.
+    refine_top : int
+        Box-only coarse cuts (those of the highest contrast) brought to full resolution and
+        chosen between there (:func:`_box_only`).
+    full_iterations : int
+        GrabCut's fits and cuts (OpenCV's, in the colour space of the models) over the whole
+        box at full resolution, from each of those (0: the band refinement only). On
+        :data:`TUNED_ON` (every 10th frame from frame 5, box only): the coarse choice with the
+        band refinement 0.743; the choice at full resolution among the five band-refined
+        starts 0.749; the best 1, 2 or 5 (by contrast) cut again at full resolution with 2
+        iterations and chosen between 0.756, 0.756, 0.761 (cached experiment, the best by
+        contrast at full resolution; implemented: by coarse contrast, which saves the band
+        refinement of the others; five cost
+        about 1 s more per snapshot than two), as implemented with 2: 0.754. The tie between
+        1 and 2 was broken for 2 (a second chance for the chooser); 3 iterations were not
+        tried on these frames.
     colour : {"lab", "rgb"}
         Colour space of the colour models.
     brush : float
@@ -149,6 +170,8 @@ class ExtractConfig:
     local_smoothness: float = 0.5
     refine_iterations: int = 1
     band: int = 4
+    refine_top: int = 2
+    full_iterations: int = 2
     colour: str = "lab"
     brush: float = 4.0
     feather: int = 3
@@ -159,10 +182,12 @@ class ExtractConfig:
         if (self.margin < 0 or self.coarse_side < 16 or self.iterations < 1 or self.stroke_iterations < 1
                 or self.refine_iterations < 0 or self.local_iterations < 0 or self.local_reach < 0
                 or self.local_min < 1 or self.local_smoothness < 0 or self.click_colour < 0 or not self.starts
+                or self.refine_top < 1 or self.full_iterations < 0
                 or any(len(st) != 2 or not 0 <= st[0] < 1 or st[1] < 0 for st in self.starts)):
             raise ConfigError(
                 "extract config: expected margin >= 0, coarse_side >= 16, iterations >= 1, "
-                "stroke_iterations >= 1, refine_iterations >= 0, local_iterations >= 0, local_reach >= 0, "
+                "stroke_iterations >= 1, refine_iterations >= 0, refine_top >= 1, full_iterations >= 0, "
+                "local_iterations >= 0, local_reach >= 0, "
                 "local_min >= 1, local_smoothness >= 0, click_colour >= 0 and starts of (leave_out in [0, 1), "
                 "smoothness >= 0)"
             )
@@ -204,33 +229,43 @@ def check_box(box, shape: tuple[int, int], *, name: str = "box") -> tuple[int, i
     return max(0, x0), max(0, y0), min(w - 1, x1), min(h - 1, y1)
 
 
-def choose_cut(img: np.ndarray, inside: np.ndarray, runs: Sequence[Cut], min_fill: float = 0.1) -> int:
-    """Index of the cut, among several of one picture, whose outline follows the picture's
-    edges best.
+def cut_scores(img: np.ndarray, inside: np.ndarray, runs: Sequence, min_fill: float = 0.1) -> np.ndarray:
+    """Boundary contrast of each of several cuts of one picture: the mean colour gradient
+    (after a 1-pixel Gaussian) on the mask's boundary over the median gradient of the picture.
 
-    Score: the boundary contrast, the mean colour gradient (after a 1-pixel Gaussian) on the
-    mask's boundary over the median gradient of the picture. It takes no weight and compares
-    cuts of any smoothness and any colour models alike (energies do not: they depend on the
-    smoothness weight, and even with one weight the lower energy picked the worse start on 4
-    of 8 DAVIS elephant frames). Chosen on DAVIS bear, camel, elephant and goat
-    (:data:`TUNED_ON`), every 10th frame from frame 5, box-only IoU of the cut chosen among
-    ``ExtractConfig.starts`` and GrabCut's own start: contrast 0.743, contrast times colour
-    margin (the rule before) 0.709, the lowest GrabCut energy with OpenCV's weight 0.734.
-    Cuts filling less than ``min_fill`` of the box (collapses) are passed over unless all do.
+    ``runs`` are :class:`Cut` results or ``(H, W)`` bool masks in the grid of ``img``. The
+    score takes no weight and compares cuts of any smoothness and any colour models alike
+    (energies do not: they depend on the smoothness weight). Cuts filling less than
+    ``min_fill`` of ``inside`` (collapses) score ``-inf``.
     """
     mag = gradient_magnitude(img)
     scale = np.median(mag) + 1e-9
     area = max(int(inside.sum()), 1)
     scores = []
     for run in runs:
-        m = run.mask
+        m = getattr(run, "mask", run)
         if m.sum() < min_fill * area:
             scores.append(-np.inf)
             continue
         edge = m & ~ndimage.binary_erosion(m, np.ones((3, 3), bool), border_value=0)
         scores.append(mag[edge].mean() / scale)
-    if all(s == -np.inf for s in scores):
-        return int(np.argmax([r.mask.sum() for r in runs]))
+    return np.asarray(scores, np.float64)
+
+
+def choose_cut(img: np.ndarray, inside: np.ndarray, runs: Sequence, min_fill: float = 0.1) -> int:
+    """Index of the cut, among several of one picture, whose outline follows the picture's
+    edges best: the highest :func:`cut_scores`.
+
+    Chosen on DAVIS bear, camel, elephant and goat (:data:`TUNED_ON`), every 10th frame from
+    frame 5, box-only IoU of the cut chosen among ``ExtractConfig.starts`` and GrabCut's own
+    start on the coarse grid: contrast 0.743, contrast times colour margin (the rule before)
+    0.709, the lowest GrabCut energy with OpenCV's weight 0.734 (even with one weight the
+    lower energy picked the worse start on 4 of 8 DAVIS elephant frames). Cuts filling less
+    than ``min_fill`` of the box are passed over unless all do; then the largest wins.
+    """
+    scores = cut_scores(img, inside, runs, min_fill)
+    if np.all(scores == -np.inf):
+        return int(np.argmax([getattr(r, "mask", r).sum() for r in runs]))
     return int(np.argmax(scores))
 
 
@@ -320,6 +355,62 @@ def click_cuts(img: np.ndarray, mask: np.ndarray, box_only: np.ndarray,
     return out
 
 
+def _to_grid(mask: np.ndarray, shape: tuple[int, int], *, nearest: bool = False) -> np.ndarray:
+    """``mask`` resized to ``shape = (rows, cols)`` (bilinear, then above one half; or nearest)."""
+    if mask.shape == tuple(shape):
+        return mask.copy()
+    interp = cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR
+    if nearest or shape[0] > mask.shape[0]:
+        return cv2.resize(mask.astype(np.uint8), (shape[1], shape[0]), interpolation=interp) > 0
+    return cv2.resize(mask.astype(np.float32), (shape[1], shape[0]), interpolation=cv2.INTER_AREA) > 0.5
+
+
+def _band_refine(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray, band: int,
+                 iterations: int) -> np.ndarray:
+    """GrabCut at full resolution in a band of half-width ``band`` around the boundary of ``fg``
+    (inside it foreground, outside it background, the fixed labels kept)."""
+    k = np.ones((2 * band + 1, 2 * band + 1), np.uint8)
+    lab = np.where(fg, cv2.GC_PR_FGD, cv2.GC_PR_BGD).astype(np.uint8)
+    lab[cv2.erode(fg.astype(np.uint8), k).astype(bool)] = cv2.GC_FGD
+    lab[~cv2.dilate(fg.astype(np.uint8), k).astype(bool)] = cv2.GC_BGD
+    lab[fixed_bg] = cv2.GC_BGD
+    lab[fixed_fg] = cv2.GC_FGD
+    lab = _grabcut(crop, lab, iterations)
+    return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+
+
+def _box_only(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outside: np.ndarray, runs: Sequence[Cut],
+              config: ExtractConfig) -> tuple[int, np.ndarray]:
+    """The box-only result: the start it came from and its full-resolution mask.
+
+    The ``config.refine_top`` coarse cuts of the highest boundary contrast (:func:`cut_scores`
+    on the coarse grid ``small``) are each brought to the full-resolution ``crop``: refined in
+    a band around their boundary, then cut again by GrabCut over the whole box
+    (``config.full_iterations`` fits and cuts, its colour models from that result) and rid of
+    specks (:func:`_keep_animal`). The one of the highest contrast at full resolution wins.
+    ``inside`` is the box on the coarse grid, ``outside`` its complement on the full one.
+    """
+    none = np.zeros(outside.shape, bool)
+    coarse = cut_scores(small, inside, runs, config.min_fill)
+    if np.all(coarse == -np.inf):
+        top = [int(np.argmax([r.mask.sum() for r in runs]))]
+    else:
+        top = [int(k) for k in np.argsort(-coarse, kind="stable")[: config.refine_top] if coarse[k] > -np.inf]
+    full = []
+    for k in top:
+        fg = _to_grid(runs[k].mask, outside.shape) & ~outside
+        if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
+            fg = _band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
+        if config.full_iterations and fg.any():
+            lab = np.where(fg, cv2.GC_PR_FGD, cv2.GC_PR_BGD).astype(np.uint8)
+            lab[outside] = cv2.GC_BGD
+            lab = _grabcut(crop, lab, config.full_iterations)
+            fg = (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+        full.append(_keep_animal(fg, none, none, least=config.min_piece))
+    best = choose_cut(crop, ~outside, full, config.min_fill) if len(full) > 1 else 0
+    return top[best], full[best]
+
+
 def extract(
     rgb: np.ndarray,
     box,
@@ -400,13 +491,18 @@ def extract(
         none = np.zeros((sh, sw), bool)
         runs.append(colour_cut(small, inside, none, none, smoothness=weights[-1], iterations=GRABCUT_ITERATIONS,
                                components=GRABCUT_COMPONENTS))
-    pick = choose_cut(small, inside, runs, config.min_fill)
-    base = runs[pick].mask
+    outside = np.ones((ch, cw), bool)  # everything outside the box is background
+    outside[y0 - cy0 : y1 - cy0 + 1, x0 - cx0 : x1 - cx0 + 1] = False
+    pick, box_only = _box_only(crop, small, inside, outside, runs, config)
     smoothness = weights[pick]
     coarse_fg = stroke_mask((sh, sw), fg, brush, offset, scale)
     coarse_bg = stroke_mask((sh, sw), bg, brush, offset, scale) & ~coarse_fg
-    box_only = base
-    if fg or bg:
+    fixed_fg = stroke_mask((ch, cw), fg, brush, offset)
+    fixed_bg = stroke_mask((ch, cw), bg, brush, offset)
+    if not (fg or bg):
+        fg_full = box_only
+    else:  # the strokes edit the box-only result, on the coarse grid first
+        base = _to_grid(box_only, (sh, sw)) & inside
         cost = edge_cost(small, config.click_edges)
 
         def clicks(strokes):
@@ -420,40 +516,20 @@ def extract(
         coarse_bg = (coarse_bg | claim_bg) & ~coarse_fg
         base = colour_cut(small, inside, coarse_fg, coarse_bg, iterations=config.stroke_iterations,
                           init=base, smoothness=smoothness, components=config.components).mask
-    fixed_fg = stroke_mask((ch, cw), fg, brush, offset)
-    fixed_bg = stroke_mask((ch, cw), bg, brush, offset)
-    if scale != 1.0:
-        fg_full = cv2.resize(base.astype(np.uint8), (cw, ch), interpolation=cv2.INTER_LINEAR) > 0
-        fixed_fg |= cv2.resize(coarse_fg.astype(np.uint8), (cw, ch), interpolation=cv2.INTER_NEAREST) > 0
-        fixed_bg |= cv2.resize(coarse_bg.astype(np.uint8), (cw, ch), interpolation=cv2.INTER_NEAREST) > 0
-    else:
-        fg_full = base
-        fixed_fg |= coarse_fg
-        fixed_bg |= coarse_bg
-    fixed_bg &= ~fixed_fg
-    outside = np.ones((ch, cw), bool)  # everything outside the box is background
-    outside[y0 - cy0 : y1 - cy0 + 1, x0 - cx0 : x1 - cx0 + 1] = False
-    fixed_bg |= outside & ~fixed_fg
-    if config.refine_iterations and scale != 1.0 and fg_full.any():
-        k = np.ones((2 * config.band + 1, 2 * config.band + 1), np.uint8)
-        inner = cv2.erode(fg_full.astype(np.uint8), k).astype(bool)
-        outer = ~cv2.dilate(fg_full.astype(np.uint8), k).astype(bool)
-        lab = np.where(fg_full, cv2.GC_PR_FGD, cv2.GC_PR_BGD).astype(np.uint8)
-        lab[inner] = cv2.GC_FGD
-        lab[outer] = cv2.GC_BGD
-        lab[fixed_bg] = cv2.GC_BGD
-        lab[fixed_fg] = cv2.GC_FGD
-        lab = _grabcut(crop, lab, config.refine_iterations)
-        fg_full = (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
-    fg_full = (fg_full | fixed_fg) & ~fixed_bg
-    dots = [(tuple(np.asarray(line[0], np.float64) - offset), want)
-            for strokes, want in ((fg, True), (bg, False)) for line in strokes if len(line) == 1]
-    if config.local_iterations and dots:
-        if scale != 1.0:
-            box_only = cv2.resize(box_only.astype(np.uint8), (cw, ch), interpolation=cv2.INTER_LINEAR) > 0
-        fg_full = click_cuts(crop, fg_full, box_only, dots, fixed_fg, fixed_bg,
-                             smoothness=config.local_smoothness * smoothness, components=config.components,
-                             reach=config.local_reach, least=config.local_min, iterations=config.local_iterations)
+        fixed_fg |= _to_grid(coarse_fg, (ch, cw), nearest=True)
+        fixed_bg |= _to_grid(coarse_bg, (ch, cw), nearest=True)
+        fixed_bg &= ~fixed_fg
+        fixed_bg |= outside & ~fixed_fg
+        fg_full = _to_grid(base, (ch, cw))
+        if config.refine_iterations and scale != 1.0 and fg_full.any():
+            fg_full = _band_refine(crop, fg_full, fixed_fg, fixed_bg, config.band, config.refine_iterations)
+        fg_full = (fg_full | fixed_fg) & ~fixed_bg
+        dots = [(tuple(np.asarray(line[0], np.float64) - offset), want)
+                for strokes, want in ((fg, True), (bg, False)) for line in strokes if len(line) == 1]
+        if config.local_iterations and dots:
+            fg_full = click_cuts(crop, fg_full, box_only, dots, fixed_fg, fixed_bg,
+                                 smoothness=config.local_smoothness * smoothness, components=config.components,
+                                 reach=config.local_reach, least=config.local_min, iterations=config.local_iterations)
     fg_full = _keep_animal(fg_full, fixed_fg, fixed_bg, least=config.min_piece)
     if not fg_full.any():
         raise MaskError(f"{name}: the extraction is empty; add a foreground stroke on the animal")
