@@ -56,8 +56,8 @@ def run() -> dict:
         return {"skipped": f"DAVIS data not found at {DAVIS}"}
     cv2.setNumThreads(1)
     from zoopraxis.eval.extract import padded_box, plain_grabcut
+    from zoopraxis.extract import extract
     from zoopraxis.io import read_mask, read_picture
-    from zoopraxis.still import extract
 
     rows = []
     for seq, frame in FRAMES:

@@ -7,7 +7,7 @@ marching) and ``cv2.xphoto.inpaint`` with ``INPAINT_FSR_FAST``; ``INPAINT_FSR_BE
 same picture at 200x140 (it would take many minutes on the large one).
 
 Data: the herd photo (``groups/darknet_horses.jpg``, 773x512) resized to 1000x700. The holes
-are the horses cut out by ``zoopraxis.still.extract`` with the boxes and strokes of
+are the horses cut out by ``zoopraxis.extract.extract`` with the boxes and strokes of
 ``examples/herd/project.json`` (not timed), scaled up and dilated by 9 px: the two
 horses that get animated (12% of the picture) and all five (a clean plate, 18%). Our
 exemplar method copies only from pixels outside every horse (``source``), so that the
@@ -60,8 +60,8 @@ def _seconds(fn, method):
 def herd_holes() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The 1000x700 herd picture and three masks: the animated horses, every horse (each
     dilated), and the grey horse's own silhouette (undilated) at that size."""
+    from zoopraxis.extract import extract
     from zoopraxis.io import read_picture
-    from zoopraxis.still import extract
 
     rgb = read_picture(PHOTO).rgb
     project = json.loads(PROJECT.read_text())
@@ -106,7 +106,7 @@ def run() -> dict:
     cv2.setNumThreads(1)
     if not PHOTO.is_file():
         return {"skipped": f"the herd photo is not at {PHOTO}"}
-    from zoopraxis.still import inpaint
+    from zoopraxis.render import inpaint
 
     rgb, animated, every, grey = herd_holes()
     cases = {}

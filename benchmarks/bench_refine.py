@@ -30,7 +30,7 @@ def run() -> dict:
         return {"skipped": f"{SEQUENCE} is not there (the benchmark needs ../shared/data/davis)"}
     cv2.setNumThreads(1)
     from zoopraxis.eval.metrics import mask_iou
-    from zoopraxis.still import RefineConfig, SnapshotCrop, refine_sequence
+    from zoopraxis.refine import RefineConfig, SnapshotCrop, refine_sequence
 
     snaps = [SnapshotCrop(f, rgba) for f, rgba in zip(FRAMES, square_snapshots(FRAMES))]
     ours = median_seconds(lambda: refine_sequence(snaps), REPEATS)

@@ -30,8 +30,8 @@ import cv2
 import numpy as np
 from scipy import ndimage
 
+from zoopraxis.extract import edge_matte
 from zoopraxis.io import Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, read_picture, to_uint8
-from zoopraxis.still import edge_matte
 
 WIDTH, HEIGHT = 960, 540
 HORIZON = 250
@@ -67,7 +67,7 @@ def _clean_photo(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A gallop photograph and its mask, with the white patches inside the horse (where the
     rider was painted out of these plates) filled from the coat around them (Telea: the
     coat is dark and plain, and exemplar-based filling took 0.6 s a photograph)."""
-    from zoopraxis.still import inpaint
+    from zoopraxis.render import inpaint
 
     mask = photo_mask(rgb)
     grey = rgb.mean(axis=2)
@@ -134,7 +134,7 @@ class Herd:
 def compose_herd(photos: dict[str, np.ndarray], background: np.ndarray, *, seed: int = SEED) -> Herd:
     """Place every photographed horse on ``background`` at one of the :data:`ROWS`, in a
     shuffled order (so neighbours are in unrelated phases), farther ones first. Each horse is
-    lifted off its white page by an edge matte (:func:`zoopraxis.still.edge_matte`), so the
+    lifted off its white page by an edge matte (:func:`zoopraxis.extract.edge_matte`), so the
     page leaves no light outline on the field."""
     rng = np.random.default_rng(seed)
     names = list(photos)
@@ -195,9 +195,9 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
     from zoopraxis.io import create_project, load_project, save_project
     from zoopraxis.mask_import import import_masks
     from zoopraxis.pipeline import order_folder
+    from zoopraxis.project.files import encode_png
     from zoopraxis.refinement import refine_project
     from zoopraxis.rendering import render_project
-    from zoopraxis.still.files import encode_png
     from zoopraxis.viz import render_graph_png
 
     out = Path(out)
@@ -247,8 +247,8 @@ def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) ->
     holds ``c`` whole strides and the track is ``c / k`` strides long for ``k`` laps, so the
     clip loops; of the ``(c, k)`` that keep the wrap out of sight, the one whose rate
     ``c / seconds`` is nearest :data:`GALLOP_RATE`."""
+    from zoopraxis.render import Trajectory
     from zoopraxis.rendering import anchored_loop, refined_library
-    from zoopraxis.still import Trajectory
 
     doc, library = refined_library(root)
     motion = json.loads((root / "out" / "motion.json").read_text(encoding="utf-8"))

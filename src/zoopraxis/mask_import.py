@@ -19,11 +19,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError, MaskError
+from zoopraxis.extract import Extraction, mask_box
 from zoopraxis.io import SnapshotEntry, list_mask_files, load_project, read_mask, read_picture, save_project
 from zoopraxis.io._extract_cache import extract_key, read_extract_cache, write_extract_cache
 from zoopraxis.io._project import _ID
-from zoopraxis.still import Extraction, mask_box
-from zoopraxis.still.files import write_extractions
+from zoopraxis.project.files import write_extractions
 
 
 @dataclass(frozen=True)

@@ -25,9 +25,9 @@ from zoopraxis.io import (
     read_picture,
     save_project,
 )
+from zoopraxis.extract import ProposalConfig, extract, propose_boxes
 from zoopraxis.io._extract_cache import extract_key, read_extract_cache, write_extract_cache
-from zoopraxis.still import ProposalConfig, extract, propose_boxes
-from zoopraxis.still.files import write_extractions
+from zoopraxis.project.files import write_extractions
 from zoopraxis.shape import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -209,7 +209,7 @@ REPROPOSE_IOU = 0.5
 def propose_project(
     project: Project, *, config: ProposalConfig = ProposalConfig(), pictures: dict | None = None
 ) -> ProjectProposals:
-    """:func:`zoopraxis.still.propose_boxes` on every picture of a project, as new snapshots.
+    """:func:`zoopraxis.extract.propose_boxes` on every picture of a project, as new snapshots.
 
     A proposal is left out when a snapshot of the same picture (excluded or not) has a box
     with IoU > ``REPROPOSE_IOU`` with it, so proposing again adds nothing twice and never

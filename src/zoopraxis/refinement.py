@@ -2,7 +2,7 @@
 
 Reads the project, its masks and pictures and the motion path in ``out/motion.json``
 (ordering first when that file is missing or names snapshots the project no longer has),
-refines the snapshots on the path (:func:`zoopraxis.still.refine_sequence`) and writes
+refines the snapshots on the path (:func:`zoopraxis.refine.refine_sequence`) and writes
 ``out/refined/``: one RGBA picture per snapshot on the common canvas, ``refined.json``
 (canvas, pose maps, morphology, timings), ``sheet.png`` (the snapshots as found, after the
 pose step and refined) and ``trajectories.png`` (paper Fig. 9). Every file is encoded
@@ -23,10 +23,11 @@ from pathlib import Path
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
+from zoopraxis.extract import edge_matte, mask_box
 from zoopraxis.fingerprints import order_inputs, refine_inputs
 from zoopraxis.io import Project, atomic_write_bytes, atomic_write_json, load_project, read_mask, read_picture, to_uint8
-from zoopraxis.still import RefineConfig, Refined, SnapshotCrop, edge_matte, mask_box, refine_sequence
-from zoopraxis.still.files import encode_png
+from zoopraxis.project.files import encode_png
+from zoopraxis.refine import RefineConfig, Refined, SnapshotCrop, refine_sequence
 
 REFINED = Path("out") / "refined"
 #: Transparent pixels kept around each cut-out.
@@ -59,7 +60,7 @@ class ProjectRefinement:
 
 def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
     """A project snapshot cut out of its picture: RGBA with the edge matte of its cut-out
-    (:func:`zoopraxis.still.edge_matte`: soft alpha and the animal's own colours in a band
+    (:func:`zoopraxis.extract.edge_matte`: soft alpha and the animal's own colours in a band
     along the mask's boundary), cropped to the mask with a small margin, and where that
     crop sits."""
     entry = project.snapshot(sid)

@@ -4,7 +4,7 @@ Reads ``out/refined/`` (refining first when it is missing), ``out/motion.json`` 
 picture the reference snapshot comes from. Every refined individual of that picture plays
 its motion sequence from where it stands, along its trajectory (the project's
 ``animation.individuals``; none: in place), over the picture with those animals removed
-and the holes filled by exemplar-based inpainting (:func:`zoopraxis.still.inpaint`, copying
+and the holes filled by exemplar-based inpainting (:func:`zoopraxis.render.inpaint`, copying
 only from outside every snapshot of the picture, so no fur is copied into the grass) or
 over the project's ``animation.background``, with motion blur; the clip is written in each
 asked format (:func:`zoopraxis.io.write_animation`).
@@ -24,7 +24,8 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io import Animation, load_project, read_animation, read_mask, read_picture, write_animation
-from zoopraxis.still import AnchorTrack, Individual, PoseLibrary, Trajectory, apply_affine, inpaint, render_frame
+from zoopraxis.refine import apply_affine
+from zoopraxis.render import AnchorTrack, Individual, PoseLibrary, Trajectory, inpaint, render_frame
 
 FORMATS = ("gif", "mp4", "webp", "apng", "png", "sheet")
 SUFFIX = {"gif": ".gif", "mp4": ".mp4", "webp": ".webp", "apng": ".apng", "png": "", "sheet": "-sheet.png"}
@@ -144,7 +145,7 @@ def played(loop: tuple[str, ...], reverse: bool) -> tuple[str, ...]:
 def background_of(rgb: np.ndarray, animated: list[np.ndarray], others: list[np.ndarray] = (), *, grow: int = 4,
                   method: str = "exemplar") -> np.ndarray:
     """The picture with the ``animated`` animals removed (each mask grown by ``grow``
-    pixels) and the holes filled (:func:`zoopraxis.still.inpaint`), copying from neither
+    pixels) and the holes filled (:func:`zoopraxis.render.inpaint`), copying from neither
     them nor the ``others`` (animals that stay): RGB float32 in [0, 1]."""
     kernel = np.ones((2 * grow + 1, 2 * grow + 1), np.uint8)
 

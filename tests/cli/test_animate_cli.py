@@ -9,7 +9,7 @@ from PIL import Image
 
 from zoopraxis.cli.main import main
 from zoopraxis.io import Animation, Region, atomic_write_bytes, load_project, read_animation, read_mask, save_project
-from zoopraxis.still.files import encode_png
+from zoopraxis.project.files import encode_png
 
 
 def _ran(out: str) -> set[str]:

@@ -84,8 +84,8 @@ def test_anchored_walkers_cover_their_stride_and_pick_the_direction(gallop, caps
     from dataclasses import replace
 
     from zoopraxis.io import Animation, Motion, load_project, save_project
+    from zoopraxis.render import Trajectory
     from zoopraxis.rendering import anchored_loop, played, refined_library
-    from zoopraxis.still import Trajectory
 
     assert played(("a", "b", "c", "d"), True) == ("a", "d", "c", "b") and played(("a", "b"), True) == ("a", "b")
     save_project(replace(load_project(gallop), cycle="full"))  # a half cycle's ping-pong reads the same both ways
@@ -104,7 +104,7 @@ def test_anchored_walkers_cover_their_stride_and_pick_the_direction(gallop, caps
     stride = track.stride * track.scale(placement)
     assert stride > 20
     # one whole cycle later: one stride further along the trajectory, whatever the rate
-    from zoopraxis.still import Individual
+    from zoopraxis.render import Individual
 
     horse = Individual(ref, loop=to_right, placement=placement, rate=2.0, trajectory=right, anchor=track)
     moved = horse.transform_at(0.75)[:, 2] - horse.transform_at(0.25)[:, 2]

@@ -11,7 +11,7 @@ from PIL import Image
 from zoopraxis.cli.main import main
 from zoopraxis.errors import InputFileError
 from zoopraxis.io import SnapshotEntry, create_project, load_project, save_project
-from zoopraxis.still.files import encode_png
+from zoopraxis.project.files import encode_png
 
 
 @pytest.fixture

@@ -134,11 +134,11 @@ def extract(
     """
     _about(source)
     from zoopraxis.io import atomic_write_bytes, is_project
-    from zoopraxis.still.files import contact_sheet, encode_png
+    from zoopraxis.project.files import contact_sheet, encode_png
 
     if is_project(source):
+        from zoopraxis.extract import ProposalConfig
         from zoopraxis.pipeline import extract_project
-        from zoopraxis.still import ProposalConfig
 
         if box or fg or bg or out:
             raise typer.BadParameter(f"{source}: --box, --fg, --bg and --out are for a picture; a project keeps them in project.json")
@@ -152,9 +152,9 @@ def extract(
     else:
         if auto:
             raise typer.BadParameter(f"{source}: --auto is for a project folder (zoopraxis new PROJECT PICTURE first)")
+        from zoopraxis.extract import assign_strokes, check_box, extract_many
         from zoopraxis.io import read_picture
-        from zoopraxis.still import assign_strokes, check_box, extract_many
-        from zoopraxis.still.files import write_extractions
+        from zoopraxis.project.files import write_extractions
 
         if not box or out is None:
             raise typer.BadParameter(f"{source}: a picture needs at least one --box and --out")
@@ -242,7 +242,7 @@ def morph(
     Example: zoopraxis morph herd-out/snapshots/a.png herd-out/snapshots/b.png --frames 6 --out morph
     """
     from zoopraxis.io import atomic_write_bytes, read_picture
-    from zoopraxis.still.files import encode_png
+    from zoopraxis.project.files import encode_png
     from zoopraxis.warp import morph as morph_frames
 
     if frames < 1:
@@ -292,8 +292,8 @@ def refine(
     Example: zoopraxis refine examples/herd
     """
     _about(project)
+    from zoopraxis.refine import RefineConfig
     from zoopraxis.refinement import refine_project
-    from zoopraxis.still import RefineConfig
 
     config = RefineConfig(n_points=points, pose=pose.value, morphology=morphology, control_points=control_points,
                           feather=feather)

@@ -4,7 +4,7 @@ The standard protocol of interactive segmentation benchmarks: a box from the gro
 mask padded by 10%, then simulated corrective clicks, each a dot (radius ``brush``) at the
 interior-most point of the largest error region, foreground or background as the error
 demands. Scores: IoU from the box alone and after each stroke, and NoC@85, the number of
-strokes needed to reach IoU 0.85 (capped at ``max_strokes``). Ours (``zoopraxis.still``) is
+strokes needed to reach IoU 0.85 (capped at ``max_strokes``). Ours (``zoopraxis.extract``) is
 run beside plain OpenCV GrabCut on the whole picture with the same box and the same kind of
 strokes (each method gets the strokes its own errors call for).
 
@@ -23,8 +23,8 @@ from scipy import ndimage
 
 from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.eval.metrics import mask_iou
+from zoopraxis.extract import extract, mask_box
 from zoopraxis.io import read_mask, read_picture, to_uint8
-from zoopraxis.still import extract, mask_box
 
 TARGET_IOU = 0.85
 
@@ -157,9 +157,9 @@ def evaluate_extract(
 def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> str:
     """Per-sequence table: IoU from the box (each method's side by side), after 1/3/5 strokes,
     NoC@85, seconds per box-only snapshot; the mean over all sequences and, when some of them
-    are in ``tuned_on`` (default: :data:`zoopraxis.still._extract.TUNED_ON`, the sequences the
+    are in ``tuned_on`` (default: :data:`zoopraxis.extract._extract.TUNED_ON`, the sequences the
     extraction's settings were chosen on), the means over those and over the held-out rest."""
-    from zoopraxis.still._extract import TUNED_ON
+    from zoopraxis.extract._extract import TUNED_ON
 
     tuned_on = TUNED_ON if tuned_on is None else tuple(tuned_on)
     methods = list(report["mean"])
@@ -189,7 +189,7 @@ def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> st
         for label, part in (("mean tuned *", tuned), ("mean held out", [n for n in names if n not in tuned_on])):
             if part:
                 lines.append(row(label, mean_summary(report, part)))
-        lines.append("* the extraction's settings were chosen on these sequences (zoopraxis.still._extract.TUNED_ON)")
+        lines.append("* the extraction's settings were chosen on these sequences (zoopraxis.extract._extract.TUNED_ON)")
     return "\n".join(lines)
 
 

@@ -14,7 +14,7 @@ import cv2
 import numpy as np
 from PIL import Image, ImageDraw
 
-from zoopraxis.still import Refined
+from zoopraxis.refine import Refined
 
 
 def _over(rgba: np.ndarray, background: np.ndarray) -> np.ndarray:

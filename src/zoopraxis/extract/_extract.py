@@ -18,7 +18,7 @@ then at full resolution. Beyond GrabCut:
 - strokes edit the box-only result instead of restarting: the models start from it, and a
   single click claims the region around it that the box-only result got wrong, up to the
   picture's edges and only through colours like the click's own
-  (:func:`zoopraxis.still._strokes.claim_clicks`), so one click fixes a blob;
+  (:func:`zoopraxis.extract._strokes.claim_clicks`), so one click fixes a blob;
 - after that cut, each click gets a cut of its own at full resolution in a window around it
   (half-size ``local_reach`` times the click's distance to the box-only boundary, at least
   ``local_min`` = 60 pixels: a click near that boundary still sees the whole limb), with
@@ -53,10 +53,10 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.extract._graphcut import (ColourModel, Cut, Palette, colour_cut, colour_cuts, edge_weights,
+                                          gradient_magnitude, iterate_colour_cut)
+from zoopraxis.extract._strokes import Polyline, claim_clicks, edge_cost, stroke_mask
 from zoopraxis.io import to_uint8
-from zoopraxis.still._graphcut import (ColourModel, Cut, Palette, colour_cut, colour_cuts, edge_weights,
-                                        gradient_magnitude, iterate_colour_cut)
-from zoopraxis.still._strokes import Polyline, claim_clicks, edge_cost, stroke_mask
 
 
 #: The DAVIS sequences of ``../shared/data`` the extraction's settings were chosen on; the
@@ -433,7 +433,7 @@ def extract(
         Strokes, each a sequence of ``(x, y)`` points (one point is a dot), painted with
         radius ``brush`` as certain foreground / background. A dot where the box-only
         result has the other label claims the region around it, up to the picture's edges
-        (see :func:`zoopraxis.still._strokes.claim_clicks`), and every dot then gets a cut
+        (see :func:`zoopraxis.extract._strokes.claim_clicks`), and every dot then gets a cut
         of its own in a window around it (:func:`click_cuts`).
     brush : float, keyword-only
         Stroke radius in pixels (default ``config.brush``).

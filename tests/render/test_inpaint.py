@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from zoopraxis.errors import ConfigError, MaskError
-from zoopraxis.still import exemplar_offsets, inpaint
+from zoopraxis.render import exemplar_offsets, inpaint
 
 
 def _stripes(shape=(120, 120), period=12):

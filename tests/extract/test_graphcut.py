@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from scipy.stats import multivariate_normal
 
-from zoopraxis.still._extract import choose_cut
-from zoopraxis.still._graphcut import (HARD, OFFSETS, ColourModel, Cut, Palette, colour_cut, colour_cuts,
+from zoopraxis.extract._extract import choose_cut
+from zoopraxis.extract._graphcut import (HARD, OFFSETS, ColourModel, Cut, Palette, colour_cut, colour_cuts,
                                         edge_weights, min_cut)
 
 

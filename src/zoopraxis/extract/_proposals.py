@@ -7,7 +7,7 @@ left, so a background of two or three materials is modelled too). Every pixel ge
 Mahalanobis distance to the nearest cluster; pixels far from the background, cleaned up
 morphologically and grouped into connected components, become one box each. Components that
 clearly belong to one animal (a wing tip a few pixels off its body) are merged; specks are
-dropped. The boxes are a starting point for :func:`zoopraxis.still.extract` (GrabCut), which
+dropped. The boxes are a starting point for :func:`zoopraxis.extract.extract` (GrabCut), which
 the user then accepts, corrects or excludes.
 
 This is the classic background-subtraction recipe with the background estimated from the

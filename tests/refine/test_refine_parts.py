@@ -6,8 +6,8 @@ from scipy.interpolate import make_lsq_spline
 from skimage.transform import SimilarityTransform
 
 from zoopraxis.errors import ConfigError
-from zoopraxis.still import apply_affine, fit_affine, invert_affine, region_mask, regress, sequence_params, transfer
-from zoopraxis.still._morphology import DEGREE, control_point_count, design_matrix
+from zoopraxis.refine import apply_affine, fit_affine, invert_affine, region_mask, regress, sequence_params, transfer
+from zoopraxis.refine._morphology import DEGREE, control_point_count, design_matrix
 
 
 def _random_points(n=30, seed=0):
@@ -99,7 +99,7 @@ def test_appearance_transfer_moves_the_region_and_keeps_the_silhouette():
 
 
 def test_scale_model_and_the_auto_fallbacks():
-    from zoopraxis.still import anisotropy, pose_affines, turn
+    from zoopraxis.refine import anisotropy, pose_affines, turn
 
     src = _random_points(seed=7)
     dst = 1.4 * (src - 100) + [120, 90] + np.random.default_rng(8).normal(0, 0.3, src.shape)

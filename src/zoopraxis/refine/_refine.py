@@ -6,11 +6,11 @@ ordered snapshots made consistent, so that morphing between neighbours is smooth
 2. Pose (4.1): an affine map per snapshot onto the reference's pose, fitted on the stable
    points (a region circled on the reference, or chosen from the data).
 3. Morphology (4.2): each point's trajectory over the sequence regressed onto one cubic
-   B-spline (:func:`zoopraxis.still.regress`), and each snapshot warped by a thin-plate
+   B-spline (:func:`zoopraxis.refine.regress`), and each snapshot warped by a thin-plate
    spline that sends its points onto the smoothed ones; pose and morphology are one warp, so
    every snapshot is resampled once.
 4. Appearance (4.3): regions marked on the reference warped into every other snapshot and
-   blended in (:func:`zoopraxis.still.transfer`).
+   blended in (:func:`zoopraxis.refine.transfer`).
 
 All refined snapshots share one canvas in the reference's picture coordinates (shifted by
 ``origin``), as morphing needs pictures of one size.
@@ -28,6 +28,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from zoopraxis.errors import ConfigError
+from zoopraxis.extract import mask_box
+from zoopraxis.refine._appearance import region_mask, transfer
+from zoopraxis.refine._morphology import Regression, regress
+from zoopraxis.refine._pose import (
+    POSE_CHOICES,
+    apply_affine,
+    auto_stable,
+    invert_affine,
+    points_in_polygons,
+    pose_affines,
+)
 from zoopraxis.shape import (
     ShapeContextConfig,
     build_shape,
@@ -38,17 +49,6 @@ from zoopraxis.shape import (
     outline_at,
     outline_map,
     snapshot_distance,
-)
-from zoopraxis.still._appearance import region_mask, transfer
-from zoopraxis.still._morphology import Regression, regress
-from zoopraxis.still._proposals import mask_box
-from zoopraxis.still._pose import (
-    POSE_CHOICES,
-    apply_affine,
-    auto_stable,
-    invert_affine,
-    points_in_polygons,
-    pose_affines,
 )
 from zoopraxis.warp import ThinPlateSpline, frame_anchors, warp_image
 
@@ -86,7 +86,7 @@ class RefineConfig:
         The pose model. The paper's is affine, fitted on a stable region the user circles.
         ``"auto"`` takes per snapshot the richest of affine, similarity and uniform scale
         that neither stretches it more than 1.25 times in one direction than the other nor
-        turns it more than 15 degrees (:func:`zoopraxis.still.pose_affines`):
+        turns it more than 15 degrees (:func:`zoopraxis.refine.pose_affines`):
         correspondences between very different poses (a bird's wings up and down) are
         poor, and a rich model fitted to them shears or turns the snapshot.
     stable_fraction : float

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
+from zoopraxis.extract import mask_box
 from zoopraxis.io import atomic_write_bytes, to_uint8
-from zoopraxis.still._proposals import mask_box
 
 
 def encode_png(array: np.ndarray) -> bytes:
@@ -33,13 +33,13 @@ def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.nda
     box of the mask and its band (the mask's box grown by the band's outside width, 3 px;
     then by ``margin`` transparent pixels, within the picture).
 
-    The alpha is the edge matte of :func:`zoopraxis.still.edge_matte`: 1 inside, 0 outside,
+    The alpha is the edge matte of :func:`zoopraxis.extract.edge_matte`: 1 inside, 0 outside,
     soft only in a narrow band along the mask's boundary; the colours are the picture's
     inside and the estimated foreground colours in the band and beyond it, so the cut-out
     laid over another background carries none of the old one. ``mask`` is not changed.
     Conventions: ``rgb`` float in [0, 1] or uint8, ``[row, col]``; ``mask`` bool, its size.
     """
-    from zoopraxis.still._matte import edge_matte
+    from zoopraxis.extract import edge_matte
 
     matte = edge_matte(rgb, mask)
     extent = matte.band | (matte.alpha > 0)  # the mask and its band: the mask's box grown by 3 px

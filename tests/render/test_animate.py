@@ -6,8 +6,8 @@ import pytest
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.eval.metrics import mask_iou
-from zoopraxis.still._animate import Individual, PoseLibrary, feet_y, render_frame
-from zoopraxis.still._trajectory import Trajectory
+from zoopraxis.render._animate import Individual, PoseLibrary, feet_y, render_frame
+from zoopraxis.render._trajectory import Trajectory
 
 H, W = 60, 80
 

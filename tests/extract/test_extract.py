@@ -4,8 +4,8 @@ from PIL import Image
 
 from zoopraxis.cli.main import main
 from zoopraxis.errors import ConfigError
+from zoopraxis.extract import assign_strokes, extract
 from zoopraxis.io import read_mask, read_picture
-from zoopraxis.still import assign_strokes, extract
 
 
 def _scene(seed=0):
@@ -133,7 +133,7 @@ def test_every_substantial_piece_stays():
     """A post in front of the animal cuts off its legs: the pieces with at least
     ``min_piece`` of the largest piece's area stay, specks go, a foreground stroke keeps its
     piece whatever its size."""
-    from zoopraxis.still._extract import _keep_animal
+    from zoopraxis.extract._extract import _keep_animal
 
     fg = np.zeros((60, 80), bool)
     fg[5:35, 5:75] = True      # the body: 2100 px
@@ -152,7 +152,7 @@ def test_grabcut_start_is_among_the_starts(monkeypatch):
     """GrabCut's own start (OpenCV's weight per full-resolution pixel, scaled to the coarse
     grid) is one of the cuts the chooser sees, and only when asked for; the best
     ``refine_top`` of them are then compared again at full resolution."""
-    import zoopraxis.still._extract as ex
+    import zoopraxis.extract._extract as ex
 
     seen = []
     real = ex.cut_scores

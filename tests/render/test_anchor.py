@@ -10,8 +10,9 @@ from conftest import cut_out
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.io import read_mask, read_picture
-from zoopraxis.still import PoseLibrary, RefineConfig, apply_affine, invert_affine, refine_sequence
-from zoopraxis.still._anchor import AnchorTrack, find_feet, foot_tip
+from zoopraxis.refine import RefineConfig, apply_affine, invert_affine, refine_sequence
+from zoopraxis.render import PoseLibrary
+from zoopraxis.render._anchor import AnchorTrack, find_feet, foot_tip
 
 
 @pytest.fixture(scope="module")

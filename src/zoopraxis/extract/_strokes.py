@@ -20,7 +20,7 @@ from scipy import ndimage
 from skimage.graph import MCP_Geometric
 
 from zoopraxis.errors import ConfigError
-from zoopraxis.still._graphcut import gradient_magnitude
+from zoopraxis.extract._graphcut import gradient_magnitude
 
 Polyline = Sequence[tuple[float, float]]
 

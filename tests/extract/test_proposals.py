@@ -6,8 +6,8 @@ from conftest import DISCS, sky
 from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.extract import BackgroundModel, ProposalConfig, mask_box, propose_boxes
 from zoopraxis.io import read_mask, read_picture
-from zoopraxis.still import BackgroundModel, ProposalConfig, mask_box, propose_boxes
 
 def _expected(mask, pad=0.02):
     x0, y0, x1, y1 = mask_box(mask)
@@ -57,7 +57,7 @@ def test_nothing_to_propose_and_a_busy_picture(caplog):
     assert propose_boxes(plain) == []
     busy = np.full((120, 160, 3), 0.1, np.float32)
     busy[:6], busy[-6:], busy[:, :6], busy[:, -6:] = 0.9, 0.9, 0.9, 0.9
-    with caplog.at_level(logging.WARNING, logger="zoopraxis.still._proposals"):
+    with caplog.at_level(logging.WARNING, logger="zoopraxis.extract._proposals"):
         assert propose_boxes(busy) == []
     assert "not a simple background" in caplog.text
 

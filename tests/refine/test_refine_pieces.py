@@ -5,8 +5,8 @@ import numpy as np
 from conftest import cut_out
 
 from zoopraxis.io import read_mask, read_picture
+from zoopraxis.refine import RefineConfig, refine_sequence
 from zoopraxis.shape import mask_contour
-from zoopraxis.still import RefineConfig, refine_sequence
 
 
 def test_rhino_pieces_are_refined_whole(data_dir):

@@ -10,11 +10,11 @@ from PIL import Image
 from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.extract import edge_matte, trimap
 from zoopraxis.io import create_project, load_project, read_mask, read_picture
 from zoopraxis.mask_import import import_masks
+from zoopraxis.project.files import cutout_rgba, encode_png
 from zoopraxis.refinement import snapshot_crop
-from zoopraxis.still import edge_matte, trimap
-from zoopraxis.still.files import cutout_rgba, encode_png
 
 GREEN = np.array([0.30, 0.55, 0.20])
 

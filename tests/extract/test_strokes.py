@@ -1,7 +1,7 @@
 import numpy as np
 
-from zoopraxis.still._extract import _keep_animal
-from zoopraxis.still._strokes import claim_clicks, edge_cost, stroke_mask
+from zoopraxis.extract._extract import _keep_animal
+from zoopraxis.extract._strokes import claim_clicks, edge_cost, stroke_mask
 
 
 def _two_regions():
@@ -58,7 +58,7 @@ def test_a_claim_walks_only_through_the_clicks_colours():
 
 
 def test_click_cuts_move_the_boundary_only_the_clicks_way():
-    from zoopraxis.still._extract import click_cuts
+    from zoopraxis.extract._extract import click_cuts
 
     rng = np.random.default_rng(0)
     img = np.clip(rng.normal(60.0, 4.0, (80, 100, 3)), 0, 255)

@@ -8,7 +8,7 @@ from conftest import cut_out
 from zoopraxis.errors import ConfigError
 from zoopraxis.eval.metrics import mask_iou
 from zoopraxis.io import read_mask, read_picture
-from zoopraxis.still import RefineConfig, SnapshotCrop, apply_affine, refine_sequence
+from zoopraxis.refine import RefineConfig, SnapshotCrop, apply_affine, refine_sequence
 
 
 def _back_in_place(r, k, crop) -> float:

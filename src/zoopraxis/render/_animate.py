@@ -29,10 +29,9 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError
-from zoopraxis.still._anchor import AnchorTrack
-from zoopraxis.still._pose import apply_affine
-from zoopraxis.still._refine import Refined
-from zoopraxis.still._trajectory import Trajectory
+from zoopraxis.refine import Refined, apply_affine
+from zoopraxis.render._anchor import AnchorTrack
+from zoopraxis.render._trajectory import Trajectory
 from zoopraxis.warp import Morph, ThinPlateSpline, frame_anchors, grid_map, premultiply, remap
 
 
@@ -157,7 +156,7 @@ class Individual:
         own picture warped into each pose's shape, so in a herd of different colours every
         animal keeps its coat (and no cross-dissolve ghosts its legs).
     anchor : AnchorTrack or None
-        Foot anchoring (:class:`zoopraxis.still.AnchorTrack` of ``loop``): the distance along
+        Foot anchoring (:class:`zoopraxis.render.AnchorTrack` of ``loop``): the distance along
         the trajectory follows the planted feet, not ``speed`` (it stands still during the
         lead-in).
     """

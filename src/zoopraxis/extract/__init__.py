@@ -1,0 +1,23 @@
+"""Extraction of the snapshots (Xu et al. 2008, section 3: "we first interactively extract
+the snapshots using GrabCut"): colour models and graph cut, strokes, box proposals, and the
+edge mattes of the cut-outs.
+
+Conventions: pictures are RGB float32 in [0, 1] indexed ``[row, col]``; boxes and strokes
+are ``(x, y)`` pixels.
+"""
+
+from zoopraxis.extract._extract import (
+    ExtractConfig,
+    Extraction,
+    check_box,
+    extract,
+    extract_many,
+    soft_alpha,
+)
+from zoopraxis.extract._matte import Matte, edge_matte, trimap
+from zoopraxis.extract._proposals import BackgroundModel, Proposal, ProposalConfig, mask_box, propose_boxes
+from zoopraxis.extract._strokes import assign_strokes
+
+__all__ = ["BackgroundModel", "ExtractConfig", "Extraction", "Matte", "Proposal", "ProposalConfig",
+           "assign_strokes", "check_box", "edge_matte", "extract", "extract_many", "mask_box",
+           "propose_boxes", "soft_alpha", "trimap"]

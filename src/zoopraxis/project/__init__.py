@@ -1,0 +1,1 @@
+"""The project layer: a project folder in, files out."""
