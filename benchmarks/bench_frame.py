@@ -3,7 +3,7 @@
 Target (issue 5): at most 50 ms on one core. Data: the demo's herd (13 of Muybridge's gallop
 photographs composed over a painted landscape, extracted masks imported, ordered, refined;
 everything shipped in the package), every horse galloping with anchored feet along a
-wrapping track. Timed: :meth:`zoopraxis.rendering.Scene.frame` at 50 times spread over the
+wrapping track. Timed: :meth:`zoopraxis.project.render.Scene.frame` at 50 times spread over the
 clip, without and with motion blur (5 positions a horse), after one warm-up pass over the
 same times (the in-between warps of each pair of neighbours are prepared once and kept, as
 in a render). Reference: the paper's 0.76 s per morphed snapshot on a GPU, 13 of them a
@@ -30,8 +30,8 @@ TIMES = 50
 
 def run() -> dict:
     cv2.setNumThreads(1)
-    from zoopraxis.demo import run_demo
-    from zoopraxis.rendering import prepare_scene
+    from zoopraxis.project.demo import run_demo
+    from zoopraxis.project.render import prepare_scene
 
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()

@@ -139,7 +139,7 @@ def where_the_motion_says(root: Path, frames, fps: float, *, dark: int = 128) ->
     animal lies between the frame's left and right edges. Exact for frames that fall on a snapshot."""
     import cv2
 
-    from zoopraxis.rendering import prepare_scene
+    from zoopraxis.project.render import prepare_scene
 
     scene = prepare_scene(root)
     (ind,) = scene.individuals

@@ -133,7 +133,7 @@ def test_rerunning_redoes_what_changed(gallop, capsys):
 def test_refinement_reads_the_pictures(gallop, capsys):
     """The refined cut-outs take their colours from images/: a picture changed, they are
     made again (refine's fingerprint holds the pictures, not only the masks)."""
-    from zoopraxis.fingerprints import refine_inputs
+    from zoopraxis.project.fingerprints import refine_inputs
 
     save_project(replace(load_project(gallop), animation=Animation(fps=5, seconds=0.2, blur=1)))
     assert _animate(gallop, capsys) == {"extract", "order", "refine", "render"}

@@ -84,8 +84,8 @@ def test_anchored_walkers_cover_their_stride_and_pick_the_direction(gallop, caps
     from dataclasses import replace
 
     from zoopraxis.io import Animation, Motion, load_project, save_project
+    from zoopraxis.project.render import anchored_loop, played, refined_library
     from zoopraxis.render import Trajectory
-    from zoopraxis.rendering import anchored_loop, played, refined_library
 
     assert played(("a", "b", "c", "d"), True) == ("a", "d", "c", "b") and played(("a", "b"), True) == ("a", "b")
     save_project(replace(load_project(gallop), cycle="full"))  # a half cycle's ping-pong reads the same both ways
@@ -153,7 +153,7 @@ def test_marked_feet_anchor_the_walk(gallop, capsys):
     import pytest
 
     from zoopraxis.io import Animation, Motion, load_project, parse_project, read_mask, save_project
-    from zoopraxis.rendering import anchor_track, marked_feet, refined_library
+    from zoopraxis.project.render import anchor_track, marked_feet, refined_library
 
     project = replace(load_project(gallop), cycle="full")
     feet = {}

@@ -4,7 +4,7 @@ from scipy import ndimage
 
 from zoopraxis.cycle import decide_cycle, extremal_pair, fill_gaps, find_outliers
 from zoopraxis.io import read_masks_folder
-from zoopraxis.pipeline import order_masks
+from zoopraxis.project.order import order_masks
 from zoopraxis.shape import describe_masks, distance_matrix
 
 

@@ -5,7 +5,7 @@ import pytest
 
 from zoopraxis.cycle import OrderConfig, order_snapshots
 from zoopraxis.io import read_masks_folder
-from zoopraxis.pipeline import order_masks
+from zoopraxis.project.order import order_masks
 
 
 def _cyclic_in_order(frames, period):

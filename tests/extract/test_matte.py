@@ -12,9 +12,9 @@ from scipy import ndimage
 from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.extract import edge_matte, trimap
 from zoopraxis.io import create_project, load_project, read_mask, read_picture
-from zoopraxis.mask_import import import_masks
 from zoopraxis.project.files import cutout_rgba, encode_png
-from zoopraxis.refinement import snapshot_crop
+from zoopraxis.project.import_masks import import_masks
+from zoopraxis.project.refine import snapshot_crop
 
 GREEN = np.array([0.30, 0.55, 0.20])
 

@@ -98,7 +98,7 @@ def _progress(label: str):
 
 def _formats(text: str) -> list[str]:
     """``--format``: comma-separated clip formats, each one the render writes."""
-    from zoopraxis.rendering import FORMATS
+    from zoopraxis.project.render import FORMATS
 
     formats = [f.strip().lower() for f in text.split(",") if f.strip()]
     unknown = [f for f in formats if f not in FORMATS]

@@ -34,7 +34,7 @@ def order(
     Example: zoopraxis order ../shared/data/muybridge/horse_gallop --json motion.json --plot graph.png
     """
     _about(source)
-    from zoopraxis.pipeline import order_folder
+    from zoopraxis.project.order import order_folder
 
     from zoopraxis.io import is_project
 
@@ -56,8 +56,8 @@ def order(
         png = render_graph_png(result, masks)
     doc = result.to_json()
     if is_project(source):  # what it was made from, for zoopraxis animate
-        from zoopraxis.fingerprints import order_inputs
         from zoopraxis.io import load_project
+        from zoopraxis.project.fingerprints import order_inputs
 
         doc["inputs"] = order_inputs(load_project(source))
     atomic_write_json(json_out, doc)
@@ -138,7 +138,7 @@ def extract(
 
     if is_project(source):
         from zoopraxis.extract import ProposalConfig
-        from zoopraxis.pipeline import extract_project
+        from zoopraxis.project.extract import extract_project
 
         if box or fg or bg or out:
             raise typer.BadParameter(f"{source}: --box, --fg, --bg and --out are for a picture; a project keeps them in project.json")
@@ -216,7 +216,7 @@ def import_masks(
     Example: zoopraxis import-masks myherd ~/gimp-masks --image herd.jpg
     """
     _about(project)
-    from zoopraxis.mask_import import import_masks as run
+    from zoopraxis.project.import_masks import import_masks as run
 
     result = run(project, source, image=image)
     for sid in result.added:
@@ -292,8 +292,8 @@ def refine(
     Example: zoopraxis refine examples/herd
     """
     _about(project)
+    from zoopraxis.project.refine import refine_project
     from zoopraxis.refine import RefineConfig
-    from zoopraxis.refinement import refine_project
 
     config = RefineConfig(n_points=points, pose=pose.value, morphology=morphology, control_points=control_points,
                           feather=feather)
@@ -340,7 +340,7 @@ def render(
     Example: zoopraxis render examples/flock --format gif,mp4,webp --seconds 2 --rate 1.5
     """
     _about(project)
-    from zoopraxis.rendering import RenderSettings, render_project
+    from zoopraxis.project.render import RenderSettings, render_project
 
     formats = _formats(format)
     wh = None
@@ -371,7 +371,7 @@ def animate(
     Example: zoopraxis animate examples/flock
     """
     _about(project)
-    from zoopraxis.animate import animate_project
+    from zoopraxis.project.animate import animate_project
 
     formats = _formats(format)  # before any stage runs
     with _progress("rendering") as progress:
@@ -398,7 +398,7 @@ def demo(
     """
     import time
 
-    from zoopraxis.demo import run_demo
+    from zoopraxis.project.demo import run_demo
 
     if not seconds > 0:
         raise typer.BadParameter(f"--seconds: expected more than 0, got {seconds}")

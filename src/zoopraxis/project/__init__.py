@@ -1,1 +1,20 @@
-"""The project layer: a project folder in, files out."""
+"""The project layer: a project folder in, files out.
+
+Each module serves one command of ``zoopraxis`` over a project folder (``project.json``,
+``images/``, ``masks/``, ``out/``), reading what the algorithm packages (``extract``,
+``shape``, ``cycle``, ``refine``, ``warp``, ``render``) need and writing what they return:
+
+- :mod:`~zoopraxis.project.extract`: ``zoopraxis extract PROJECT`` (GrabCut on every box,
+  ``--auto`` box proposals);
+- :mod:`~zoopraxis.project.import_masks`: ``zoopraxis import-masks``;
+- :mod:`~zoopraxis.project.order`: ``zoopraxis order`` (a project or a folder of masks);
+- :mod:`~zoopraxis.project.refine`: ``zoopraxis refine``;
+- :mod:`~zoopraxis.project.render`: ``zoopraxis render``;
+- :mod:`~zoopraxis.project.animate`: ``zoopraxis animate`` (every stage that is out of date,
+  then the render);
+- :mod:`~zoopraxis.project.demo`: ``zoopraxis demo`` (the pipeline on the sample inside the
+  package);
+- beside them, :mod:`~zoopraxis.project.fingerprints` (what each stage read, so ``animate``
+  reruns only what changed) and :mod:`~zoopraxis.project.files` (masks and cut-outs
+  written, contact sheets).
+"""

@@ -6,9 +6,9 @@ import numpy as np
 from PIL import Image
 
 from zoopraxis.cli.main import main
-from zoopraxis.demo import photo_mask, sample_photos
 from zoopraxis.eval.metrics import mask_iou
 from zoopraxis.io import read_animation, read_mask, to_uint8
+from zoopraxis.project.demo import photo_mask, sample_photos
 
 
 def test_photo_masks_match_the_published_cut_outs(data_dir):
@@ -23,7 +23,7 @@ def test_photo_masks_match_the_published_cut_outs(data_dir):
 
 def test_demo_writes_the_contract_files(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)  # nothing relative to the checkout
-    from zoopraxis import demo as demo_module
+    from zoopraxis.project import demo as demo_module
 
     made = demo_module.run_demo(tmp_path / "out", seconds=1.0, fps=8.0, width=480, height=270, blur=1)
     out = tmp_path / "out"

@@ -4,14 +4,14 @@ Each stage's output records a fingerprint of what it was made from, and the stag
 again only when that changed:
 
 - extract: per snapshot, its picture, box, strokes and brush (``out/extract.json``; see
-  :func:`zoopraxis.pipeline.extract_project`);
+  :func:`zoopraxis.project.extract.extract_project`);
 - order: the masks of the snapshots that take part, the cycle type, the seed and the
   auxiliary contours (``inputs`` in ``out/motion.json``);
 - refine: the motion path, those masks and their pictures in ``images/``, the stable and
   appearance regions (``inputs`` in ``out/refined/refined.json``);
 - render: always (it is the product, and the settings are cheap to change).
 
-The fingerprints are :mod:`zoopraxis.fingerprints`; ``zoopraxis order`` and ``zoopraxis
+The fingerprints are :mod:`zoopraxis.project.fingerprints`; ``zoopraxis order`` and ``zoopraxis
 refine`` record them too.
 """
 
@@ -22,8 +22,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from zoopraxis.fingerprints import refine_inputs
 from zoopraxis.io import load_project
+from zoopraxis.project.fingerprints import refine_inputs
 
 
 @dataclass(frozen=True)
@@ -46,9 +46,9 @@ def _read(path: Path) -> dict | None:
 def animate_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings=None, progress=None) -> Animated:
     """Run the stages of a project that are out of date (extract, order, refine), then
     render. Raises what the stages raise."""
-    from zoopraxis.pipeline import extract_project
-    from zoopraxis.refinement import current_motion, refine_project
-    from zoopraxis.rendering import RenderSettings, render_project
+    from zoopraxis.project.extract import extract_project
+    from zoopraxis.project.refine import current_motion, refine_project
+    from zoopraxis.project.render import RenderSettings, render_project
 
     ran, fresh = [], []
     done = extract_project(root)

@@ -65,7 +65,7 @@ def refined_library(root: Path) -> tuple[dict, PoseLibrary]:
     folder = root / "out" / "refined"
     path = folder / "refined.json"
     if not path.is_file():
-        from zoopraxis.refinement import refine_project
+        from zoopraxis.project.refine import refine_project
 
         refine_project(root)
     try:

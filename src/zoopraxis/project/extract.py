@@ -1,6 +1,12 @@
-"""Stages chained over folders: what the command line and the demo call.
+"""``zoopraxis extract``: every snapshot of a project that has a box extracted, honouring
+its strokes, and (``--auto``) box proposals for its pictures added as new snapshots.
 
-The core functions work on arrays; this module reads the folders they need.
+Reads ``project.json`` and the pictures in ``images/``; writes ``masks/<id>.png``, the cut-outs
+``out/snapshots/<id>.png`` (:mod:`zoopraxis.project.files`) and ``out/extract.json`` (what each
+mask was made from, so an unchanged snapshot is skipped). The cut itself is
+:func:`zoopraxis.extract.extract` (Xu et al. section 3, GrabCut).
+
+Conventions: boxes are ``(x0, y0, x1, y1)`` pixels of the picture, ``x`` the column, ``y`` the row.
 """
 
 from __future__ import annotations
@@ -8,158 +14,13 @@ from __future__ import annotations
 import dataclasses
 import os
 import re
-from collections.abc import Collection, Mapping, Sequence
 from pathlib import Path
 
-import numpy as np
-
-from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
-from zoopraxis.errors import MaskError, SnapshotSetError
-from zoopraxis.io import (
-    Project,
-    SnapshotEntry,
-    is_project,
-    list_mask_files,
-    load_project,
-    read_mask,
-    read_picture,
-    save_project,
-)
+from zoopraxis.errors import MaskError
 from zoopraxis.extract import ProposalConfig, extract, propose_boxes
+from zoopraxis.io import Project, SnapshotEntry, load_project, read_picture, save_project
 from zoopraxis.io._extract_cache import extract_key, read_extract_cache, write_extract_cache
 from zoopraxis.project.files import write_extractions
-from zoopraxis.shape import (
-    DEFAULT_METRIC,
-    DEFAULT_TRIM,
-    AuxiliaryContour,
-    ShapeContextConfig,
-    describe_silhouettes,
-    distance_matrix,
-)
-
-
-def order_masks(
-    masks: Mapping[str, np.ndarray],
-    *,
-    cycle: str = "auto",
-    seed: int | None = 0,
-    n_points: int = 100,
-    rotation_invariant: bool = False,
-    auxiliary: Mapping[str, Sequence[AuxiliaryContour]] | None = None,
-    paper_schedule: bool = False,
-    metric: str = DEFAULT_METRIC,
-    fill: bool = True,
-    trim: float = DEFAULT_TRIM,
-    names: Mapping[str, str] | None = None,
-    max_border: float | None = None,
-    one_animal: bool | Collection[str] = False,
-) -> MotionCycle:
-    """Contours, shape contexts, Eq. 1 distances and the motion cycle of a set of masks.
-
-    Conventions: masks are ``bool`` arrays indexed ``[row, col]``, keyed by snapshot id.
-    A silhouette in pieces is every piece's outline; where it runs along the picture's edge
-    that run is left out, up to ``max_border`` of the outline; ``one_animal`` (all masks, or
-    these ids) accepts pieces that look like two animals (:func:`zoopraxis.shape.mask_contour`).
-    The result's ``settings["silhouettes"]`` says, per snapshot, what was done to its
-    silhouette where anything was.
-
-    Raises
-    ------
-    SnapshotSetError
-        Fewer than 3 masks, or all the same shape.
-    MaskError
-        A mask that gives no silhouette, named by its id.
-    """
-    if len(masks) < 3:
-        raise SnapshotSetError(f"expected at least 3 snapshots to order, got {len(masks)}")
-    descs, contours = describe_silhouettes(
-        masks, n_points=n_points, auxiliary=auxiliary, names=names, max_border=max_border, one_animal=one_animal,
-        config=ShapeContextConfig(rotation_invariant=rotation_invariant),
-    )
-    d = distance_matrix(list(descs.values()), metric=metric, trim=trim)
-    if d.max() <= 1e-6:  # histogram distances are O(0.1); round-off leaves ~1e-9
-        raise SnapshotSetError(
-            "all snapshots have the same shape (every distance is 0); a motion needs different poses"
-        )
-    config = OrderConfig(cycle=cycle, fill=fill, **({"schedule": PAPER_SCHEDULE} if paper_schedule else {}))
-    result = order_snapshots(d, list(descs), config=config, seed=seed)
-    shape_settings = {
-        "n_points": n_points, "metric": metric, "trim": trim,
-        "rotation_invariant": rotation_invariant,
-        "auxiliary_contours": sum(len(v) for v in (auxiliary or {}).values()),
-        "silhouettes": {sid: c.note() for sid, c in contours.items() if c.note()},
-    }
-    return dataclasses.replace(result, settings={**result.settings, **shape_settings})
-
-
-def project_masks(project: Project) -> tuple[dict[str, np.ndarray], dict[str, str]]:
-    """The masks of a project's snapshots that are not excluded, and their file names.
-
-    Raises
-    ------
-    SnapshotSetError
-        A snapshot that takes part has no mask file yet.
-    """
-    masks, names = {}, {}
-    for s in project.snapshots:
-        if s.excluded:
-            continue
-        path = project.root / s.mask
-        if not path.is_file():
-            raise SnapshotSetError(
-                f"{project.file}: snapshot {s.id!r} has no mask ({s.mask} is missing); "
-                "extract it or mark it excluded"
-            )
-        masks[s.id] = read_mask(path)
-        names[s.id] = str(path)
-    return masks, names
-
-
-def order_folder(
-    source: str | os.PathLike, *, cycle: str | None = None, seed: int | None = None, **options
-) -> tuple[MotionCycle, dict[str, np.ndarray]]:
-    """:func:`order_masks` on a project folder or a folder of mask pictures.
-
-    For a project (``project.json``), the snapshots that are not excluded take part, with
-    the project's auxiliary contours, and ``cycle`` and ``seed`` default to the project's.
-    Returns the motion cycle and the masks (for plots).
-    """
-    if is_project(source):
-        project = load_project(source)
-        masks, names = project_masks(project)
-        aux = {sid: [AuxiliaryContour(c["label"], c["xy"]) for c in items]
-               for sid, items in project.auxiliary.items() if sid in masks}
-        options.setdefault("auxiliary", aux or None)
-        if options.get("one_animal") is not True:  # the snapshots flagged in project.json
-            options["one_animal"] = {s.id for s in project.snapshots if s.one_animal}
-        if options.get("max_border") is None:
-            options["max_border"] = project.max_border
-        result = order_masks(masks, names=names, cycle=cycle or project.cycle,
-                             seed=project.seed if seed is None else seed, **options)
-        return result, masks
-    cycle = cycle or "auto"
-    seed = 0 if seed is None else seed
-    paths = list_mask_files(source)
-    masks = {sid: read_mask(p) for sid, p in paths.items()}
-    result = order_masks(masks, names={k: str(p) for k, p in paths.items()}, cycle=cycle, seed=seed,
-                         **options)
-    return result, masks
-
-
-def project_motion(root: str | os.PathLike) -> dict:
-    """The ``motion.json`` document of a project: :func:`order_folder`'s cycle, or, with
-    exactly two snapshots taking part, the only motion there is (``"trivial": true``): a
-    half cycle from one to the other and back (a herd photo may have just two animals that
-    nothing hides)."""
-    project = load_project(root)
-    usable = [s.id for s in project.snapshots if not s.excluded]
-    if len(usable) == 2:
-        a, b = usable
-        return {"cycle": "half", "order": [a, b], "outliers": [], "extremes": [a, b], "trivial": True,
-                "snapshots": [a, b], "tree": {}, "seed": project.seed, "filled": [],
-                "sequences": {a: {"lead_in": [], "loop": [a, b]}, b: {"lead_in": [], "loop": [b, a]}}}
-    result, _ = order_folder(root)
-    return result.to_json()
 
 
 def _box_iou(a, b) -> float:

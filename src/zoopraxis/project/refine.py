@@ -24,9 +24,9 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.extract import edge_matte, mask_box
-from zoopraxis.fingerprints import order_inputs, refine_inputs
 from zoopraxis.io import Project, atomic_write_bytes, atomic_write_json, load_project, read_mask, read_picture, to_uint8
 from zoopraxis.project.files import encode_png
+from zoopraxis.project.fingerprints import order_inputs, refine_inputs
 from zoopraxis.refine import RefineConfig, Refined, SnapshotCrop, refine_sequence
 
 REFINED = Path("out") / "refined"
@@ -94,7 +94,7 @@ def current_motion(project: Project) -> tuple[dict, bool]:
     InputFileError
         A ``motion.json`` that is not one.
     """
-    from zoopraxis.pipeline import project_motion
+    from zoopraxis.project.order import project_motion
 
     path = project.root / "out" / "motion.json"
     usable = {s.id for s in project.snapshots if not s.excluded}

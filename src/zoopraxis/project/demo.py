@@ -191,13 +191,13 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
 
     The clip loops seamlessly: every horse makes a whole number of strides and laps of its
     wrapping track in ``seconds`` (:func:`_gallops` picks each horse's rate)."""
-    from zoopraxis.fingerprints import order_inputs
     from zoopraxis.io import create_project, load_project, save_project
-    from zoopraxis.mask_import import import_masks
-    from zoopraxis.pipeline import order_folder
     from zoopraxis.project.files import encode_png
-    from zoopraxis.refinement import refine_project
-    from zoopraxis.rendering import render_project
+    from zoopraxis.project.fingerprints import order_inputs
+    from zoopraxis.project.import_masks import import_masks
+    from zoopraxis.project.order import order_folder
+    from zoopraxis.project.refine import refine_project
+    from zoopraxis.project.render import render_project
     from zoopraxis.viz import render_graph_png
 
     out = Path(out)
@@ -247,8 +247,8 @@ def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) ->
     holds ``c`` whole strides and the track is ``c / k`` strides long for ``k`` laps, so the
     clip loops; of the ``(c, k)`` that keep the wrap out of sight, the one whose rate
     ``c / seconds`` is nearest :data:`GALLOP_RATE`."""
+    from zoopraxis.project.render import anchored_loop, refined_library
     from zoopraxis.render import Trajectory
-    from zoopraxis.rendering import anchored_loop, refined_library
 
     doc, library = refined_library(root)
     motion = json.loads((root / "out" / "motion.json").read_text(encoding="utf-8"))
