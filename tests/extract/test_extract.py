@@ -69,6 +69,23 @@ def test_real_davis_frames(data_dir):
         assert (extract(rgb, box).mask == first).all()  # deterministic
 
 
+def test_full_resolution_cut_on_real_frames(data_dir):
+    """The box-only cut again over the whole box at full resolution (``full_iterations``)
+    keeps what the 240-pixel coarse copy has no pixels for: on DAVIS bear 00000 (a tuned
+    sequence) and rhino 00030 (held out), the eval protocol's box, it gains over the band
+    refinement alone (measured: bear 0.655 -> 0.813, rhino 0.611 -> 0.727)."""
+    from zoopraxis.eval.extract import padded_box
+    from zoopraxis.extract._extract import ExtractConfig
+
+    for seq, frame in (("bear", "00000"), ("rhino", "00030")):
+        gt = read_mask(data_dir / "davis" / seq / "masks" / f"{frame}.png")
+        rgb = read_picture(data_dir / "davis" / seq / "frames" / f"{frame}.jpg").rgb
+        box = padded_box(gt)
+        full = _iou(extract(rgb, box).mask, gt)
+        band = _iou(extract(rgb, box, config=ExtractConfig(full_iterations=0)).mask, gt)
+        assert full > band + 0.05 and full > 0.7, (seq, full, band)
+
+
 def test_cli_extract(tmp_path, capsys):
     rgb, disc = _scene()
     Image.fromarray((rgb * 255).astype(np.uint8)).save(tmp_path / "pic.png")
@@ -158,7 +175,7 @@ def test_grabcut_start_is_among_the_starts(monkeypatch):
     real = ex.cut_scores
 
     def spy(img, inside, runs, min_fill=0.1):
-        seen.append((len(runs), img.shape[:2]))
+        seen.append(len(runs))
         return real(img, inside, runs, min_fill)
 
     monkeypatch.setattr(ex, "cut_scores", spy)
@@ -166,4 +183,4 @@ def test_grabcut_start_is_among_the_starts(monkeypatch):
     config = ex.ExtractConfig()
     assert _iou(extract(rgb, (62, 32, 158, 128), config=config).mask, disc) > 0.95
     extract(rgb, (62, 32, 158, 128), config=ex.ExtractConfig(grabcut_start=False, refine_top=1))
-    assert [n for n, _ in seen] == [len(config.starts) + 1, config.refine_top, len(config.starts)]
+    assert seen == [len(config.starts) + 1, config.refine_top, len(config.starts)]

@@ -63,6 +63,10 @@ from zoopraxis.io import to_uint8
 #: other four (blackswan, flamingo, mallard-fly, rhino) are held out and reported apart by
 #: ``zoopraxis eval extract``.
 TUNED_ON = ("bear", "camel", "elephant", "goat")
+#: The version of the extraction algorithm, part of the key of ``out/extract.json`` with the
+#: settings: raised when the same :class:`ExtractConfig` makes other masks than before
+#: (2: the box-only result cut again at full resolution).
+EXTRACT_VERSION = 2
 #: GrabCut's own settings (``cv2.grabCut``): pairwise weight gamma per full-resolution pixel,
 #: colour-model fits and cuts, Gaussians of the foreground and the background models.
 GRABCUT_SMOOTHNESS = 50.0
@@ -379,6 +383,17 @@ def _band_refine(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_b
     return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
 
 
+def _full_cut(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray,
+              iterations: int) -> np.ndarray:
+    """GrabCut over the whole of ``crop`` from the labels ``fg`` (its colour models from them),
+    the fixed labels kept."""
+    lab = np.where(fg, cv2.GC_PR_FGD, cv2.GC_PR_BGD).astype(np.uint8)
+    lab[fixed_bg] = cv2.GC_BGD
+    lab[fixed_fg] = cv2.GC_FGD
+    lab = _grabcut(crop, lab, iterations)
+    return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+
+
 def _box_only(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outside: np.ndarray, runs: Sequence[Cut],
               config: ExtractConfig) -> tuple[int, np.ndarray]:
     """The box-only result: the start it came from and its full-resolution mask.
@@ -402,10 +417,7 @@ def _box_only(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outside: 
         if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
             fg = _band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
         if config.full_iterations and fg.any():
-            lab = np.where(fg, cv2.GC_PR_FGD, cv2.GC_PR_BGD).astype(np.uint8)
-            lab[outside] = cv2.GC_BGD
-            lab = _grabcut(crop, lab, config.full_iterations)
-            fg = (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+            fg = _full_cut(crop, fg, none, outside, config.full_iterations)
         full.append(_keep_animal(fg, none, none, least=config.min_piece))
     best = choose_cut(crop, ~outside, full, config.min_fill) if len(full) > 1 else 0
     return top[best], full[best]
