@@ -1,10 +1,16 @@
 """``out/extract.json``: which mask in ``masks/`` was made from which snapshot settings.
 
 ``{snapshot id: key}``, the key a hash of the snapshot's picture (name, size, modification
-time), box, strokes and brush. ``zoopraxis extract PROJECT`` leaves a snapshot whose key is
-unchanged and whose mask exists alone, so a mask made by extraction, imported from elsewhere
-(``zoopraxis import-masks``) or edited by hand stays until its box or strokes change. A
-missing or unreadable file means nothing is known to be up to date.
+time), box, strokes and brush, and for a mask made by extraction also of the extraction's
+settings (every setting that changes a mask, and the version of the algorithm). A mask
+imported from elsewhere (``zoopraxis import-masks``) is recorded under a key without them,
+marked ``import:``. ``zoopraxis extract PROJECT`` leaves a snapshot alone whose mask exists
+and whose key is either its extraction key (made with today's settings) or its import key,
+so an imported or hand-edited mask stays until its box or strokes change, and an extracted
+one is made again when the extraction improves. A key written before the settings were part
+of it (no ``import:`` mark, no settings) counts as an import: such a mask is kept until its
+box or strokes change or ``--force`` (it may have been imported). A missing or unreadable
+file means nothing is known to be up to date.
 """
 
 from __future__ import annotations
@@ -21,23 +27,40 @@ from zoopraxis.io._project import Project, SnapshotEntry
 EXTRACT_CACHE = "out/extract.json"
 
 
-def extract_key(project: Project, snapshot: SnapshotEntry) -> str:
-    """The key of a snapshot's extraction settings.
+def extract_key(project: Project, snapshot: SnapshotEntry, settings=None) -> str:
+    """The key of a snapshot's extraction: its picture, box, strokes and brush, and
+    ``settings`` (JSON-able: the extraction's settings and version) when given.
 
-    Raises
-    ------
-    InputFileError
-        The snapshot's picture is missing from ``images/``.
+    Without ``settings`` this is the key of the snapshot alone, what :func:`import_key`
+    marks. Raises :class:`InputFileError` when the snapshot's picture is missing from
+    ``images/``.
     """
     picture = project.root / "images" / snapshot.image
     try:
         stat = picture.stat()
     except FileNotFoundError:
         raise InputFileError(f"{project.file}: snapshot {snapshot.id!r}: its picture {picture} is missing") from None
-    return hashlib.sha256(json.dumps(
-        [snapshot.image, stat.st_size, stat.st_mtime_ns, snapshot.box, snapshot.fg, snapshot.bg,
-         snapshot.brush], sort_keys=True,
-    ).encode()).hexdigest()
+    fields = [snapshot.image, stat.st_size, stat.st_mtime_ns, snapshot.box, snapshot.fg, snapshot.bg, snapshot.brush]
+    if settings is not None:
+        fields.append(settings)
+    return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
+
+
+def import_key(project: Project, snapshot: SnapshotEntry) -> str:
+    """The key recorded for an imported mask: ``import:`` and the snapshot's own key."""
+    return "import:" + extract_key(project, snapshot)
+
+
+def up_to_date(recorded: str | None, project: Project, snapshot: SnapshotEntry, settings) -> bool:
+    """Whether the recorded key says the snapshot's mask is current: made with these
+    ``settings`` from its box and strokes, or imported (or recorded before settings were
+    keyed) for the same box and strokes."""
+    if recorded is None:
+        return False
+    if recorded == extract_key(project, snapshot, settings):
+        return True
+    own = extract_key(project, snapshot)
+    return recorded in (own, "import:" + own)
 
 
 def read_extract_cache(project: Project) -> dict[str, str]:

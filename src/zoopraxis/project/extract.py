@@ -17,9 +17,10 @@ import re
 from pathlib import Path
 
 from zoopraxis.errors import MaskError
-from zoopraxis.extract import ProposalConfig, extract, propose_boxes
+from zoopraxis.extract import ExtractConfig, ProposalConfig, extract, propose_boxes
+from zoopraxis.extract._extract import EXTRACT_VERSION
 from zoopraxis.io import Project, SnapshotEntry, load_project, read_picture, save_project
-from zoopraxis.io._extract_cache import extract_key, read_extract_cache, write_extract_cache
+from zoopraxis.io._extract_cache import extract_key, read_extract_cache, up_to_date, write_extract_cache
 from zoopraxis.project.files import write_extractions
 
 
@@ -131,6 +132,12 @@ class ProjectExtraction:
     rejected: tuple[str, ...] = ()
 
 
+def extraction_settings(config: ExtractConfig = ExtractConfig()) -> dict:
+    """What besides a snapshot's own box and strokes decides its mask: the algorithm's
+    version and every setting of ``config`` (part of the key in ``out/extract.json``)."""
+    return {"version": EXTRACT_VERSION, "config": dataclasses.asdict(config)}
+
+
 def extract_project(
     root: str | os.PathLike, *, force: bool = False, propose: ProposalConfig | None = None
 ) -> ProjectExtraction:
@@ -151,15 +158,16 @@ def extract_project(
         project = proposals.project
     new = {s.id for s in proposals.added} if proposals else set()
     cache = read_extract_cache(project)
+    settings = extraction_settings()
     done, skipped, keys, rejected = {}, [], {}, []
     for s in project.snapshots:
         if s.box is None:
             continue
-        key = extract_key(project, s)
-        if not force and cache.get(s.id) == key and (project.root / s.mask).is_file():
-            keys[s.id] = key
+        if not force and up_to_date(cache.get(s.id), project, s, settings) and (project.root / s.mask).is_file():
+            keys[s.id] = cache[s.id]
             skipped.append(s.id)
             continue
+        key = extract_key(project, s, settings)
         if s.image not in pictures:
             pictures[s.image] = read_picture(project.root / "images" / s.image).rgb
         try:

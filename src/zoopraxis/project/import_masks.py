@@ -21,7 +21,7 @@ import numpy as np
 from zoopraxis.errors import ConfigError, InputFileError, MaskError
 from zoopraxis.extract import Extraction, mask_box
 from zoopraxis.io import SnapshotEntry, list_mask_files, load_project, read_mask, read_picture, save_project
-from zoopraxis.io._extract_cache import extract_key, read_extract_cache, write_extract_cache
+from zoopraxis.io._extract_cache import import_key, read_extract_cache, write_extract_cache
 from zoopraxis.io._project import _ID
 from zoopraxis.project.files import write_extractions
 
@@ -143,7 +143,7 @@ def import_masks(
     updated = project.with_snapshots(snapshots)
     keys = read_extract_cache(project)
     for sid in files:
-        keys[sid] = extract_key(updated, updated.snapshot(sid))
+        keys[sid] = import_key(updated, updated.snapshot(sid))
     if updated != project:
         save_project(updated)
     write_extractions(project.root / "masks", project.root / "out" / "snapshots",
