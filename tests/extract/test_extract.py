@@ -86,6 +86,23 @@ def test_full_resolution_cut_on_real_frames(data_dir):
         assert full > band + 0.05 and full > 0.7, (seq, full, band)
 
 
+def test_background_clicks_never_empty_the_cut(data_dir):
+    """Three background clicks on DAVIS rhino 00010 (the protocol's first three) made the
+    strokes' coarse re-cut collapse to nothing (the contrast term's pull to a short outline
+    wins on a grey animal on grey ground) and the extraction was refused as empty; a collapse
+    is now passed over and the clicks edit the box-only result (measured IoU 0.749 from the
+    box, 0.810 after the three clicks)."""
+    from zoopraxis.eval.extract import padded_box
+
+    gt = read_mask(data_dir / "davis" / "rhino" / "masks" / "00010.png")
+    rgb = read_picture(data_dir / "davis" / "rhino" / "frames" / "00010.jpg").rgb
+    box = padded_box(gt)
+    bg = [[(139.0, 179.0)], [(341.0, 168.0)], [(275.0, 180.0)]]
+    cut = extract(rgb, box, bg=bg).mask
+    assert _iou(cut, gt) > 0.75
+    assert not any(cut[int(y), int(x)] for ((x, y),) in bg)
+
+
 def test_cli_extract(tmp_path, capsys):
     rgb, disc = _scene()
     Image.fromarray((rgb * 255).astype(np.uint8)).save(tmp_path / "pic.png")

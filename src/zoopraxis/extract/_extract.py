@@ -18,7 +18,10 @@ then at full resolution. Beyond GrabCut:
 - strokes edit the box-only result instead of restarting: the models start from it, and a
   single click claims the region around it that the box-only result got wrong, up to the
   picture's edges and only through colours like the click's own
-  (:func:`zoopraxis.extract._strokes.claim_clicks`), so one click fixes a blob;
+  (:func:`zoopraxis.extract._strokes.claim_clicks`), so one click fixes a blob; a re-cut
+  that collapses (less than ``min_fill`` of the box, or half the box-only result) is passed
+  over as the box-only starts' collapses are, and the strokes and claims then edit the
+  box-only result directly;
 - after that cut, each click gets a cut of its own at full resolution in a window around it
   (half-size ``local_reach`` times the click's distance to the box-only boundary, at least
   ``local_min`` = 60 pixels: a click near that boundary still sees the whole limb), with
@@ -526,8 +529,13 @@ def extract(
                                 img=small, tol=config.click_colour)
         coarse_fg |= claim_fg
         coarse_bg = (coarse_bg | claim_bg) & ~coarse_fg
-        base = colour_cut(small, inside, coarse_fg, coarse_bg, iterations=config.stroke_iterations,
-                          init=base, smoothness=smoothness, components=config.components).mask
+        recut = colour_cut(small, inside, coarse_fg, coarse_bg, iterations=config.stroke_iterations,
+                           init=base, smoothness=smoothness, components=config.components).mask
+        # a collapse (the contrast term's pull to a short outline wins on a low-contrast animal:
+        # DAVIS rhino 00010 after three background clicks) is passed over, as the box-only
+        # starts' are: the strokes and claims then edit the box-only result directly
+        fill = min(config.min_fill * inside.sum(), 0.5 * base.sum())
+        base = recut if recut.sum() >= fill else (base | coarse_fg) & ~coarse_bg
         fixed_fg |= _to_grid(coarse_fg, (ch, cw), nearest=True)
         fixed_bg |= _to_grid(coarse_bg, (ch, cw), nearest=True)
         fixed_bg &= ~fixed_fg
