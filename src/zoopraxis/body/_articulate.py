@@ -26,6 +26,7 @@ from zoopraxis.body._skeleton import (
 )
 from zoopraxis.body._skeleton_graph import _arc, _edge_xy, _farthest, _trace, rc_to_xy
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.io import check_mask
 
 
 @dataclass(frozen=True, eq=False)
@@ -291,9 +292,7 @@ def heading_point(masks: Sequence[np.ndarray], *, min_shift: float = 1.0, name: 
         raise MaskError(f"{name}: expected 2-D masks of one size, got {first.shape} and {last.shape}")
     cents = []
     for i, m in ((0, first), (len(masks) - 1, last)):
-        rc = np.argwhere(m.astype(bool))
-        if not len(rc):
-            raise MaskError(f"{name}[{i}]: the mask is empty (no pixel is set)")
+        rc = np.argwhere(check_mask(m.astype(bool), name=f"{name}[{i}]"))
         cents.append(rc_to_xy(rc).mean(axis=0))
     shift = cents[1] - cents[0]
     norm = float(np.linalg.norm(shift))

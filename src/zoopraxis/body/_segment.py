@@ -21,6 +21,7 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.io import check_mask
 
 log = logging.getLogger(__name__)
 
@@ -215,9 +216,7 @@ def _clean(mask, open_radius, close_radius, min_area, name) -> tuple[np.ndarray,
     for key, value in (("open_radius", open_radius), ("close_radius", close_radius)):
         if int(value) != value or value < 0:
             raise ConfigError(f"{key}: expected a whole number >= 0, got {value!r}")
-    u = m.astype(np.uint8)
-    if not u.any():
-        raise MaskError(f"{name}: the mask is empty (no pixel is set)")
+    u = check_mask(m.astype(np.uint8), name=name)
     if open_radius:
         u = cv2.morphologyEx(u, cv2.MORPH_OPEN, _disk(int(open_radius)))
     if close_radius:

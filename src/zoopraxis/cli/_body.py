@@ -59,9 +59,9 @@ def model3d(
     _about(image)
     from zoopraxis.body import articulate, skeleton, subtract_background
     from zoopraxis.body._mesh import body_mesh
-    from zoopraxis.errors import ConfigError, MaskError
+    from zoopraxis.errors import ConfigError
     from zoopraxis.export import model_suffix, write_model
-    from zoopraxis.io import read_mask, read_picture
+    from zoopraxis.io import check_mask, read_mask, read_picture
 
     model_suffix(out)
     if (background is None) == (mask is None):
@@ -72,12 +72,7 @@ def model3d(
         bg = read_picture(background)
         silhouette = subtract_background(picture.rgb, bg.rgb, name=str(image)).mask
     else:
-        silhouette = read_mask(mask)
-        if silhouette.shape != picture.shape:
-            raise ConfigError(f"--mask: {mask} is {silhouette.shape[1]}x{silhouette.shape[0]} but {image} is "
-                              f"{picture.shape[1]}x{picture.shape[0]} (W x H); give the mask of that picture")
-        if not silhouette.any():
-            raise MaskError(f"--mask: {mask} is empty (no pixel is set)")
+        silhouette = check_mask(read_mask(mask), picture.shape, name=f"--mask: {mask}", picture=str(image))
     find = articulate if parts else skeleton
     body = find(silhouette, points=points, head=where, axis=axis, name=str(mask or image))
     mesh = body_mesh(body, eccentricity=eccentricity, ring_points=rings, scale=scale, name=image.stem)

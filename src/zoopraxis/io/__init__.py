@@ -24,6 +24,7 @@ from zoopraxis.io._project import (
 )
 from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, read_picture, to_uint8
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
+from zoopraxis.io._masks import check_mask
 
 __all__ = [
     "ANIMATION_FORMATS",
@@ -41,6 +42,7 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_json",
     "atomic_write_text",
+    "check_mask",
     "create_project",
     "decode_picture",
     "is_project",

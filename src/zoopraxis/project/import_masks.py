@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from zoopraxis.errors import ConfigError, InputFileError, MaskError
+from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.extract import Extraction, mask_box
-from zoopraxis.io import SnapshotEntry, list_mask_files, load_project, read_mask, read_picture, save_project
+from zoopraxis.io import SnapshotEntry, check_mask, list_mask_files, load_project, read_mask, read_picture, save_project
 from zoopraxis.io._extract_cache import import_key, read_extract_cache, write_extract_cache
 from zoopraxis.io._project import _ID
 from zoopraxis.project.files import write_extractions
@@ -84,10 +84,9 @@ def import_masks(
     ConfigError
         ``image`` is not one of the project's pictures, or it is needed and missing.
     InputFileError
-        A mask that cannot be read, whose name is not a valid snapshot id, or whose size is
-        not its picture's (named with both sizes).
+        A mask that cannot be read, or whose name is not a valid snapshot id.
     MaskError
-        An empty mask (named).
+        An empty mask, or one whose size is not its picture's (named with both sizes).
     """
     project = load_project(root)
     if image is not None and image not in project.images:
@@ -121,14 +120,7 @@ def import_masks(
         if picture not in pictures:
             pictures[picture] = read_picture(project.root / "images" / picture).rgb
         rows, cols = pictures[picture].shape[:2]
-        mask = read_mask(path)
-        if mask.shape != (rows, cols):
-            raise InputFileError(
-                f"{path}: the mask is {mask.shape[1]}x{mask.shape[0]} but its picture {picture} "
-                f"is {cols}x{rows}; a mask must have its picture's size"
-            )
-        if not mask.any():
-            raise MaskError(f"{path}: the mask is empty (no pixel above 127 or opaque)")
+        mask = check_mask(read_mask(path), (rows, cols), name=str(path), picture=f"its picture {picture}")
         box = _box_of(mask, (rows, cols))
         if sid in existing:
             s = existing[sid]

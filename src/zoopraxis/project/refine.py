@@ -24,7 +24,7 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.extract import edge_matte, mask_box
-from zoopraxis.io import Project, atomic_write_bytes, atomic_write_json, load_project, read_mask, read_picture, to_uint8
+from zoopraxis.io import Project, atomic_write_bytes, check_mask, atomic_write_json, load_project, read_mask, read_picture, to_uint8
 from zoopraxis.project.files import encode_png
 from zoopraxis.project.fingerprints import order_inputs, refine_inputs
 from zoopraxis.refine import RefineConfig, Refined, SnapshotCrop, refine_sequence
@@ -70,12 +70,7 @@ def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
     if entry.image not in pictures:
         pictures[entry.image] = read_picture(project.root / "images" / entry.image).rgb
     rgb = pictures[entry.image]
-    mask = read_mask(mask_path)
-    if mask.shape != rgb.shape[:2]:
-        raise InputFileError(f"{mask_path}: mask is {mask.shape[1]}x{mask.shape[0]} but {entry.image} is "
-                             f"{rgb.shape[1]}x{rgb.shape[0]}")
-    if not mask.any():
-        raise InputFileError(f"{mask_path}: snapshot {sid!r} has an empty mask")
+    mask = check_mask(read_mask(mask_path), rgb.shape, name=f"{mask_path} (snapshot {sid!r})", picture=entry.image)
     x0, y0, x1, y1 = mask_box(mask)
     h, w = mask.shape
     x0, y0 = max(0, x0 - CROP_MARGIN), max(0, y0 - CROP_MARGIN)
@@ -179,7 +174,9 @@ def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConf
     Raises
     ------
     InputFileError
-        A broken project, a missing or empty mask, a mask of the wrong size.
+        A broken project, a missing mask.
+    MaskError
+        An empty mask, a mask of the wrong size.
     ConfigError
         Regions marked on a snapshot that is not on the path, a stable region holding too
         few outline points, a pose fit that distorts a snapshot.
