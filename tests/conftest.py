@@ -99,8 +99,7 @@ GALLOP_FRAMES = ["00000", "00002", "00004", "00006", "00008", "00010"]
 def gallop(data_dir, tmp_path):
     """A project of six Muybridge gallop frames, one a picture, with their masks."""
     from zoopraxis.extract import mask_box
-    from zoopraxis.io import SnapshotEntry, atomic_write_bytes, create_project, read_mask, save_project
-    from zoopraxis.project.files import encode_png
+    from zoopraxis.io import SnapshotEntry, atomic_write_bytes, create_project, encode_png, read_mask, save_project
 
     d = data_dir / "muybridge" / "horse_gallop"
     p = create_project(tmp_path / "gallop", [d / "frames" / f"{f}.png" for f in GALLOP_FRAMES])

@@ -8,8 +8,7 @@ from conftest import where_the_motion_says
 from PIL import Image
 
 from zoopraxis.cli.main import main
-from zoopraxis.io import Animation, Region, atomic_write_bytes, load_project, read_animation, read_mask, save_project
-from zoopraxis.project.files import encode_png
+from zoopraxis.io import Animation, Region, atomic_write_bytes, encode_png, load_project, read_animation, read_mask, save_project
 
 
 def _ran(out: str) -> set[str]:

@@ -11,8 +11,8 @@ from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.extract import edge_matte, trimap
-from zoopraxis.io import create_project, load_project, read_mask, read_picture
-from zoopraxis.project.files import cutout_rgba, encode_png
+from zoopraxis.io import create_project, encode_png, load_project, read_mask, read_picture
+from zoopraxis.project.files import cutout_rgba
 from zoopraxis.project.import_masks import import_masks
 from zoopraxis.project.refine import snapshot_crop
 

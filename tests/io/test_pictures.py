@@ -3,7 +3,7 @@ import pytest
 from PIL import Image
 
 from zoopraxis.errors import InputFileError
-from zoopraxis.io import read_picture
+from zoopraxis.io import encode_png, read_mask, read_picture
 
 
 def _gradient(h=20, w=30):
@@ -78,3 +78,18 @@ def test_refusals_name_the_file(tmp_path):
 def test_real_photo(data_dir):
     pic = read_picture(data_dir / "groups" / "darknet_horses.jpg")
     assert pic.shape == (512, 773) and 0.05 < pic.rgb.mean() < 0.95
+
+
+def test_encode_png_masks_one_bit_and_pictures_as_they_are(tmp_path):
+    import io
+
+    mask = np.zeros((20, 30), bool)
+    mask[3:9, 4:17] = True
+    (tmp_path / "m.png").write_bytes(encode_png(mask[:, ::-1]))  # not contiguous: the same
+    with Image.open(tmp_path / "m.png") as im:
+        assert im.mode == "1"
+    assert (read_mask(tmp_path / "m.png") == mask[:, ::-1]).all()
+    rgba = np.dstack([_gradient(), np.full((20, 30), 128, np.uint8)])
+    for pic in (rgba, rgba[..., :3], rgba[..., 0]):
+        with Image.open(io.BytesIO(encode_png(pic))) as im:
+            assert (np.asarray(im) == pic).all()

@@ -10,8 +10,7 @@ from PIL import Image
 
 from zoopraxis.cli.main import main
 from zoopraxis.errors import InputFileError
-from zoopraxis.io import SnapshotEntry, create_project, load_project, save_project
-from zoopraxis.project.files import encode_png
+from zoopraxis.io import SnapshotEntry, create_project, encode_png, load_project, save_project
 
 
 @pytest.fixture

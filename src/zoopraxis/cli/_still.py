@@ -133,8 +133,8 @@ def extract(
     Example: zoopraxis extract myflock --auto --sheet sheet.png
     """
     _about(source)
-    from zoopraxis.io import atomic_write_bytes, is_project
-    from zoopraxis.project.files import contact_sheet, encode_png
+    from zoopraxis.io import atomic_write_bytes, encode_png, is_project
+    from zoopraxis.project.files import contact_sheet
 
     if is_project(source):
         from zoopraxis.extract import ProposalConfig
@@ -241,8 +241,7 @@ def morph(
 
     Example: zoopraxis morph herd-out/snapshots/a.png herd-out/snapshots/b.png --frames 6 --out morph
     """
-    from zoopraxis.io import atomic_write_bytes, read_picture
-    from zoopraxis.project.files import encode_png
+    from zoopraxis.io import atomic_write_bytes, encode_png, read_picture
     from zoopraxis.warp import morph as morph_frames
 
     if frames < 1:

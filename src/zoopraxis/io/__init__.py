@@ -22,7 +22,7 @@ from zoopraxis.io._project import (
     parse_project,
     save_project,
 )
-from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, read_picture, to_uint8
+from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, encode_png, read_picture, to_uint8
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
 from zoopraxis.io._masks import check_mask
 
@@ -45,6 +45,7 @@ __all__ = [
     "check_mask",
     "create_project",
     "decode_picture",
+    "encode_png",
     "is_project",
     "list_mask_files",
     "load_project",

@@ -69,6 +69,7 @@ from zoopraxis.io._atomic import (
     atomic_write_bytes,
     encode_json,
 )
+from zoopraxis.io._pictures import encode_png
 
 logger = logging.getLogger(__name__)
 
@@ -363,13 +364,6 @@ def encode_apng(frames: list[np.ndarray], *, fps: float, loop: bool = True) -> b
         blend=0,  # APNG_BLEND_OP_SOURCE: each frame replaces its region, alpha included
         default_image=False,
     )
-    return buf.getvalue()
-
-
-def encode_png(frame: np.ndarray) -> bytes:
-    """Encode one frame as a PNG."""
-    buf = BytesIO()
-    Image.fromarray(np.ascontiguousarray(frame)).save(buf, format="PNG")
     return buf.getvalue()
 
 

@@ -1,4 +1,5 @@
-"""Reading input pictures: any common format and mode, normalised to RGB in [0, 1].
+"""Reading input pictures: any common format and mode, normalised to RGB in [0, 1]; and the
+one PNG encoder of the package (:func:`encode_png`).
 
 Conventions: images are indexed ``[row, col]``; colour is RGB float32 in [0, 1]; alpha, when
 the picture has one, is a separate float32 ``(H, W)`` array in [0, 1]. EXIF orientation is
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from io import BytesIO
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +54,34 @@ class Picture:
 def to_uint8(unit: np.ndarray) -> np.ndarray:
     """Values in [0, 1] to ``uint8`` 0-255, rounded and saturated."""
     return np.clip(np.round(np.asarray(unit) * 255.0), 0, 255).astype(np.uint8)
+
+
+def encode_png(array: np.ndarray) -> bytes:
+    """PNG bytes of a mask or a picture.
+
+    Parameters
+    ----------
+    array : (H, W) bool, or (H, W), (H, W, 3) or (H, W, 4) uint8
+        A ``bool`` mask is written 1-bit; any other array as ``uint8`` grey, RGB or RGBA
+        (other dtypes are cast to ``uint8`` as NumPy casts them: convert first with
+        :func:`to_uint8`).
+
+    Returns
+    -------
+    bytes
+        The PNG file's contents.
+
+    Examples
+    --------
+    >>> encode_png(np.zeros((2, 3), bool))[:8]
+    b'\\x89PNG\\r\\n\\x1a\\n'
+    """
+    a = np.asarray(array)
+    if a.dtype != bool:
+        a = np.asarray(a, dtype=np.uint8)
+    buf = BytesIO()
+    Image.fromarray(np.ascontiguousarray(a)).save(buf, format="PNG")
+    return buf.getvalue()
 
 
 def _to_unit(a: np.ndarray) -> np.ndarray:

@@ -191,8 +191,7 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
 
     The clip loops seamlessly: every horse makes a whole number of strides and laps of its
     wrapping track in ``seconds`` (:func:`_gallops` picks each horse's rate)."""
-    from zoopraxis.io import create_project, load_project, save_project
-    from zoopraxis.project.files import encode_png
+    from zoopraxis.io import create_project, encode_png, load_project, save_project
     from zoopraxis.project.fingerprints import order_inputs
     from zoopraxis.project.import_masks import import_masks
     from zoopraxis.project.order import order_folder

@@ -7,7 +7,6 @@ half-written file.
 
 from __future__ import annotations
 
-import io
 import os
 from pathlib import Path
 
@@ -15,17 +14,7 @@ import numpy as np
 from PIL import Image, ImageDraw
 
 from zoopraxis.extract import mask_box
-from zoopraxis.io import atomic_write_bytes, to_uint8
-
-
-def encode_png(array: np.ndarray) -> bytes:
-    """PNG bytes of a bool mask (1-bit) or a uint8 grey / RGB / RGBA array."""
-    buf = io.BytesIO()
-    if array.dtype == bool:
-        Image.fromarray(array).save(buf, format="PNG")
-    else:
-        Image.fromarray(np.asarray(array, dtype=np.uint8)).save(buf, format="PNG")
-    return buf.getvalue()
+from zoopraxis.io import atomic_write_bytes, encode_png, to_uint8
 
 
 def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.ndarray:

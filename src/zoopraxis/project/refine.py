@@ -24,8 +24,8 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.extract import edge_matte, mask_box
-from zoopraxis.io import Project, atomic_write_bytes, check_mask, atomic_write_json, load_project, read_mask, read_picture, to_uint8
-from zoopraxis.project.files import encode_png
+from zoopraxis.io import (Project, atomic_write_bytes, atomic_write_json, check_mask, encode_png, load_project, read_mask,
+                          read_picture, to_uint8)
 from zoopraxis.project.fingerprints import order_inputs, refine_inputs
 from zoopraxis.refine import RefineConfig, Refined, SnapshotCrop, refine_sequence
 
