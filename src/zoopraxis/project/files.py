@@ -62,13 +62,13 @@ def contact_sheet(cutouts: dict, *, cell: int = 240, columns: int = 5, captions:
     """uint8 RGB grid of RGBA cut-outs over a grey checkerboard (so alpha shows), in the
     order given: each cut-out cropped to its opaque part (alpha > 0.02, with a 4-pixel
     margin), fitted in a ``cell`` square and, with ``captions``, labelled with its key."""
+    from zoopraxis.viz import checkerboard
+
     n = max(1, len(cutouts))
     cols = min(columns, n)
     rows = -(-n // cols)
     caption_h = 16 if captions else 0
-    yy, xx = np.mgrid[: rows * (cell + caption_h), : cols * cell]
-    sheet = np.where(((yy // 8) + (xx // 8)) % 2 == 0, 200, 150).astype(np.float32)
-    sheet = np.repeat(sheet[..., None], 3, axis=2)
+    sheet = checkerboard(rows * (cell + caption_h), cols * cell).astype(np.float32)
     for k, rgba in enumerate(cutouts.values()):
         rgba = np.asarray(rgba)
         if (rgba[..., 3] > 5).any():

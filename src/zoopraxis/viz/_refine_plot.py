@@ -15,16 +15,12 @@ import numpy as np
 from PIL import Image, ImageDraw
 
 from zoopraxis.refine import Refined
+from zoopraxis.viz._checkerboard import checkerboard
 
 
 def _over(rgba: np.ndarray, background: np.ndarray) -> np.ndarray:
     a = rgba[..., 3:].astype(np.float32) / 255.0
     return rgba[..., :3].astype(np.float32) * a + background * (1 - a)
-
-
-def _checker(h: int, w: int) -> np.ndarray:
-    yy, xx = np.mgrid[:h, :w]
-    return np.repeat(np.where(((yy // 8) + (xx // 8)) % 2 == 0, 200.0, 150.0)[..., None], 3, axis=2)
 
 
 def pose_only(crops: Sequence[np.ndarray], refined: Refined) -> list[np.ndarray]:
@@ -73,7 +69,7 @@ def refine_sheet(rows: dict[str, Sequence[np.ndarray]], ids: Sequence[str], *, c
             y0 = (r * bands + b) * band_h + caption_h + (cell - th) // 2
             x0 = label_w + c * cell + (cell - tw) // 2
             small = cv2.resize(pic, (tw, th), interpolation=cv2.INTER_AREA)
-            sheet[y0 : y0 + th, x0 : x0 + tw] = _over(small, _checker(th, tw))
+            sheet[y0 : y0 + th, x0 : x0 + tw] = _over(small, checkerboard(th, tw))
     out = Image.fromarray(sheet.astype(np.uint8))
     draw = ImageDraw.Draw(out)
     for r, label in enumerate(rows):
