@@ -57,14 +57,14 @@ def run() -> dict:
     cv2.setNumThreads(1)
     from zoopraxis.eval.extract import padded_box, plain_grabcut
     from zoopraxis.extract import extract
-    from zoopraxis.io import read_mask, read_picture
+    from zoopraxis.io import mask_box, read_mask, read_picture
 
     rows = []
     for seq, frame in FRAMES:
         rgb = read_picture(DAVIS / seq / "frames" / f"{frame}.jpg").rgb
         gt = read_mask(DAVIS / seq / "masks" / f"{frame}.png")
-        rr, cc = np.flatnonzero(gt.any(1)), np.flatnonzero(gt.any(0))
-        cy, cx = (rr[0] + rr[-1]) / 2, (cc[0] + cc[-1]) / 2
+        gx0, gy0, gx1, gy1 = mask_box(gt)
+        cy, cx = (gy0 + gy1) / 2, (gx0 + gx1) / 2
         h, w = gt.shape
         x0, y0 = min(max(0.0, cx - 100), w - 201.0), min(max(0.0, cy - 100), h - 201.0)
         for kind, box in (("200x200", (x0, y0, x0 + 199, y0 + 199)), ("gt box +10%", padded_box(gt))):

@@ -106,6 +106,7 @@ def run() -> dict:
     cv2.setNumThreads(1)
     if not PHOTO.is_file():
         return {"skipped": f"the herd photo is not at {PHOTO}"}
+    from zoopraxis.io import mask_box
     from zoopraxis.render import inpaint
 
     rgb, animated, every, grey = herd_holes()
@@ -125,9 +126,8 @@ def run() -> dict:
                                                           "s": small_times}
     # quality: the grey horse's silhouette (dilated, 3/4 size) on background it does not touch
     disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * DILATE + 1, 2 * DILATE + 1))
-    rr, cc = np.nonzero(grey)
-    shape = cv2.dilate(grey.astype(np.uint8), disc)[rr.min() - DILATE: rr.max() + DILATE + 1,
-                                                     cc.min() - DILATE: cc.max() + DILATE + 1]
+    x0, y0, x1, y1 = mask_box(grey)
+    shape = cv2.dilate(grey.astype(np.uint8), disc)[y0 - DILATE : y1 + DILATE + 1, x0 - DILATE : x1 + DILATE + 1]
     shape = cv2.resize(shape, None, fx=0.75, fy=0.75, interpolation=cv2.INTER_NEAREST).astype(bool)
     quality = {}
     for label, (x, y) in QUALITY_AT.items():

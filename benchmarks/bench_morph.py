@@ -40,8 +40,7 @@ def _time(fn, repeats=REPEATS):
 def square_snapshots(frames=FRAMES, size=SIZE, sequence=SEQUENCE) -> list[np.ndarray]:
     """DAVIS frames as ``size`` x ``size`` RGBA (alpha = the ground-truth mask), cut around
     the union of the masks' boxes and resized."""
-    from zoopraxis.extract import mask_box
-    from zoopraxis.io import read_mask, read_picture
+    from zoopraxis.io import mask_box, read_mask, read_picture
 
     pics = [read_picture(sequence / "frames" / f"{f}.jpg").rgb for f in frames]
     masks = [read_mask(sequence / "masks" / f"{f}.png") for f in frames]

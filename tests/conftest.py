@@ -98,8 +98,7 @@ GALLOP_FRAMES = ["00000", "00002", "00004", "00006", "00008", "00010"]
 @pytest.fixture
 def gallop(data_dir, tmp_path):
     """A project of six Muybridge gallop frames, one a picture, with their masks."""
-    from zoopraxis.extract import mask_box
-    from zoopraxis.io import SnapshotEntry, atomic_write_bytes, create_project, encode_png, read_mask, save_project
+    from zoopraxis.io import SnapshotEntry, atomic_write_bytes, create_project, encode_png, mask_box, read_mask, save_project
 
     d = data_dir / "muybridge" / "horse_gallop"
     p = create_project(tmp_path / "gallop", [d / "frames" / f"{f}.png" for f in GALLOP_FRAMES])
@@ -114,7 +113,7 @@ def gallop(data_dir, tmp_path):
 def cut_out(rgb, mask, sid, pad=6):
     """A :class:`zoopraxis.refine.SnapshotCrop` of a picture and its mask: the mask's box
     grown by ``pad``, RGBA with the mask as alpha, and where the crop sits."""
-    from zoopraxis.extract import mask_box
+    from zoopraxis.io import mask_box
     from zoopraxis.refine import SnapshotCrop
 
     x0, y0, x1, y1 = mask_box(mask)

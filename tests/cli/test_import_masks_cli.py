@@ -6,8 +6,7 @@ from conftest import sky
 from PIL import Image
 
 from zoopraxis.cli.main import main
-from zoopraxis.extract import mask_box
-from zoopraxis.io import SnapshotEntry, create_project, load_project, read_mask, save_project
+from zoopraxis.io import SnapshotEntry, create_project, load_project, mask_box, read_mask, save_project
 
 
 @pytest.fixture

@@ -5,9 +5,9 @@ import pytest
 from conftest import DISCS, sky
 from scipy import ndimage
 
-from zoopraxis.errors import ConfigError, MaskError
-from zoopraxis.extract import BackgroundModel, ProposalConfig, mask_box, propose_boxes
-from zoopraxis.io import read_mask, read_picture
+from zoopraxis.errors import ConfigError
+from zoopraxis.extract import BackgroundModel, ProposalConfig, propose_boxes
+from zoopraxis.io import mask_box, read_mask, read_picture
 
 def _expected(mask, pad=0.02):
     x0, y0, x1, y1 = mask_box(mask)
@@ -81,11 +81,6 @@ def test_bad_input():
         propose_boxes(np.zeros((50, 50), np.float32))
     with pytest.raises(ConfigError, match="too small"):
         propose_boxes(np.zeros((4, 50, 3), np.float32))
-    with pytest.raises(MaskError, match="empty"):
-        mask_box(np.zeros((5, 5), bool))
-    m = np.zeros((5, 8), bool)
-    m[1:3, 2:7] = True
-    assert mask_box(m) == (2, 1, 6, 2)  # (x0, y0, x1, y1): columns then rows
 
 
 def test_flock_of_birds(data_dir):

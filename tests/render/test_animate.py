@@ -6,7 +6,7 @@ import pytest
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.eval.metrics import mask_iou
-from zoopraxis.render._animate import Individual, PoseLibrary, feet_y, render_frame
+from zoopraxis.render._animate import Individual, PoseLibrary, _sprite_box, feet_y, render_frame
 from zoopraxis.render._trajectory import Trajectory
 
 H, W = 60, 80
@@ -128,3 +128,10 @@ def test_scale_along_the_trajectory_grows_about_the_path_point():
     assert np.allclose(ind.transform_at(20.0)[:, :2], 2.0 * np.eye(2))  # stopped at the end
     with pytest.raises(ConfigError, match="scale_end"):
         Individual("a", loop=("a",), placement=IDENTITY, scale_end=0.0)
+
+
+def test_sprite_box_is_the_half_open_mask_box():
+    rgba = np.zeros((6, 9, 4), np.uint8)
+    rgba[2:4, 1:7, 3] = 255  # mask_box (1, 2, 6, 3)
+    assert _sprite_box(rgba).tolist() == [[1, 2], [7, 2], [1, 4], [7, 4]]  # where the last pixels end
+    assert _sprite_box(np.zeros((3, 3, 4), np.uint8)).shape == (0, 2)

@@ -39,6 +39,7 @@ from zoopraxis.body._skeleton_graph import (
     xy_to_rc,
 )
 from zoopraxis.errors import ConfigError
+from zoopraxis.io import mask_box
 
 log = logging.getLogger(__name__)
 
@@ -353,10 +354,8 @@ def _radius(dist: np.ndarray, xy: np.ndarray) -> np.ndarray:
 
 def _analyse(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, axis: str, name: str) -> _Analysis:
     sil = _as_silhouette(mask, name)
-    rows = np.flatnonzero(sil.any(axis=1))
-    cols = np.flatnonzero(sil.any(axis=0))
-    r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
-    crop = np.pad(sil[r0:r1, c0:c1], 1)
+    c0, r0, c1, r1 = mask_box(sil)
+    crop = np.pad(sil[r0 : r1 + 1, c0 : c1 + 1], 1)
     offset = np.array([c0 - 1, r0 - 1], np.float64)
     from skimage.morphology import skeletonize
 

@@ -23,8 +23,8 @@ from scipy import ndimage
 
 from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.eval.metrics import mask_iou
-from zoopraxis.extract import extract, mask_box
-from zoopraxis.io import read_mask, read_picture, to_uint8
+from zoopraxis.extract import extract
+from zoopraxis.io import mask_box, read_mask, read_picture, to_uint8
 
 TARGET_IOU = 0.85
 

@@ -43,7 +43,7 @@ from zoopraxis.eval.metrics import (
     largest_gap,
     true_phase,
 )
-from zoopraxis.io import list_mask_files, read_mask
+from zoopraxis.io import list_mask_files, mask_box, read_mask
 from zoopraxis.shape import DEFAULT_METRIC, describe_masks, distance_matrix
 
 METHODS = ("ours", "ours-eq5", "ours-auto", "spectral", "spectral-bbox", "shortest", "tour", "random")
@@ -66,9 +66,8 @@ def bbox_iou_distances(masks: Sequence[np.ndarray], size: int = 64) -> np.ndarra
     """``1 - IoU`` of masks cropped to their bounding boxes and resized to ``size`` squared."""
     crops = []
     for m in masks:
-        rows = np.flatnonzero(m.any(1))
-        cols = np.flatnonzero(m.any(0))
-        c = m[rows[0] : rows[-1] + 1, cols[0] : cols[-1] + 1].astype(np.uint8)
+        x0, y0, x1, y1 = mask_box(m)
+        c = m[y0 : y1 + 1, x0 : x1 + 1].astype(np.uint8)
         crops.append(cv2.resize(c, (size, size), interpolation=cv2.INTER_NEAREST).astype(bool).ravel())
     x = np.array(crops, dtype=np.float64)
     inter = x @ x.T
@@ -103,8 +102,7 @@ def occluded(masks: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     column band 4% as wide as the union of the masks' boxes, 45% of the way across it; the
     rope a row band 2% as high, 75% of the way down (through the legs of a side view).
     Conventions: masks ``bool`` ``[row, col]``."""
-    rc = np.argwhere(np.any(np.stack(list(masks.values())), axis=0))
-    (r0, c0), (r1, c1) = rc.min(0), rc.max(0)
+    c0, r0, c1, r1 = mask_box(np.any(np.stack(list(masks.values())), axis=0))
     col, width = int(c0 + 0.45 * (c1 - c0)), max(2, int(0.04 * (c1 - c0)))
     row, height = int(r0 + 0.75 * (r1 - r0)), max(2, int(0.02 * (r1 - r0)))
     out = {}

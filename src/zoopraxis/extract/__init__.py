@@ -15,9 +15,9 @@ from zoopraxis.extract._extract import (
     soft_alpha,
 )
 from zoopraxis.extract._matte import Matte, edge_matte, trimap
-from zoopraxis.extract._proposals import BackgroundModel, Proposal, ProposalConfig, mask_box, propose_boxes
+from zoopraxis.extract._proposals import BackgroundModel, Proposal, ProposalConfig, propose_boxes
 from zoopraxis.extract._strokes import assign_strokes
 
 __all__ = ["BackgroundModel", "ExtractConfig", "Extraction", "Matte", "Proposal", "ProposalConfig",
-           "assign_strokes", "check_box", "edge_matte", "extract", "extract_many", "mask_box",
+           "assign_strokes", "check_box", "edge_matte", "extract", "extract_many",
            "propose_boxes", "soft_alpha", "trimap"]

@@ -31,6 +31,7 @@ import numpy as np
 import scipy.sparse.linalg
 
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.io import mask_box
 
 #: Side of the tiles the band is solved on, and the context each tile sees beyond its core.
 TILE, HALO = 160, 8
@@ -157,10 +158,10 @@ def edge_matte(rgb: np.ndarray, mask: np.ndarray, *, inside: int = 4, outside: i
         raise ConfigError(f"edge_matte: band widths must be >= 0, got inside={inside}, outside={outside}")
     if not m.any():
         raise MaskError("edge_matte: the mask is empty")
-    ys, xs = np.nonzero(m)
+    x0, y0, x1, y1 = mask_box(m)
     pad = outside + HALO + 2
-    r0, r1 = max(0, ys.min() - pad), min(m.shape[0], ys.max() + 1 + pad)
-    c0, c1 = max(0, xs.min() - pad), min(m.shape[1], xs.max() + 1 + pad)
+    r0, r1 = max(0, y0 - pad), min(m.shape[0], y1 + 1 + pad)
+    c0, c1 = max(0, x0 - pad), min(m.shape[1], x1 + 1 + pad)
     a, f, b = _matte_crop(_unit(img[r0:r1, c0:c1]), m[r0:r1, c0:c1], inside, outside, epsilon)
     alpha = np.zeros(m.shape, np.float32)
     foreground = _unit(img).astype(np.float32)
@@ -178,10 +179,9 @@ def _matte_crop(img: np.ndarray, m: np.ndarray, inside: int, outside: int, epsil
     band = ~(fg | bg)
     alpha = fg.astype(np.float64)
     colours = img.copy()
-    rows = np.flatnonzero(band.any(axis=1))
-    cols = np.flatnonzero(band.any(axis=0))
-    if rows.size:
-        y0, y1, x0, x1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+    if band.any():
+        x0, y0, x1, y1 = mask_box(band)
+        x1, y1 = x1 + 1, y1 + 1  # half-open, for the tiles' ranges and slices
         for ty in range(y0, y1, TILE):
             for tx in range(x0, x1, TILE):
                 cy0, cy1, cx0, cx1 = ty, min(ty + TILE, y1), tx, min(tx + TILE, x1)

@@ -33,7 +33,8 @@ from scipy import ndimage
 from scipy.stats import chi2
 from skimage.filters import apply_hysteresis_threshold, threshold_otsu
 
-from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.errors import ConfigError
+from zoopraxis.io import mask_box
 
 log = logging.getLogger(__name__)
 
@@ -165,19 +166,6 @@ class Proposal:
     box: tuple[int, int, int, int]
     area: int
     contrast: float
-
-
-def mask_box(mask: np.ndarray) -> tuple[int, int, int, int]:
-    """The bounding box ``(x0, y0, x1, y1)`` of a non-empty ``bool`` mask indexed ``[row, col]``.
-
-    ``x`` is the column and ``y`` the row of the extreme ``True`` pixels (both corners
-    inside). Raises :class:`MaskError` for an empty mask.
-    """
-    rows = np.flatnonzero(mask.any(axis=1))
-    cols = np.flatnonzero(mask.any(axis=0))
-    if rows.size == 0:
-        raise MaskError("the mask is empty; it has no bounding box")
-    return int(cols[0]), int(rows[0]), int(cols[-1]), int(rows[-1])
 
 
 def _lab(rgb: np.ndarray) -> np.ndarray:

@@ -24,7 +24,7 @@ from zoopraxis.io._project import (
 )
 from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, encode_png, read_picture, to_uint8
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
-from zoopraxis.io._masks import check_mask
+from zoopraxis.io._masks import check_mask, mask_box
 
 __all__ = [
     "ANIMATION_FORMATS",
@@ -49,6 +49,7 @@ __all__ = [
     "is_project",
     "list_mask_files",
     "load_project",
+    "mask_box",
     "parse_project",
     "read_animation",
     "read_auxiliary",

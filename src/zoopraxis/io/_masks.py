@@ -1,7 +1,9 @@
-"""Masks as arrays: the checks every stage makes of a mask it is given.
+"""Masks as arrays: the checks every stage makes of a mask it is given, and its box.
 
 Conventions: a mask is a 2-D array indexed ``[row, col]``, ``True`` (or non-zero) the animal;
-a picture's shape is ``(rows, cols)``; sizes in messages are ``width x height``.
+a picture's shape is ``(rows, cols)``; sizes in messages are ``width x height``. A box is
+``(x0, y0, x1, y1)`` in pixels, ``x`` the column and ``y`` the row, closed: both corners
+are pixels of the box (slice it as ``[y0 : y1 + 1, x0 : x1 + 1]``).
 """
 
 from __future__ import annotations
@@ -53,3 +55,37 @@ def check_mask(mask: np.ndarray, shape: tuple[int, ...] | None = None, *, name: 
     if not mask.any():
         raise MaskError(f"{name}: the mask is empty (no pixel is set)")
     return mask
+
+
+def mask_box(mask: np.ndarray) -> tuple[int, int, int, int]:
+    """The bounding box of a mask's pixels.
+
+    Parameters
+    ----------
+    mask : (H, W) array
+        ``bool`` or 0/1, indexed ``[row, col]``; at least one pixel set.
+
+    Returns
+    -------
+    (x0, y0, x1, y1) : tuple of int
+        The closed box: ``x0``, ``x1`` the first and last column and ``y0``, ``y1`` the
+        first and last row holding a pixel of the mask (both corners inside, so the box is
+        ``x1 - x0 + 1`` wide and ``mask[y0 : y1 + 1, x0 : x1 + 1]`` holds every pixel).
+
+    Raises
+    ------
+    MaskError
+        An empty mask (it has no box).
+
+    Examples
+    --------
+    >>> m = np.zeros((4, 8), bool)
+    >>> m[1:3, 2:7] = True
+    >>> mask_box(m)
+    (2, 1, 6, 2)
+    """
+    rows = np.flatnonzero(mask.any(axis=1))
+    cols = np.flatnonzero(mask.any(axis=0))
+    if rows.size == 0:
+        raise MaskError("the mask is empty; it has no bounding box")
+    return int(cols[0]), int(rows[0]), int(cols[-1]), int(rows[-1])

@@ -31,7 +31,8 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.extract import edge_matte
-from zoopraxis.io import Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, read_picture, to_uint8
+from zoopraxis.io import (Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, mask_box, read_picture,
+                          to_uint8)
 
 WIDTH, HEIGHT = 960, 540
 HORIZON = 250
@@ -153,9 +154,8 @@ def compose_herd(photos: dict[str, np.ndarray], background: np.ndarray, *, seed:
             # about 5 px and photo_mask sits in its light end, so the band reaches 6 px in
             # (ring minus interior of the 13 mattes: 0.030 with inside=4, -0.016 with 6)
             matte = edge_matte(rgb, mask, inside=6)
-            ys, xs = np.nonzero(matte.alpha > 0)
-            y0, y1, x0, x1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
-            sub = matte.rgba()[y0:y1, x0:x1]
+            x0, y0, x1, y1 = mask_box(matte.alpha > 0)
+            sub = matte.rgba()[y0 : y1 + 1, x0 : x1 + 1]
             sub[..., :3] *= sub[..., 3:]  # premultiplied, so the resize mixes no colour of the page
             small = cv2.resize(sub, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
             alpha = small[..., 3]

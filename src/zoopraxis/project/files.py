@@ -13,8 +13,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from zoopraxis.extract import mask_box
-from zoopraxis.io import atomic_write_bytes, encode_png, to_uint8
+from zoopraxis.io import atomic_write_bytes, encode_png, mask_box, to_uint8
 
 
 def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.ndarray:
@@ -32,11 +31,9 @@ def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.nda
 
     matte = edge_matte(rgb, mask)
     extent = matte.band | (matte.alpha > 0)  # the mask and its band: the mask's box grown by 3 px
-    rows = np.flatnonzero(extent.any(axis=1))
-    cols = np.flatnonzero(extent.any(axis=0))
+    x0, y0, x1, y1 = mask_box(extent)
     h, w = mask.shape
-    sl = (slice(max(0, rows[0] - margin), min(h, rows[-1] + 1 + margin)),
-          slice(max(0, cols[0] - margin), min(w, cols[-1] + 1 + margin)))
+    sl = (slice(max(0, y0 - margin), min(h, y1 + 1 + margin)), slice(max(0, x0 - margin), min(w, x1 + 1 + margin)))
     return to_uint8(matte.rgba()[sl])
 
 

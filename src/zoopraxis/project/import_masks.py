@@ -19,8 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
-from zoopraxis.extract import Extraction, mask_box
-from zoopraxis.io import SnapshotEntry, check_mask, list_mask_files, load_project, read_mask, read_picture, save_project
+from zoopraxis.extract import Extraction
+from zoopraxis.io import (SnapshotEntry, check_mask, list_mask_files, load_project, mask_box, read_mask, read_picture,
+                          save_project)
 from zoopraxis.io._extract_cache import import_key, read_extract_cache, write_extract_cache
 from zoopraxis.io._project import _ID
 from zoopraxis.project.files import write_extractions

@@ -23,9 +23,9 @@ from pathlib import Path
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
-from zoopraxis.extract import edge_matte, mask_box
-from zoopraxis.io import (Project, atomic_write_bytes, atomic_write_json, check_mask, encode_png, load_project, read_mask,
-                          read_picture, to_uint8)
+from zoopraxis.extract import edge_matte
+from zoopraxis.io import (Project, atomic_write_bytes, atomic_write_json, check_mask, encode_png, load_project, mask_box,
+                          read_mask, read_picture, to_uint8)
 from zoopraxis.project.fingerprints import order_inputs, refine_inputs
 from zoopraxis.refine import RefineConfig, Refined, SnapshotCrop, refine_sequence
 

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from zoopraxis.errors import ConfigError
-from zoopraxis.extract import mask_box
+from zoopraxis.io import mask_box
 from zoopraxis.refine._appearance import region_mask, transfer
 from zoopraxis.refine._morphology import Regression, regress
 from zoopraxis.refine._pose import (

@@ -29,6 +29,7 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError
+from zoopraxis.io import mask_box
 from zoopraxis.refine import Refined, apply_affine
 from zoopraxis.render._anchor import AnchorTrack
 from zoopraxis.render._trajectory import Trajectory
@@ -224,12 +225,16 @@ class Individual:
 
 
 def _sprite_box(rgba: np.ndarray) -> np.ndarray:
+    """The four corners ``(x, y)`` of the area a sprite's visible pixels cover, ``(4, 2)``
+    float64 (none for a sprite with no visible pixel): the closed :func:`mask_box` of its
+    alpha made half-open, the far corner ``(x1 + 1, y1 + 1)``, where the last pixels end
+    (the affine maps of the placement move areas, not pixel centres)."""
     alpha = rgba[..., 3] > 0
-    rows, cols = np.flatnonzero(alpha.any(1)), np.flatnonzero(alpha.any(0))
-    if not len(rows):
+    if not alpha.any():
         return np.zeros((0, 2))
-    return np.array([[cols[0], rows[0]], [cols[-1] + 1, rows[0]], [cols[0], rows[-1] + 1], [cols[-1] + 1, rows[-1] + 1]],
-                    float)
+    x0, y0, x1, y1 = mask_box(alpha)
+    x1, y1 = x1 + 1, y1 + 1  # half-open
+    return np.array([[x0, y0], [x1, y0], [x0, y1], [x1, y1]], float)
 
 
 def feet_y(rgba: np.ndarray, transform: np.ndarray) -> float:

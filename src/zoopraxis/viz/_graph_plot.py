@@ -13,6 +13,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from zoopraxis.cycle import MotionCycle
+from zoopraxis.io import mask_box
 
 
 def mds_layout(distances: np.ndarray) -> np.ndarray:
@@ -42,11 +43,10 @@ def declutter(pos: np.ndarray, min_sep: float, *, iterations: int = 200) -> np.n
 
 
 def _thumbnail(mask: np.ndarray, size: int = 64) -> np.ndarray:
-    rows = np.flatnonzero(mask.any(axis=1))
-    cols = np.flatnonzero(mask.any(axis=0))
-    if rows.size == 0:
+    if not mask.any():
         return np.zeros((size, size, 4))
-    crop = mask[rows[0] : rows[-1] + 1, cols[0] : cols[-1] + 1]
+    x0, y0, x1, y1 = mask_box(mask)
+    crop = mask[y0 : y1 + 1, x0 : x1 + 1]
     step = max(1, int(np.ceil(max(crop.shape) / size)))
     crop = crop[::step, ::step]
     rgba = np.zeros(crop.shape + (4,))
