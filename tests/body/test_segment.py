@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from zoopraxis.body import clean_mask, colour_distance, fill_holes, median_background, otsu_threshold, subtract_background
+from zoopraxis.body import clean_mask, colour_distance, median_background, otsu_threshold, subtract_background
+from zoopraxis.io import fill_holes
 from zoopraxis.errors import ConfigError, MaskError
 
 from tests.conftest import disk

@@ -21,7 +21,7 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError, MaskError
-from zoopraxis.io import check_mask
+from zoopraxis.io import check_mask, fill_holes, largest_piece
 
 log = logging.getLogger(__name__)
 
@@ -158,19 +158,6 @@ def _disk(radius: int) -> np.ndarray:
     return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius + 1, 2 * radius + 1))
 
 
-def fill_holes(mask: np.ndarray) -> np.ndarray:
-    """``mask`` with every background region not connected to the picture border set.
-
-    Background connectivity is 4 (the complement of an 8-connected silhouette).
-    """
-    m = np.asarray(mask, dtype=bool)
-    padded = np.pad(m, 1).astype(np.uint8)
-    flood = padded.copy()
-    ff = np.zeros((flood.shape[0] + 2, flood.shape[1] + 2), np.uint8)
-    cv2.floodFill(flood, ff, (0, 0), 2, flags=4)
-    return (flood != 2)[1:-1, 1:-1]
-
-
 def clean_mask(
     mask: np.ndarray,
     *,
@@ -223,17 +210,16 @@ def _clean(mask, open_radius, close_radius, min_area, name) -> tuple[np.ndarray,
         # pad so that a closing does not glue the silhouette to the picture border
         r = int(close_radius)
         u = cv2.morphologyEx(np.pad(u, r), cv2.MORPH_CLOSE, _disk(r))[r:-r, r:-r]
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(u, connectivity=8)
-    if count < 2:
+    piece = largest_piece(u, fill_holes=False)  # its size before its holes are filled
+    area = int(np.count_nonzero(piece))
+    if area == 0:
         raise MaskError(f"{name}: nothing is left of the mask after the clean-up "
                         f"(opening radius {open_radius}); lower open_radius")
-    areas = stats[1:, cv2.CC_STAT_AREA]
-    keep = int(np.argmax(areas)) + 1
-    if areas[keep - 1] < min_area:
-        raise MaskError(f"{name}: the largest part of the mask has {areas[keep - 1]} px, expected at "
+    if area < min_area:
+        raise MaskError(f"{name}: the largest part of the mask has {area} px, expected at "
                         f"least {min_area}; is there an animal in the picture?")
-    dropped = int(areas.sum() - areas[keep - 1])
-    return fill_holes(labels == keep), dropped
+    dropped = int(np.count_nonzero(u)) - area
+    return fill_holes(piece), dropped
 
 
 def subtract_background(

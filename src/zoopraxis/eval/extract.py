@@ -24,7 +24,7 @@ from scipy import ndimage
 from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.eval.metrics import mask_iou
 from zoopraxis.extract import extract
-from zoopraxis.io import mask_box, read_mask, read_picture, to_uint8
+from zoopraxis.io import largest_piece, mask_box, read_mask, read_picture, to_uint8
 
 TARGET_IOU = 0.85
 
@@ -44,14 +44,10 @@ def next_click(pred: np.ndarray, gt: np.ndarray) -> tuple[tuple[float, float], s
     ``"fg"`` where the animal was missed, ``"bg"`` where background was taken. None if no error."""
     best = None
     for kind, err in (("fg", gt & ~pred), ("bg", pred & ~gt)):
-        lab, n = ndimage.label(err, structure=np.ones((3, 3), bool))
-        if n == 0:
-            continue
-        sizes = np.bincount(lab.ravel())
-        sizes[0] = 0
-        k = int(sizes.argmax())
-        if best is None or sizes[k] > best[0]:
-            best = (sizes[k], kind, lab == k)
+        region = largest_piece(err, fill_holes=False)
+        size = int(np.count_nonzero(region))
+        if size and (best is None or size > best[0]):
+            best = (size, kind, region)
     if best is None:
         return None
     region = np.pad(best[2], 1)

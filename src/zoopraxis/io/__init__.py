@@ -24,7 +24,7 @@ from zoopraxis.io._project import (
 )
 from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, encode_png, read_picture, to_uint8
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
-from zoopraxis.io._masks import check_mask, mask_box
+from zoopraxis.io._masks import check_mask, fill_holes, largest_piece, mask_box
 
 __all__ = [
     "ANIMATION_FORMATS",
@@ -46,7 +46,9 @@ __all__ = [
     "create_project",
     "decode_picture",
     "encode_png",
+    "fill_holes",
     "is_project",
+    "largest_piece",
     "list_mask_files",
     "load_project",
     "mask_box",

@@ -1,4 +1,5 @@
-"""Masks as arrays: the checks every stage makes of a mask it is given, and its box.
+"""Masks as arrays: the checks every stage makes of a mask it is given, its box, its largest
+piece and its holes.
 
 Conventions: a mask is a 2-D array indexed ``[row, col]``, ``True`` (or non-zero) the animal;
 a picture's shape is ``(rows, cols)``; sizes in messages are ``width x height``. A box is
@@ -8,9 +9,11 @@ are pixels of the box (slice it as ``[y0 : y1 + 1, x0 : x1 + 1]``).
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
+from scipy import ndimage
 
-from zoopraxis.errors import MaskError
+from zoopraxis.errors import ConfigError, MaskError
 
 
 def check_mask(mask: np.ndarray, shape: tuple[int, ...] | None = None, *, name: str,
@@ -89,3 +92,82 @@ def mask_box(mask: np.ndarray) -> tuple[int, int, int, int]:
     if rows.size == 0:
         raise MaskError("the mask is empty; it has no bounding box")
     return int(cols[0]), int(rows[0]), int(cols[-1]), int(rows[-1])
+
+
+def fill_holes(mask: np.ndarray) -> np.ndarray:
+    """A mask with its holes filled.
+
+    Parameters
+    ----------
+    mask : (H, W) array
+        ``bool`` or 0/1, indexed ``[row, col]``.
+
+    Returns
+    -------
+    (H, W) bool
+        ``mask`` with every background region that does not reach the picture's edge set;
+        the background is 4-connected (the complement of an 8-connected silhouette), as in
+        :func:`scipy.ndimage.binary_fill_holes`. A new array.
+
+    Examples
+    --------
+    >>> ring = np.ones((3, 3), bool)
+    >>> ring[1, 1] = False
+    >>> bool(fill_holes(ring).all())
+    True
+    """
+    return _filled(np.asarray(mask, dtype=bool))
+
+
+def _filled(m: np.ndarray) -> np.ndarray:
+    """:func:`fill_holes` of a ``bool`` mask: a flood of the background from outside it."""
+    flood = np.pad(m, 1).astype(np.uint8)
+    ff = np.zeros((flood.shape[0] + 2, flood.shape[1] + 2), np.uint8)
+    cv2.floodFill(flood, ff, (0, 0), 2, flags=4)
+    return (flood != 2)[1:-1, 1:-1]
+
+
+def largest_piece(mask: np.ndarray, *, fill_holes: bool = True, connectivity: int = 8) -> np.ndarray:
+    """The largest connected piece of a mask, its holes filled.
+
+    Parameters
+    ----------
+    mask : (H, W) array
+        ``bool`` or 0/1, indexed ``[row, col]``.
+    fill_holes : bool, keyword-only
+        Fill the piece's holes (:func:`fill_holes`), after it is chosen: a piece that lies
+        in its hole joins it, but does not count towards its size.
+    connectivity : {8, 4}, keyword-only
+        Pixels that touch at a corner (8) or only at a side (4) are of one piece.
+
+    Returns
+    -------
+    (H, W) bool
+        The piece with the most pixels; of pieces of one size, the one whose first pixel
+        comes first row by row from the top left. All ``False`` for an empty mask. A new
+        array.
+
+    Raises
+    ------
+    ConfigError
+        ``connectivity`` is neither 8 nor 4.
+
+    Examples
+    --------
+    >>> m = np.zeros((4, 9), bool)
+    >>> m[:, :3] = m[:2, 5:] = True
+    >>> m[1, 1] = False
+    >>> largest_piece(m).astype(int)
+    array([[1, 1, 1, 0, 0, 0, 0, 0, 0],
+           [1, 1, 1, 0, 0, 0, 0, 0, 0],
+           [1, 1, 1, 0, 0, 0, 0, 0, 0],
+           [1, 1, 1, 0, 0, 0, 0, 0, 0]])
+    """
+    if connectivity not in (8, 4):
+        raise ConfigError(f"connectivity: expected 8 or 4, got {connectivity!r}")
+    structure = np.ones((3, 3), bool) if connectivity == 8 else None  # None: scipy's cross
+    labels, count = ndimage.label(np.asarray(mask, dtype=bool), structure=structure)
+    if count == 0:
+        return np.zeros(labels.shape, bool)
+    piece = labels == 1 + int(np.argmax(np.bincount(labels.ravel())[1:]))  # labels count row by row
+    return _filled(piece) if fill_holes else piece

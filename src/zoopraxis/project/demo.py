@@ -31,8 +31,8 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.extract import edge_matte
-from zoopraxis.io import (Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, mask_box, read_picture,
-                          to_uint8)
+from zoopraxis.io import (Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, largest_piece, mask_box,
+                          read_picture, to_uint8)
 
 WIDTH, HEIGHT = 960, 540
 HORIZON = 250
@@ -52,10 +52,9 @@ def photo_mask(rgb: np.ndarray, *, white: float = 0.85, fill_above: float = 0.5)
     grey = np.asarray(rgb, np.float32).mean(axis=2) if rgb.ndim == 3 else np.asarray(rgb, np.float32)
     dark = cv2.GaussianBlur(grey, (0, 0), 0.8) < white
     dark = cv2.morphologyEx(dark.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
-    lab, n = ndimage.label(dark)
-    if n == 0:
-        return dark.astype(bool)
-    keep = lab == 1 + int(np.argmax(np.bincount(lab.ravel())[1:]))
+    keep = largest_piece(dark, fill_holes=False, connectivity=4)
+    if not keep.any():
+        return keep
     holes, count = ndimage.label(ndimage.binary_fill_holes(keep) & ~keep)
     rows = np.flatnonzero(keep.any(axis=1))
     line = rows[0] + fill_above * (rows[-1] - rows[0])
