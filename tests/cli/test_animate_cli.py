@@ -8,7 +8,8 @@ from conftest import where_the_motion_says
 from PIL import Image
 
 from zoopraxis.cli.main import main
-from zoopraxis.io import Animation, Region, atomic_write_bytes, encode_png, load_project, read_animation, read_mask, save_project
+from zoopraxis.io import (Animation, Region, atomic_write_bytes, encode_png, load_project, read_animation, read_mask,
+                          read_motion, save_project)
 
 
 def _ran(out: str) -> set[str]:
@@ -137,7 +138,7 @@ def test_refinement_reads_the_pictures(gallop, capsys):
     save_project(replace(load_project(gallop), animation=Animation(fps=5, seconds=0.2, blur=1)))
     assert _animate(gallop, capsys) == {"extract", "order", "refine", "render"}
     project = load_project(gallop)
-    motion = _motion(gallop)
+    motion = read_motion(gallop / "out" / "motion.json")
     key = refine_inputs(project, motion)
     ref = json.loads((gallop / "out" / "refined" / "refined.json").read_text())["reference"]
     picture = gallop / "images" / project.snapshot(ref).image

@@ -36,18 +36,18 @@ def order(
     _about(source)
     from zoopraxis.project.order import order_folder
 
-    from zoopraxis.io import is_project
+    from zoopraxis.io import MOTION_FILE, is_project
 
     if json_out is None:
         as_project = is_project(source) or (source / "masks").is_dir()
-        json_out = source / "out" / "motion.json" if as_project else Path("motion.json")
+        json_out = source / MOTION_FILE if as_project else Path("motion.json")
     result, masks = order_folder(
         source, cycle=cycle.value if cycle else None, seed=seed, n_points=points,
         rotation_invariant=rotation_invariant, auxiliary=_read_aux(aux),
         paper_schedule=schedule is Schedule.paper, metric=metric.value, fill=fill, trim=trim,
         one_animal=one_animal, max_border=max_border,
     )
-    from zoopraxis.io import atomic_write_bytes, atomic_write_json
+    from zoopraxis.io import atomic_write_bytes, write_motion
 
     png = None
     if plot is not None:
@@ -60,7 +60,7 @@ def order(
         from zoopraxis.project.fingerprints import order_inputs
 
         doc["inputs"] = order_inputs(load_project(source))
-    atomic_write_json(json_out, doc)
+    write_motion(json_out, doc)
     if png is not None:
         atomic_write_bytes(plot, png)
     _summary(result, json_out, plot)

@@ -1,4 +1,4 @@
-"""Reading and writing files: images, masks, JSON, animations, atomic writes."""
+"""Reading and writing files: images, masks, JSON, motion.json, animations, atomic writes; the checks of masks."""
 
 from zoopraxis.io._animation import (
     ANIMATION_FORMATS,
@@ -25,20 +25,24 @@ from zoopraxis.io._project import (
 from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, encode_png, read_picture, to_uint8
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
 from zoopraxis.io._masks import check_mask, fill_holes, largest_piece, mask_box
+from zoopraxis.io._motion import MOTION_FILE, MotionFile, SnapshotSequence, read_motion, write_motion
 
 __all__ = [
     "ANIMATION_FORMATS",
     "ANIMATION_SUFFIXES",
     "DEFAULT_MAX_PIXELS",
     "GIF_MAX_FPS",
+    "MOTION_FILE",
     "PICTURE_FORMATS",
     "SCHEMA_VERSION",
     "Picture",
     "Animation",
     "Motion",
+    "MotionFile",
     "Project",
     "Region",
     "SnapshotEntry",
+    "SnapshotSequence",
     "atomic_write_bytes",
     "atomic_write_json",
     "atomic_write_text",
@@ -56,9 +60,11 @@ __all__ = [
     "read_animation",
     "read_auxiliary",
     "read_mask",
+    "read_motion",
     "read_masks_folder",
     "read_picture",
     "to_uint8",
     "save_project",
     "write_animation",
+    "write_motion",
 ]

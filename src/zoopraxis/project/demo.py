@@ -19,7 +19,6 @@ Conventions: pictures RGB float32 in [0, 1] indexed ``[row, col]``; points and b
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 from dataclasses import dataclass, replace
@@ -31,8 +30,8 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.extract import edge_matte
-from zoopraxis.io import (Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, largest_piece, mask_box,
-                          read_picture, to_uint8)
+from zoopraxis.io import (MOTION_FILE, Animation, Motion, SnapshotEntry, atomic_write_bytes, largest_piece, mask_box,
+                          read_motion, read_picture, to_uint8, write_motion)
 
 WIDTH, HEIGHT = 960, 540
 HORIZON = 250
@@ -221,7 +220,7 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
     import_masks(root, drop)
     shutil.rmtree(drop)
     cycle, masks = order_folder(root)
-    atomic_write_json(root / "out" / "motion.json", {**cycle.to_json(), "inputs": order_inputs(load_project(root))})
+    write_motion(root / MOTION_FILE, {**cycle.to_json(), "inputs": order_inputs(load_project(root))})
     graph = render_graph_png(cycle, masks)
     refine_project(root)
     motions = _gallops(root, herd, width, height, seconds)
@@ -229,7 +228,7 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
     save_project(replace(project, animation=Animation(fps=fps, seconds=seconds, blur=blur, individuals=motions)))
     gif = (width * 2 // 3, height * 2 // 3) if width >= 720 else None  # a GIF one can share; the MP4 full size
     written = render_project(root, formats, out=out, sizes={"gif": gif} if gif else None)
-    atomic_write_json(out / "motion.json", cycle.to_json())
+    write_motion(out / "motion.json", cycle.to_json())
     atomic_write_bytes(out / "graph.png", graph)
     return {"files": [*written, out / "motion.json", out / "graph.png", still], "cycle": cycle, "herd": herd,
             "project": root}
@@ -249,7 +248,7 @@ def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) ->
     from zoopraxis.render import Trajectory
 
     doc, library = refined_library(root)
-    motion = json.loads((root / "out" / "motion.json").read_text(encoding="utf-8"))
+    motion = read_motion(root / MOTION_FILE)
     widest = max(x1 - x0 for x0, _, x1, _ in herd.boxes)
     shortest = width + 2 * widest + 20  # the wrap happens out of sight
     cache: dict = {}
@@ -257,7 +256,7 @@ def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) ->
     for sid, (x0, _, x1, _), row in zip(herd.ids, herd.boxes, herd.feet):
         y = row * height / HEIGHT
         placement = np.asarray(doc["snapshots"][sid]["rest"], np.float64)
-        loop = tuple(s for s in motion["sequences"][sid]["loop"] if s in library.pictures)
+        loop = tuple(s for s in motion.sequences[sid].loop if s in library.pictures)
         probe = Trajectory.from_points([(0.0, y), (1.0, y)])
         _, track = anchored_loop(library, loop, probe, 0.0, placement, cache)
         stride = max(track.stride * track.scale(placement), 1.0)

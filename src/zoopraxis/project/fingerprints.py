@@ -8,7 +8,7 @@ from __future__ import annotations
 import hashlib
 import json
 
-from zoopraxis.io import Project
+from zoopraxis.io import MotionFile, Project
 
 
 def _digest(parts) -> str:
@@ -28,14 +28,14 @@ def order_inputs(project: Project) -> str:
     return _digest(parts)
 
 
-def refine_inputs(project: Project, motion: dict) -> str:
+def refine_inputs(project: Project, motion: MotionFile) -> str:
     """Fingerprint of what refinement reads: the motion path and tree, the regions, and per
     snapshot its mask and the picture in ``images/`` its cut-out is taken from."""
     regions = [None if r is None else r.to_json() for r in (project.stable_region, project.appearance_regions)]
-    parts = [motion.get("order"), motion.get("tree"), regions]
+    parts = [list(motion.order), dict(motion.tree), regions]
     pictures: dict[str, str] = {}
     known = {s.id: s for s in project.snapshots}
-    for sid in motion.get("snapshots", []):
+    for sid in motion.snapshots:
         mask = project.root / "masks" / f"{sid}.png"
         if mask.is_file():
             parts += [sid, mask.read_bytes()]

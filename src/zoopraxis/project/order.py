@@ -4,7 +4,7 @@ Reads the masks (for a project: the snapshots that are not excluded, with the pr
 auxiliary contours, cycle type and seed) and orders them: contours, shape contexts, Eq. 1
 distances (the snapshot graph, Xu et al. section 3.1) and the motion cycle (section 3.2,
 :func:`zoopraxis.cycle.order_snapshots`).
-:func:`project_motion` is the ``motion.json`` document that refinement reads.
+:func:`project_motion` is the ``motion.json`` that refinement reads (:class:`zoopraxis.io.MotionFile`).
 
 Conventions: masks are ``bool`` arrays indexed ``[row, col]``, keyed by snapshot id.
 """
@@ -19,7 +19,7 @@ import numpy as np
 
 from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.errors import SnapshotSetError
-from zoopraxis.io import Project, is_project, list_mask_files, load_project, read_mask
+from zoopraxis.io import MotionFile, Project, SnapshotSequence, is_project, list_mask_files, load_project, read_mask
 from zoopraxis.shape import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -138,17 +138,17 @@ def order_folder(
     return result, masks
 
 
-def project_motion(root: str | os.PathLike) -> dict:
-    """The ``motion.json`` document of a project: :func:`order_folder`'s cycle, or, with
-    exactly two snapshots taking part, the only motion there is (``"trivial": true``): a
-    half cycle from one to the other and back (a herd photo may have just two animals that
-    nothing hides)."""
+def project_motion(root: str | os.PathLike) -> MotionFile:
+    """The ``motion.json`` of a project: :func:`order_folder`'s cycle, or, with exactly two
+    snapshots taking part, the only motion there is (``trivial``): a half cycle from one to
+    the other and back (a herd photo may have just two animals that nothing hides), with no
+    ordering's energy, convergence or settings."""
     project = load_project(root)
     usable = [s.id for s in project.snapshots if not s.excluded]
     if len(usable) == 2:
         a, b = usable
-        return {"cycle": "half", "order": [a, b], "outliers": [], "extremes": [a, b], "trivial": True,
-                "snapshots": [a, b], "tree": {}, "seed": project.seed, "filled": [],
-                "sequences": {a: {"lead_in": [], "loop": [a, b]}, b: {"lead_in": [], "loop": [b, a]}}}
+        return MotionFile(cycle="half", order=(a, b), outliers=(), extremes=(a, b), filled=(), seed=project.seed,
+                          snapshots=(a, b), tree={},
+                          sequences={a: SnapshotSequence((), (a, b)), b: SnapshotSequence((), (b, a))}, trivial=True)
     result, _ = order_folder(root)
-    return result.to_json()
+    return MotionFile.from_json(result.to_json())

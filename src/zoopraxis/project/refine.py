@@ -15,17 +15,16 @@ Conventions: points, polygons and origins are ``(x, y)`` float64 pixels; an affi
 
 from __future__ import annotations
 
-import json
 import os
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.extract import edge_matte
-from zoopraxis.io import (Project, atomic_write_bytes, atomic_write_json, check_mask, encode_png, load_project, mask_box,
-                          read_mask, read_picture, to_uint8)
+from zoopraxis.io import (MOTION_FILE, MotionFile, Project, atomic_write_bytes, atomic_write_json, check_mask, encode_png,
+                          load_project, mask_box, read_mask, read_motion, read_picture, to_uint8, write_motion)
 from zoopraxis.project.fingerprints import order_inputs, refine_inputs
 from zoopraxis.refine import RefineConfig, Refined, SnapshotCrop, refine_sequence
 
@@ -79,7 +78,7 @@ def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
     return SnapshotCrop(sid, rgba, (float(x0), float(y0)))
 
 
-def current_motion(project: Project) -> tuple[dict, bool]:
+def current_motion(project: Project) -> tuple[MotionFile, bool]:
     """The project's motion path: ``out/motion.json`` while it fits the project (its
     recorded ``inputs`` match what ordering reads now, and it names only snapshots that take
     part), else ordered now and written. Returns it and whether it was ordered now.
@@ -87,32 +86,28 @@ def current_motion(project: Project) -> tuple[dict, bool]:
     Raises
     ------
     InputFileError
-        A ``motion.json`` that is not one.
+        A ``motion.json`` that is not one (:func:`zoopraxis.io.read_motion`).
     """
     from zoopraxis.project.order import project_motion
 
-    path = project.root / "out" / "motion.json"
+    path = project.root / MOTION_FILE
     usable = {s.id for s in project.snapshots if not s.excluded}
     key = order_inputs(project)
     if path.is_file():
-        try:
-            motion = json.loads(path.read_text(encoding="utf-8"))
-            order = motion["order"]
-        except (UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
-            raise InputFileError(f"{path}: not a motion.json ({exc}); delete it to order again") from None
-        if isinstance(order, list) and order and set(order) <= usable and motion.get("inputs") == key:
+        motion = read_motion(path)
+        if motion.order and set(motion.order) <= usable and motion.inputs == key:
             return motion, False
-    motion = {**project_motion(project.root), "inputs": key}
-    atomic_write_json(path, motion)
+    motion = replace(project_motion(project.root), inputs=key)
+    write_motion(path, motion)
     return motion, True
 
 
-def _branches(motion: dict, order: list[str], usable: set[str]) -> list[tuple[str, str]]:
+def _branches(motion: MotionFile, order: list[str], usable: set[str]) -> list[tuple[str, str]]:
     """``(id, parent)`` of the snapshots off the motion path, parents first (they walk the
     spanning tree of ``motion.json`` to the path)."""
-    tree = motion.get("tree", {})
+    tree = motion.tree
     placed, out = set(order), []
-    pending = [s for s in motion.get("snapshots", []) if s in usable and s not in placed and s in tree]
+    pending = [s for s in motion.snapshots if s in usable and s not in placed and s in tree]
     while pending:
         ready = [s for s in pending if tree[s] in placed]
         if not ready:
@@ -139,14 +134,14 @@ def _polygons(region) -> list[np.ndarray] | None:
     return None if region is None else [np.asarray(p, dtype=np.float64) for p in region.polygons]
 
 
-def refinement_json(r: Refined, motion: dict, config: RefineConfig) -> dict:
+def refinement_json(r: Refined, motion: MotionFile, config: RefineConfig) -> dict:
     """The ``refined.json`` document."""
     shift = np.linalg.norm(r.points[: r.path] - r.tracks[: r.path], axis=2)
     return {
         "reference": r.ids[r.reference],
         "order": list(r.ids[: r.path]),
         "branches": dict(r.branches),
-        "cycle": motion.get("cycle"),
+        "cycle": motion.cycle,
         "canvas": {"origin": list(r.origin), "scale": r.scale,
                    "size": [r.pictures[0].shape[1], r.pictures[0].shape[0]],
                    "frame": "the reference's picture times scale, (x, y) pixels; canvas pixel [0, 0] is at origin"},
@@ -185,7 +180,7 @@ def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConf
 
     project = load_project(root)
     motion, ordered = current_motion(project)
-    order = list(motion["order"])
+    order = list(motion.order)
     if len(order) < 2:
         raise ConfigError(f"{project.file}: the motion path has {len(order)} snapshot(s); refinement needs 2")
     ref = _reference(project, order)

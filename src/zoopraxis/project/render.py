@@ -23,7 +23,8 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
-from zoopraxis.io import Animation, load_project, read_animation, read_mask, read_picture, write_animation
+from zoopraxis.io import (MOTION_FILE, Animation, load_project, read_animation, read_mask, read_motion, read_picture,
+                          write_animation)
 from zoopraxis.refine import apply_affine
 from zoopraxis.render import AnchorTrack, Individual, PoseLibrary, Trajectory, inpaint, render_frame
 
@@ -227,7 +228,7 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
     anim = settings.over(project.animation)
     doc, library = refined_library(project.root)
     library.dissolve = anim.dissolve  # before any morph is prepared
-    motion = json.loads((project.root / "out" / "motion.json").read_text(encoding="utf-8"))
+    motion = read_motion(project.root / MOTION_FILE)
     ref = project.snapshot(doc["reference"])
     picture = read_picture(project.root / "images" / ref.image).rgb
     here = [sid for sid in doc["snapshots"] if project.snapshot(sid).image == ref.image]
@@ -235,9 +236,9 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
     tracks: dict = {}
     feet = marked_feet(project, doc)
     for sid in here:
-        seq = motion["sequences"][sid]
-        loop = played(tuple(s for s in seq["loop"] if s in library.pictures), anim.reverse)
-        lead = tuple(s for s in seq["lead_in"] if s in library.pictures)
+        seq = motion.sequences[sid]
+        loop = played(tuple(s for s in seq.loop if s in library.pictures), anim.reverse)
+        lead = tuple(s for s in seq.lead_in if s in library.pictures)
         m = anim.individuals.get(sid)
         path = None if m is None or m.trajectory is None else Trajectory.from_points(
             m.trajectory, smooth=m.smooth, closed=m.closed, end=m.end, name=f"{project.file}: animation.individuals.{sid}")
