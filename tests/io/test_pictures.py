@@ -93,3 +93,11 @@ def test_encode_png_masks_one_bit_and_pictures_as_they_are(tmp_path):
     for pic in (rgba, rgba[..., :3], rgba[..., 0]):
         with Image.open(io.BytesIO(encode_png(pic))) as im:
             assert (np.asarray(im) == pic).all()
+
+
+def test_doctests():
+    import doctest
+
+    import zoopraxis.io._pictures
+
+    assert doctest.testmod(zoopraxis.io._pictures).failed == 0
