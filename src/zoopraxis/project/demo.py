@@ -19,7 +19,6 @@ Conventions: pictures RGB float32 in [0, 1] indexed ``[row, col]``; points and b
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 from dataclasses import dataclass, replace
@@ -31,7 +30,8 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.extract import edge_matte
-from zoopraxis.io import Animation, Motion, SnapshotEntry, atomic_write_bytes, atomic_write_json, read_picture, to_uint8
+from zoopraxis.io import (MOTION_FILE, Animation, Motion, SnapshotEntry, atomic_write_bytes, largest_piece, mask_box,
+                          read_motion, read_picture, to_uint8, write_motion)
 
 WIDTH, HEIGHT = 960, 540
 HORIZON = 250
@@ -51,10 +51,9 @@ def photo_mask(rgb: np.ndarray, *, white: float = 0.85, fill_above: float = 0.5)
     grey = np.asarray(rgb, np.float32).mean(axis=2) if rgb.ndim == 3 else np.asarray(rgb, np.float32)
     dark = cv2.GaussianBlur(grey, (0, 0), 0.8) < white
     dark = cv2.morphologyEx(dark.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
-    lab, n = ndimage.label(dark)
-    if n == 0:
-        return dark.astype(bool)
-    keep = lab == 1 + int(np.argmax(np.bincount(lab.ravel())[1:]))
+    keep = largest_piece(dark, fill_holes=False, connectivity=4)
+    if not keep.any():
+        return keep
     holes, count = ndimage.label(ndimage.binary_fill_holes(keep) & ~keep)
     rows = np.flatnonzero(keep.any(axis=1))
     line = rows[0] + fill_above * (rows[-1] - rows[0])
@@ -153,9 +152,8 @@ def compose_herd(photos: dict[str, np.ndarray], background: np.ndarray, *, seed:
             # about 5 px and photo_mask sits in its light end, so the band reaches 6 px in
             # (ring minus interior of the 13 mattes: 0.030 with inside=4, -0.016 with 6)
             matte = edge_matte(rgb, mask, inside=6)
-            ys, xs = np.nonzero(matte.alpha > 0)
-            y0, y1, x0, x1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
-            sub = matte.rgba()[y0:y1, x0:x1]
+            x0, y0, x1, y1 = mask_box(matte.alpha > 0)
+            sub = matte.rgba()[y0 : y1 + 1, x0 : x1 + 1]
             sub[..., :3] *= sub[..., 3:]  # premultiplied, so the resize mixes no colour of the page
             small = cv2.resize(sub, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
             alpha = small[..., 3]
@@ -191,8 +189,7 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
 
     The clip loops seamlessly: every horse makes a whole number of strides and laps of its
     wrapping track in ``seconds`` (:func:`_gallops` picks each horse's rate)."""
-    from zoopraxis.io import create_project, load_project, save_project
-    from zoopraxis.project.files import encode_png
+    from zoopraxis.io import create_project, encode_png, load_project, save_project
     from zoopraxis.project.fingerprints import order_inputs
     from zoopraxis.project.import_masks import import_masks
     from zoopraxis.project.order import order_folder
@@ -223,7 +220,7 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
     import_masks(root, drop)
     shutil.rmtree(drop)
     cycle, masks = order_folder(root)
-    atomic_write_json(root / "out" / "motion.json", {**cycle.to_json(), "inputs": order_inputs(load_project(root))})
+    write_motion(root / MOTION_FILE, {**cycle.to_json(), "inputs": order_inputs(load_project(root))})
     graph = render_graph_png(cycle, masks)
     refine_project(root)
     motions = _gallops(root, herd, width, height, seconds)
@@ -231,7 +228,7 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
     save_project(replace(project, animation=Animation(fps=fps, seconds=seconds, blur=blur, individuals=motions)))
     gif = (width * 2 // 3, height * 2 // 3) if width >= 720 else None  # a GIF one can share; the MP4 full size
     written = render_project(root, formats, out=out, sizes={"gif": gif} if gif else None)
-    atomic_write_json(out / "motion.json", cycle.to_json())
+    write_motion(out / "motion.json", cycle.to_json())
     atomic_write_bytes(out / "graph.png", graph)
     return {"files": [*written, out / "motion.json", out / "graph.png", still], "cycle": cycle, "herd": herd,
             "project": root}
@@ -251,7 +248,7 @@ def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) ->
     from zoopraxis.render import Trajectory
 
     doc, library = refined_library(root)
-    motion = json.loads((root / "out" / "motion.json").read_text(encoding="utf-8"))
+    motion = read_motion(root / MOTION_FILE)
     widest = max(x1 - x0 for x0, _, x1, _ in herd.boxes)
     shortest = width + 2 * widest + 20  # the wrap happens out of sight
     cache: dict = {}
@@ -259,7 +256,7 @@ def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) ->
     for sid, (x0, _, x1, _), row in zip(herd.ids, herd.boxes, herd.feet):
         y = row * height / HEIGHT
         placement = np.asarray(doc["snapshots"][sid]["rest"], np.float64)
-        loop = tuple(s for s in motion["sequences"][sid]["loop"] if s in library.pictures)
+        loop = tuple(s for s in motion.sequences[sid].loop if s in library.pictures)
         probe = Trajectory.from_points([(0.0, y), (1.0, y)])
         _, track = anchored_loop(library, loop, probe, 0.0, placement, cache)
         stride = max(track.stride * track.scale(placement), 1.0)

@@ -7,25 +7,13 @@ half-written file.
 
 from __future__ import annotations
 
-import io
 import os
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw
 
-from zoopraxis.extract import mask_box
-from zoopraxis.io import atomic_write_bytes, to_uint8
-
-
-def encode_png(array: np.ndarray) -> bytes:
-    """PNG bytes of a bool mask (1-bit) or a uint8 grey / RGB / RGBA array."""
-    buf = io.BytesIO()
-    if array.dtype == bool:
-        Image.fromarray(array).save(buf, format="PNG")
-    else:
-        Image.fromarray(np.asarray(array, dtype=np.uint8)).save(buf, format="PNG")
-    return buf.getvalue()
+from zoopraxis.io import atomic_write_bytes, encode_png, mask_box, to_uint8
 
 
 def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.ndarray:
@@ -43,11 +31,9 @@ def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.nda
 
     matte = edge_matte(rgb, mask)
     extent = matte.band | (matte.alpha > 0)  # the mask and its band: the mask's box grown by 3 px
-    rows = np.flatnonzero(extent.any(axis=1))
-    cols = np.flatnonzero(extent.any(axis=0))
+    x0, y0, x1, y1 = mask_box(extent)
     h, w = mask.shape
-    sl = (slice(max(0, rows[0] - margin), min(h, rows[-1] + 1 + margin)),
-          slice(max(0, cols[0] - margin), min(w, cols[-1] + 1 + margin)))
+    sl = (slice(max(0, y0 - margin), min(h, y1 + 1 + margin)), slice(max(0, x0 - margin), min(w, x1 + 1 + margin)))
     return to_uint8(matte.rgba()[sl])
 
 
@@ -73,13 +59,13 @@ def contact_sheet(cutouts: dict, *, cell: int = 240, columns: int = 5, captions:
     """uint8 RGB grid of RGBA cut-outs over a grey checkerboard (so alpha shows), in the
     order given: each cut-out cropped to its opaque part (alpha > 0.02, with a 4-pixel
     margin), fitted in a ``cell`` square and, with ``captions``, labelled with its key."""
+    from zoopraxis.viz import checkerboard
+
     n = max(1, len(cutouts))
     cols = min(columns, n)
     rows = -(-n // cols)
     caption_h = 16 if captions else 0
-    yy, xx = np.mgrid[: rows * (cell + caption_h), : cols * cell]
-    sheet = np.where(((yy // 8) + (xx // 8)) % 2 == 0, 200, 150).astype(np.float32)
-    sheet = np.repeat(sheet[..., None], 3, axis=2)
+    sheet = checkerboard(rows * (cell + caption_h), cols * cell).astype(np.float32)
     for k, rgba in enumerate(cutouts.values()):
         rgba = np.asarray(rgba)
         if (rgba[..., 3] > 5).any():
