@@ -80,8 +80,12 @@ def atomic_output(path: str | os.PathLike, *, suffix: str = "") -> Iterator[Path
 
     Examples
     --------
-    >>> with atomic_output("out/clip.mp4", suffix=".mp4") as tmp:  # doctest: +SKIP
-    ...     encode_to(tmp)
+    >>> import pathlib, tempfile
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "clip.bin"
+    >>> with atomic_output(out, suffix=".bin") as tmp:
+    ...     _ = tmp.write_bytes(b"frames")  # an encoder writing its file
+    >>> out.read_bytes(), sorted(p.name for p in out.parent.iterdir())
+    (b'frames', ['clip.bin'])
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
