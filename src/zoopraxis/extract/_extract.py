@@ -145,12 +145,11 @@ class ExtractConfig:
         :data:`TUNED_ON` (every 10th frame from frame 5, box only): the coarse choice with the
         band refinement 0.743; the choice at full resolution among the five band-refined
         starts 0.749; the best 1, 2 or 5 (by contrast) cut again at full resolution with 2
-        iterations and chosen between 0.756, 0.756, 0.761 (cached experiment, the best by
-        contrast at full resolution; implemented: by coarse contrast, which saves the band
-        refinement of the others; five cost
-        about 1 s more per snapshot than two), as implemented with 2: 0.754. The tie between
-        1 and 2 was broken for 2 (a second chance for the chooser); 3 iterations were not
-        tried on these frames.
+        iterations and chosen between 0.756, 0.756, 0.761 (a cached experiment that took the
+        best by contrast at full resolution; the code takes them by coarse contrast, which
+        saves the band refinement of the others; five cost about 1 s more per snapshot than
+        two); as implemented with 2: 0.754. The tie between 1 and 2 was broken for 2 (a
+        second chance for the chooser); 3 iterations were not tried on these frames.
     colour : {"lab", "rgb"}
         Colour space of the colour models.
     brush : float
