@@ -376,13 +376,9 @@ def _band_refine(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_b
     """GrabCut at full resolution in a band of half-width ``band`` around the boundary of ``fg``
     (inside it foreground, outside it background, the fixed labels kept)."""
     k = np.ones((2 * band + 1, 2 * band + 1), np.uint8)
-    lab = np.where(fg, cv2.GC_PR_FGD, cv2.GC_PR_BGD).astype(np.uint8)
-    lab[cv2.erode(fg.astype(np.uint8), k).astype(bool)] = cv2.GC_FGD
-    lab[~cv2.dilate(fg.astype(np.uint8), k).astype(bool)] = cv2.GC_BGD
-    lab[fixed_bg] = cv2.GC_BGD
-    lab[fixed_fg] = cv2.GC_FGD
-    lab = _grabcut(crop, lab, iterations)
-    return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+    inner = cv2.erode(fg.astype(np.uint8), k).astype(bool) & ~fixed_bg
+    outer = ~cv2.dilate(fg.astype(np.uint8), k).astype(bool)
+    return _full_cut(crop, fg, fixed_fg | inner, fixed_bg | outer, iterations)
 
 
 def _full_cut(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray,
