@@ -134,21 +134,22 @@ def test_refinement_reads_the_pictures(gallop, capsys):
     """The refined cut-outs take their colours from images/: a picture changed, they are
     made again (refine's fingerprint holds the pictures, not only the masks)."""
     from zoopraxis.project.fingerprints import refine_inputs
+    from zoopraxis.project.folder import ProjectFolder
 
     save_project(replace(load_project(gallop), animation=Animation(fps=5, seconds=0.2, blur=1)))
     assert _animate(gallop, capsys) == {"extract", "order", "refine", "render"}
     project = load_project(gallop)
     motion = read_motion(gallop / "out" / "motion.json")
-    key = refine_inputs(project, motion)
+    key = refine_inputs(ProjectFolder(gallop), motion)
     ref = json.loads((gallop / "out" / "refined" / "refined.json").read_text())["reference"]
     picture = gallop / "images" / project.snapshot(ref).image
     other = next(p for p in (gallop / "images").iterdir() if p != picture)
     other.write_bytes(other.read_bytes())  # the same bytes: the same fingerprint
-    assert refine_inputs(project, motion) == key
+    assert refine_inputs(ProjectFolder(gallop), motion) == key
     rgb = np.asarray(Image.open(picture).convert("RGB")).copy()
     rgb[..., 0] = 255  # another light: all red
     Image.fromarray(rgb).save(picture)
-    assert refine_inputs(project, motion) != key
+    assert refine_inputs(ProjectFolder(gallop), motion) != key
     cut = np.asarray(Image.open(gallop / "out" / "refined" / f"{ref}.png"))
     assert "refine" in _animate(gallop, capsys)
     again = np.asarray(Image.open(gallop / "out" / "refined" / f"{ref}.png"))

@@ -90,11 +90,11 @@ def test_anchored_walkers_cover_their_stride_and_pick_the_direction(gallop, caps
     assert played(("a", "b", "c", "d"), True) == ("a", "d", "c", "b") and played(("a", "b"), True) == ("a", "b")
     save_project(replace(load_project(gallop), cycle="full"))  # a half cycle's ping-pong reads the same both ways
     assert main(["refine", str(gallop)]) == 0
-    doc, library = refined_library(gallop)
+    refined, library = refined_library(gallop)
     motion = json.loads((gallop / "out" / "motion.json").read_text())
-    ref = doc["reference"]
+    ref = refined.reference
     loop = tuple(motion["sequences"][ref]["loop"])
-    placement = np.asarray(doc["snapshots"][ref]["rest"])
+    placement = refined.snapshots[ref].rest
     right = Trajectory.from_points([(0.0, 150.0), (1000.0, 150.0)])
     left = Trajectory.from_points([(1000.0, 150.0), (0.0, 150.0)])
     cache = {}
@@ -166,14 +166,14 @@ def test_marked_feet_anchor_the_walk(gallop, capsys):
     save_project(replace(project, feet=feet))
     assert main(["refine", str(gallop)]) == 0
     project = load_project(gallop)
-    doc, library = refined_library(gallop)
-    canvas = marked_feet(project, doc)
-    loop = tuple(doc["order"])
+    refined, library = refined_library(gallop)
+    canvas = marked_feet(project, refined)
+    loop = refined.order
     track = anchor_track(library, loop, {}, feet=canvas)
     for k, sid in enumerate(loop):  # the track uses the marked feet, moved at most a few px onto the silhouette
         assert len(track.feet[k]) == 2
         assert np.abs(np.sort(track.feet[k].xy[:, 0]) - np.sort(canvas[sid][:, 0])).max() < 6.0
-    ref = doc["reference"]
+    ref = refined.reference
     # every frame on a snapshot: as many frames a second as the loop has steps (rate 1)
     steps = len(json.loads((gallop / "out" / "motion.json").read_text())["sequences"][ref]["loop"])
     walk = Motion(trajectory=((0.0, 150.0), (1000.0, 150.0)), anchor=True, offset=100.0)

@@ -11,9 +11,10 @@ from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.extract import edge_matte, trimap
-from zoopraxis.io import create_project, encode_png, load_project, read_mask, read_picture
+from zoopraxis.io import create_project, encode_png, read_mask, read_picture
 from zoopraxis.project.files import cutout_rgba
 from zoopraxis.project.import_masks import import_masks
+from zoopraxis.project.folder import ProjectFolder
 from zoopraxis.project.refine import snapshot_crop
 
 GREEN = np.array([0.30, 0.55, 0.20])
@@ -126,7 +127,7 @@ def test_imported_masks_stay_binary_and_cut_outs_and_refine_crops_carry_the_matt
         cut = np.asarray(im)
     assert cut.shape[2] == 4 and ((cut[..., 3] > 0) & (cut[..., 3] < 255)).any()
     assert ring_minus_interior(cut) < 0.03
-    crop = snapshot_crop(load_project(root), "a", {})
+    crop = snapshot_crop(ProjectFolder(root), "a")
     assert ring_minus_interior(crop.rgba) < 0.03
     # the same matte as the cut-out, with another margin
     a, b = crop.rgba[..., 3], cut[..., 3]

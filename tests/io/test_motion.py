@@ -72,7 +72,7 @@ def test_every_read_names_the_file_and_the_key(tmp_path, change, needle):
 
 def test_not_json_and_no_file(tmp_path):
     (tmp_path / "motion.json").write_text("{not json")
-    with pytest.raises(InputFileError, match="motion.json: not a motion.json .*; delete it to order again"):
+    with pytest.raises(InputFileError, match="motion.json: not valid JSON .*; delete it to order again"):
         read_motion(tmp_path / "motion.json")
     (tmp_path / "motion.json").write_text("[]")
     with pytest.raises(InputFileError, match="expected a JSON object, got list"):

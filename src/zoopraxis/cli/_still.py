@@ -41,8 +41,11 @@ def order(
     if json_out is None:
         as_project = is_project(source) or (source / "masks").is_dir()
         json_out = source / MOTION_FILE if as_project else Path("motion.json")
+    from zoopraxis.project.folder import ProjectFolder
+
+    folder = ProjectFolder(source) if is_project(source) else None
     result, masks = order_folder(
-        source, cycle=cycle.value if cycle else None, seed=seed, n_points=points,
+        folder or source, cycle=cycle.value if cycle else None, seed=seed, n_points=points,
         rotation_invariant=rotation_invariant, auxiliary=_read_aux(aux),
         paper_schedule=schedule is Schedule.paper, metric=metric.value, fill=fill, trim=trim,
         one_animal=one_animal, max_border=max_border,
@@ -54,13 +57,12 @@ def order(
         from zoopraxis.viz import render_graph_png
 
         png = render_graph_png(result, masks)
-    doc = result.to_json()
-    if is_project(source):  # what it was made from, for zoopraxis animate
-        from zoopraxis.io import load_project
-        from zoopraxis.project.fingerprints import order_inputs
+    if folder is not None:  # with what it was made from, for zoopraxis animate
+        from zoopraxis.project.order import project_document
 
-        doc["inputs"] = order_inputs(load_project(source))
-    write_motion(json_out, doc)
+        write_motion(json_out, project_document(folder, result))
+    else:
+        write_motion(json_out, result.to_json())
     if png is not None:
         atomic_write_bytes(plot, png)
     _summary(result, json_out, plot)

@@ -1,4 +1,5 @@
-"""Reading and writing files: images, masks, JSON, motion.json, animations, atomic writes; the checks of masks."""
+"""Reading and writing files: images, masks, JSON, the project folder's documents (project.json,
+motion.json, refined.json), animations, atomic writes; the checks of masks."""
 
 from zoopraxis.io._animation import (
     ANIMATION_FORMATS,
@@ -9,6 +10,7 @@ from zoopraxis.io._animation import (
 from zoopraxis.io._animation_read import read_animation
 from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
 from zoopraxis.io._auxiliary import read_auxiliary
+from zoopraxis.io._json import read_json
 from zoopraxis.io._project import (
     SCHEMA_VERSION,
     Animation,
@@ -18,6 +20,7 @@ from zoopraxis.io._project import (
     SnapshotEntry,
     create_project,
     is_project,
+    is_snapshot_id,
     load_project,
     parse_project,
     save_project,
@@ -26,6 +29,7 @@ from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, enc
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
 from zoopraxis.io._masks import check_mask, fill_holes, largest_piece, mask_box
 from zoopraxis.io._motion import MOTION_FILE, MotionFile, SnapshotSequence, read_motion, write_motion
+from zoopraxis.io._refined import REFINED_DIR, REFINED_FILE, RefinedFile, RefinedSnapshot, read_refined, write_refined
 
 __all__ = [
     "ANIMATION_FORMATS",
@@ -34,12 +38,16 @@ __all__ = [
     "GIF_MAX_FPS",
     "MOTION_FILE",
     "PICTURE_FORMATS",
+    "REFINED_DIR",
+    "REFINED_FILE",
     "SCHEMA_VERSION",
     "Picture",
     "Animation",
     "Motion",
     "MotionFile",
     "Project",
+    "RefinedFile",
+    "RefinedSnapshot",
     "Region",
     "SnapshotEntry",
     "SnapshotSequence",
@@ -52,6 +60,7 @@ __all__ = [
     "encode_png",
     "fill_holes",
     "is_project",
+    "is_snapshot_id",
     "largest_piece",
     "list_mask_files",
     "load_project",
@@ -59,12 +68,15 @@ __all__ = [
     "parse_project",
     "read_animation",
     "read_auxiliary",
+    "read_json",
     "read_mask",
     "read_motion",
     "read_masks_folder",
     "read_picture",
+    "read_refined",
     "to_uint8",
     "save_project",
     "write_animation",
     "write_motion",
+    "write_refined",
 ]

@@ -5,6 +5,7 @@ Conventions: a mask is a 2-D ``bool`` array indexed ``[row, col]``; ``True`` is 
 
 from __future__ import annotations
 
+import io
 import os
 import warnings
 from pathlib import Path
@@ -21,20 +22,22 @@ DEFAULT_MAX_PIXELS = 50_000_000
 MASK_SUFFIXES = (".png", ".gif", ".bmp", ".tif", ".tiff", ".webp")
 
 
-def load_image(path: Path, max_pixels: int, formats: tuple[str, ...] | None = None) -> Image.Image:
+def load_image(path: Path, max_pixels: int, formats: tuple[str, ...] | None = None, *,
+               data: bytes | None = None) -> Image.Image:
     """Decode a picture fully into memory (the file is closed on return).
 
     Refuses a missing file, an unreadable one, a format outside ``formats`` (when given)
     and a picture of more than ``max_pixels`` pixels, before decoding it, with an
-    :class:`InputFileError` naming the file.
+    :class:`InputFileError` naming the file. With ``data`` (the file's bytes, already
+    read), the file is not opened again and ``path`` only names it.
     """
     path = Path(path)
-    if not path.is_file():
+    if data is None and not path.is_file():
         raise InputFileError(f"{path}: no such file")
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", Image.DecompressionBombWarning)
-            with Image.open(path) as im:
+            with Image.open(path if data is None else io.BytesIO(data)) as im:
                 if formats is not None and im.format not in formats:
                     raise InputFileError(
                         f"{path}: {im.format} pictures are not supported; expected "
@@ -55,7 +58,7 @@ def load_image(path: Path, max_pixels: int, formats: tuple[str, ...] | None = No
         raise InputFileError(f"{path}: not a readable image ({exc.__class__.__name__}: {exc})") from None
 
 
-def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS, data: bytes | None = None) -> np.ndarray:
     """Read a silhouette mask as a 2-D ``bool`` array (``[row, col]``, ``True`` = animal).
 
     Parameters
@@ -65,6 +68,8 @@ def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS) 
         ``alpha > 127``; the others are converted to greyscale and thresholded at 127.
     max_pixels : int, keyword-only
         Pictures with more pixels are refused.
+    data : bytes, optional, keyword-only
+        The file's bytes when they were read already (``path`` then only names it).
 
     Raises
     ------
@@ -72,7 +77,7 @@ def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS) 
         The file is missing, not an image, or too large.
     """
     path = Path(path)
-    im = load_image(path, max_pixels)
+    im = load_image(path, max_pixels, data=data)
     if im.mode == "1":
         return np.array(im, dtype=bool)
     if im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info):

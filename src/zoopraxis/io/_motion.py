@@ -16,7 +16,6 @@ from the last back to the first).
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -24,6 +23,7 @@ from pathlib import Path
 
 from zoopraxis.errors import InputFileError
 from zoopraxis.io._atomic import atomic_write_json
+from zoopraxis.io._json import read_json
 from zoopraxis.io._project import _Reader
 
 #: ``motion.json`` relative to a project folder.
@@ -199,14 +199,7 @@ def read_motion(path: str | os.PathLike) -> MotionFile:
         that names the file and the key.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputFileError(f"{path}: no such file; order the snapshots first (zoopraxis order)") from None
-    try:
-        doc = json.loads(text)
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise InputFileError(f"{path}: not a motion.json (not valid JSON: {exc}){_REMEDY}") from None
+    doc = read_json(path, missing=f"{path}: no such file; order the snapshots first (zoopraxis order)", remedy=_REMEDY)
     return _parse(doc, str(path), _REMEDY)
 
 

@@ -18,12 +18,23 @@ from pathlib import Path
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io._atomic import atomic_write_json
+from zoopraxis.io._json import read_json
 
 #: Version written by this release; older versions are upgraded on load.
 SCHEMA_VERSION = 1
 PROJECT_FILE = "project.json"
 CYCLES = ("auto", "half", "full")
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+
+
+def is_snapshot_id(text: str) -> bool:
+    """Whether ``text`` can be a snapshot id (and so a mask's file stem): letters, digits,
+    ``_``, ``.``, ``-``, at most 64, starting with a letter or digit.
+
+    >>> is_snapshot_id("horse-01"), is_snapshot_id("-x"), is_snapshot_id("a b")
+    (True, False, False)
+    """
+    return bool(_ID.match(text))
 
 
 @dataclass(frozen=True)
@@ -353,7 +364,7 @@ def parse_project(doc, root: Path) -> Project:
         w = f"snapshots[{k}]"
         r.obj(raw, w, {"id", "image"}, {"box", "fg", "bg", "brush", "excluded", "one_animal"})
         sid = r.typed(raw["id"], f"{w}.id", str, "a string")
-        if not _ID.match(sid):
+        if not is_snapshot_id(sid):
             r.fail(f"{w}.id", f"{sid!r} is not a valid id (letters, digits, _ . -, at most 64)")
         if sid in seen:
             r.fail(f"{w}.id", f"{sid!r} is used twice")
@@ -522,15 +533,7 @@ def load_project(root: str | os.PathLike) -> Project:
         type (named with its path, e.g. ``snapshots[2].box``).
     """
     root = Path(root)
-    file = root / PROJECT_FILE
-    try:
-        text = file.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputFileError(f"{root}: not a zoopraxis project (no {PROJECT_FILE})") from None
-    try:
-        doc = json.loads(text)
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise InputFileError(f"{file}: not valid JSON ({exc})") from None
+    doc = read_json(root / PROJECT_FILE, missing=f"{root}: not a zoopraxis project (no {PROJECT_FILE})")
     return parse_project(doc, root)
 
 

@@ -14,7 +14,13 @@ Each module serves one command of ``zoopraxis`` over a project folder (``project
   then the render);
 - :mod:`~zoopraxis.project.demo`: ``zoopraxis demo`` (the pipeline on the sample inside the
   package);
-- beside them, :mod:`~zoopraxis.project.fingerprints` (what each stage read, so ``animate``
-  reruns only what changed) and :mod:`~zoopraxis.project.files` (masks and cut-outs
-  written, contact sheets).
+- beside them, :mod:`~zoopraxis.project.folder` (:class:`ProjectFolder`: the folder opened
+  once, its paths, pictures and masks read once and checked, its documents read through
+  validating readers), :mod:`~zoopraxis.project.fingerprints` (what each stage read, so
+  ``animate`` reruns only what changed) and :mod:`~zoopraxis.project.files` (masks and
+  cut-outs encoded, contact sheets).
 """
+
+from zoopraxis.project.folder import ProjectFolder
+
+__all__ = ["ProjectFolder"]

@@ -5,8 +5,9 @@ again only when that changed:
 
 - extract: per snapshot, its picture, box, strokes and brush (``out/extract.json``; see
   :func:`zoopraxis.project.extract.extract_project`);
-- order: the masks of the snapshots that take part, the cycle type, the seed and the
-  auxiliary contours (``inputs`` in ``out/motion.json``);
+- order: the masks of the snapshots that take part and their one-animal flags, the cycle
+  type, the seed, the auxiliary contours and the border share (``inputs`` in
+  ``out/motion.json``);
 - refine: the motion path, those masks and their pictures in ``images/``, the stable and
   appearance regions (``inputs`` in ``out/refined/refined.json``);
 - render: always (it is the product, and the settings are cheap to change).
@@ -17,13 +18,13 @@ refine`` record them too.
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from zoopraxis.io import load_project
+from zoopraxis.errors import ZoopraxisError
 from zoopraxis.project.fingerprints import refine_inputs
+from zoopraxis.project.folder import ProjectFolder
 
 
 @dataclass(frozen=True)
@@ -36,34 +37,48 @@ class Animated:
     files: tuple[Path, ...]
 
 
-def _read(path: Path) -> dict | None:
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-
-
-def animate_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings=None, progress=None) -> Animated:
+def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, settings=None,
+                    progress=None) -> Animated:
     """Run the stages of a project that are out of date (extract, order, refine), then
-    render. Raises what the stages raise."""
+    render. One :class:`ProjectFolder` goes through them all, so each picture and mask is
+    read once.
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project.
+    formats : sequence of str
+        The clips to write (:data:`zoopraxis.project.render.FORMATS`).
+    settings : RenderSettings or None, keyword-only
+        Overrides of the project's ``animation``.
+    progress : callable or None, keyword-only
+        ``progress(done, total)`` after each rendered frame.
+
+    Raises
+    ------
+    ZoopraxisError
+        What the stages raise.
+    """
     from zoopraxis.project.extract import extract_project
-    from zoopraxis.project.refine import current_motion, refine_project
+    from zoopraxis.project.order import current_motion
+    from zoopraxis.project.refine import refine_project
     from zoopraxis.project.render import RenderSettings, render_project
 
+    folder = ProjectFolder.of(root)
     ran, fresh = [], []
-    done = extract_project(root)
+    done = extract_project(folder)
     (ran if done.done else fresh).append("extract")
-    project = load_project(root)
-    motion, ordered = current_motion(project)
+    motion, ordered = current_motion(folder)
     (ran if ordered else fresh).append("order")
-    refined_path = project.root / "out" / "refined" / "refined.json"
-    refined = _read(refined_path)
-    key = refine_inputs(project, motion)
-    if refined is None or refined.get("inputs") != key:
-        refine_project(project.root)  # records the same inputs
+    try:
+        refined = folder.read_refined()
+    except ZoopraxisError:  # not one this release reads: made again
+        refined = None
+    if refined is None or refined.inputs != refine_inputs(folder, motion):
+        refine_project(folder)  # records the same inputs
         ran.append("refine")
     else:
         fresh.append("refine")
-    files = render_project(project.root, formats, settings=settings or RenderSettings(), progress=progress)
+    files = render_project(folder, formats, settings=settings or RenderSettings(), progress=progress)
     ran.append("render")
     return Animated(tuple(ran), tuple(fresh), tuple(files))

@@ -30,8 +30,8 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.extract import edge_matte
-from zoopraxis.io import (MOTION_FILE, Animation, Motion, SnapshotEntry, atomic_write_bytes, largest_piece, mask_box,
-                          read_motion, read_picture, to_uint8, write_motion)
+from zoopraxis.io import (Animation, Motion, SnapshotEntry, atomic_write_bytes, largest_piece, mask_box, read_picture,
+                          to_uint8, write_motion)
 
 WIDTH, HEIGHT = 960, 540
 HORIZON = 250
@@ -189,10 +189,10 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
 
     The clip loops seamlessly: every horse makes a whole number of strides and laps of its
     wrapping track in ``seconds`` (:func:`_gallops` picks each horse's rate)."""
-    from zoopraxis.io import create_project, encode_png, load_project, save_project
-    from zoopraxis.project.fingerprints import order_inputs
+    from zoopraxis.io import create_project, encode_png
+    from zoopraxis.project.folder import ProjectFolder
     from zoopraxis.project.import_masks import import_masks
-    from zoopraxis.project.order import order_folder
+    from zoopraxis.project.order import order_folder, project_document
     from zoopraxis.project.refine import refine_project
     from zoopraxis.project.render import render_project
     from zoopraxis.viz import render_graph_png
@@ -207,27 +207,26 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
     root = out / "project"
     if root.exists():
         shutil.rmtree(root)
-    project = create_project(root, [still])
+    folder = ProjectFolder(create_project(root, [still]).root)
     pad = 6
     snaps = [SnapshotEntry(sid, still.name, (max(0.0, x0 - pad), max(0.0, y0 - pad), min(width - 1.0, x1 + pad),
                                               min(height - 1.0, y1 + pad)))
              for sid, (x0, y0, x1, y1) in zip(herd.ids, herd.boxes)]
-    save_project(replace(project.with_snapshots(snaps), cycle="full"))
+    folder.save(replace(folder.project.with_snapshots(snaps), cycle="full"))
     drop = out / ".demo-masks"
     drop.mkdir(exist_ok=True)
     for sid, mask in zip(herd.ids, herd.masks):
         atomic_write_bytes(drop / f"{sid}.png", encode_png(mask))
-    import_masks(root, drop)
+    import_masks(folder, drop)
     shutil.rmtree(drop)
-    cycle, masks = order_folder(root)
-    write_motion(root / MOTION_FILE, {**cycle.to_json(), "inputs": order_inputs(load_project(root))})
+    cycle, masks = order_folder(folder)
+    folder.write_motion(project_document(folder, cycle))
     graph = render_graph_png(cycle, masks)
-    refine_project(root)
-    motions = _gallops(root, herd, width, height, seconds)
-    project = load_project(root)
-    save_project(replace(project, animation=Animation(fps=fps, seconds=seconds, blur=blur, individuals=motions)))
+    refine_project(folder)
+    motions = _gallops(folder, herd, width, height, seconds)
+    folder.save(replace(folder.project, animation=Animation(fps=fps, seconds=seconds, blur=blur, individuals=motions)))
     gif = (width * 2 // 3, height * 2 // 3) if width >= 720 else None  # a GIF one can share; the MP4 full size
-    written = render_project(root, formats, out=out, sizes={"gif": gif} if gif else None)
+    written = render_project(folder, formats, out=out, sizes={"gif": gif} if gif else None)
     write_motion(out / "motion.json", cycle.to_json())
     atomic_write_bytes(out / "graph.png", graph)
     return {"files": [*written, out / "motion.json", out / "graph.png", still], "cycle": cycle, "herd": herd,
@@ -238,32 +237,30 @@ def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
 GALLOP_RATE = 2.5
 
 
-def _gallops(root: Path, herd: Herd, width: int, height: int, seconds: float) -> dict:
+def _gallops(folder, herd: Herd, width: int, height: int, seconds: float) -> dict:
     """Each horse's motion: anchored feet (the ground speed follows its stride, so a horse's
     speed is in proportion to its size), on a straight track that wraps out of sight. A clip
     holds ``c`` whole strides and the track is ``c / k`` strides long for ``k`` laps, so the
     clip loops; of the ``(c, k)`` that keep the wrap out of sight, the one whose rate
-    ``c / seconds`` is nearest :data:`GALLOP_RATE`."""
-    from zoopraxis.project.render import anchored_loop, refined_library
-    from zoopraxis.render import Trajectory
+    ``c / seconds`` is nearest :data:`GALLOP_RATE`. Each stride is that of the horse as the
+    render plays it (:func:`zoopraxis.project.render.scene_individuals`) on a short probe
+    track in the direction of its gallop."""
+    from zoopraxis.project.render import refined_library, scene_individuals
 
-    doc, library = refined_library(root)
-    motion = read_motion(root / MOTION_FILE)
+    rows = {sid: row * height / HEIGHT for sid, row in zip(herd.ids, herd.feet)}
+    probe = Animation(individuals={sid: Motion(trajectory=((0.0, y), (1.0, y)), anchor=True) for sid, y in rows.items()})
+    refined, library = refined_library(folder, dissolve=probe.dissolve)
+    horses = {ind.id: ind for ind in scene_individuals(folder, refined, library, probe, herd.ids)}
     widest = max(x1 - x0 for x0, _, x1, _ in herd.boxes)
     shortest = width + 2 * widest + 20  # the wrap happens out of sight
-    cache: dict = {}
     out = {}
-    for sid, (x0, _, x1, _), row in zip(herd.ids, herd.boxes, herd.feet):
-        y = row * height / HEIGHT
-        placement = np.asarray(doc["snapshots"][sid]["rest"], np.float64)
-        loop = tuple(s for s in motion.sequences[sid].loop if s in library.pictures)
-        probe = Trajectory.from_points([(0.0, y), (1.0, y)])
-        _, track = anchored_loop(library, loop, probe, 0.0, placement, cache)
-        stride = max(track.stride * track.scale(placement), 1.0)
+    for sid, (x0, _, x1, _) in zip(herd.ids, herd.boxes):
+        horse = horses[sid]
+        stride = max(horse.anchor.stride * horse.anchor.scale(horse.placement), 1.0)
         options = [(c, k) for k in (1, 2, 3) for c in [max(1, int(np.ceil(k * shortest / stride)))]]
         cycles, laps = min(options, key=lambda ck: abs(ck[0] / seconds - GALLOP_RATE))
         margin = (cycles * stride / laps - width) / 2
-        out[sid] = Motion(trajectory=((-margin, y), (width + margin, y)), end="wrap", anchor=True,
+        out[sid] = Motion(trajectory=((-margin, rows[sid]), (width + margin, rows[sid])), end="wrap", anchor=True,
                           offset=(x0 + x1) / 2 + margin, rate=cycles / seconds)
     return out
 

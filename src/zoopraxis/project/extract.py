@@ -3,7 +3,7 @@ its strokes, and (``--auto``) box proposals for its pictures added as new snapsh
 
 Reads ``project.json`` and the pictures in ``images/``; writes ``masks/<id>.png``, the cut-outs
 ``out/snapshots/<id>.png`` (:mod:`zoopraxis.project.files`) and ``out/extract.json`` (what each
-mask was made from, so an unchanged snapshot is skipped). The cut itself is
+mask was made from, so an unchanged snapshot is skipped: :mod:`zoopraxis.project.fingerprints`). The cut itself is
 :func:`zoopraxis.extract.extract` (Xu et al. section 3, GrabCut).
 
 Conventions: boxes are ``(x0, y0, x1, y1)`` pixels of the picture, ``x`` the column, ``y`` the row.
@@ -19,9 +19,10 @@ from pathlib import Path
 from zoopraxis.errors import MaskError
 from zoopraxis.extract import ExtractConfig, ProposalConfig, extract, propose_boxes
 from zoopraxis.extract._extract import EXTRACT_VERSION
-from zoopraxis.io import Project, SnapshotEntry, load_project, read_picture, save_project
-from zoopraxis.io._extract_cache import extract_key, read_extract_cache, up_to_date, write_extract_cache
-from zoopraxis.project.files import write_extractions
+from zoopraxis.io import Project, SnapshotEntry
+from zoopraxis.project.files import extraction_files
+from zoopraxis.project.fingerprints import extract_key, up_to_date
+from zoopraxis.project.folder import ProjectFolder
 
 
 def _box_iou(a, b) -> float:
@@ -68,9 +69,7 @@ class ProjectProposals:
 REPROPOSE_IOU = 0.5
 
 
-def propose_project(
-    project: Project, *, config: ProposalConfig = ProposalConfig(), pictures: dict | None = None
-) -> ProjectProposals:
+def propose_project(folder: ProjectFolder, *, config: ProposalConfig = ProposalConfig()) -> ProjectProposals:
     """:func:`zoopraxis.extract.propose_boxes` on every picture of a project, as new snapshots.
 
     A proposal is left out when a snapshot of the same picture (excluded or not) has a box
@@ -79,16 +78,19 @@ def propose_project(
     the lowest free numbers. Nothing is written. Conventions: boxes are ``(x0, y0, x1, y1)``
     pixels of the picture, ``x`` the column, ``y`` the row.
 
-    ``pictures`` is an optional ``{picture name: rgb}`` cache, filled as pictures are read.
+    Parameters
+    ----------
+    folder : ProjectFolder
+        The project (its pictures are read once, through the folder).
+    config : ProposalConfig, keyword-only
+        The proposals' settings.
     """
-    pictures = {} if pictures is None else pictures
+    project = folder.project
     snapshots = list(project.snapshots)
     used = {s.id for s in snapshots}
     added, found, known = [], {}, {}
     for image in project.images:
-        if image not in pictures:
-            pictures[image] = read_picture(project.root / "images" / image).rgb
-        boxes = propose_boxes(pictures[image], config=config)
+        boxes = propose_boxes(folder.picture(image), config=config)
         found[image], known[image] = len(boxes), 0
         stem = _proposal_stem(image)
         number = 0
@@ -139,53 +141,66 @@ def extraction_settings(config: ExtractConfig = ExtractConfig()) -> dict:
 
 
 def extract_project(
-    root: str | os.PathLike, *, force: bool = False, propose: ProposalConfig | None = None
+    root: str | os.PathLike | ProjectFolder, *, force: bool = False, propose: ProposalConfig | None = None
 ) -> ProjectExtraction:
     """Extract every snapshot of a project that has a box, honouring its strokes.
 
     A snapshot whose picture, box, strokes and brush are unchanged since its mask was made
-    or imported (recorded in ``out/extract.json``) is skipped unless ``force``. With
-    ``propose``, box proposals for every picture (:func:`propose_project`) are added to
-    ``project.json`` first and extracted with the rest; a proposal GrabCut finds nothing in
-    is left out. Everything is computed before anything is written, so a bad snapshot leaves
-    the project unchanged.
+    or imported (recorded in ``out/extract.json``; :mod:`zoopraxis.project.fingerprints`) is
+    skipped unless ``force``. With ``propose``, box proposals for every picture
+    (:func:`propose_project`) are added to ``project.json`` first and extracted with the
+    rest; a proposal GrabCut finds nothing in is left out. Everything is computed before
+    anything is written, so a bad snapshot leaves the project unchanged.
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project.
+    force : bool, keyword-only
+        Extract every snapshot with a box, imported masks too.
+    propose : ProposalConfig or None, keyword-only
+        Propose boxes first, with these settings.
+
+    Raises
+    ------
+    InputFileError
+        A broken project, a missing picture.
+    MaskError
+        A snapshot's box in which GrabCut finds nothing (a proposal is left out instead).
     """
-    project = load_project(root)
-    pictures: dict = {}
+    folder = ProjectFolder.of(root)
+    project = folder.project
     proposals = None
     if propose is not None:
-        proposals = propose_project(project, config=propose, pictures=pictures)
+        proposals = propose_project(folder, config=propose)
         project = proposals.project
     new = {s.id for s in proposals.added} if proposals else set()
-    cache = read_extract_cache(project)
+    cache = folder.read_extract_cache()
     settings = extraction_settings()
     done, skipped, keys, rejected = {}, [], {}, []
     for s in project.snapshots:
         if s.box is None:
             continue
-        if not force and up_to_date(cache.get(s.id), project, s, settings) and (project.root / s.mask).is_file():
+        if not force and up_to_date(cache.get(s.id), folder, s, settings) and folder.has_mask(s.id):
             keys[s.id] = cache[s.id]
             skipped.append(s.id)
             continue
-        key = extract_key(project, s, settings)
-        if s.image not in pictures:
-            pictures[s.image] = read_picture(project.root / "images" / s.image).rgb
         try:
-            done[s.id] = extract(pictures[s.image], s.box, fg=s.fg, bg=s.bg, brush=s.brush,
+            done[s.id] = extract(folder.picture(s.image), s.box, fg=s.fg, bg=s.bg, brush=s.brush,
                                  name=f"{project.file}: snapshot {s.id}")
         except MaskError:
             if s.id not in new:
                 raise
             rejected.append(s.id)
             continue
-        keys[s.id] = key
+        keys[s.id] = extract_key(folder, s, settings)
     if proposals is not None:
         project = project.with_snapshots([s for s in project.snapshots if s.id not in rejected])
         proposals = dataclasses.replace(proposals, project=project, added=tuple(
             s for s in proposals.added if s.id not in rejected))
         if proposals.added:
-            save_project(project)
-    write_extractions(project.root / "masks", project.root / "out" / "snapshots",
-                      {sid: pictures[project.snapshot(sid).image] for sid in done}, done)
-    write_extract_cache(project, keys)
+            folder.save(project)
+    files = extraction_files(folder.root / "masks", folder.cutouts_dir, {sid: folder.picture(project.snapshot(sid).image) for sid in done}, done)
+    folder.write_files(files, masks={sid: r.mask for sid, r in done.items()})
+    folder.write_extract_cache(keys)
     return ProjectExtraction(project, done, tuple(skipped), proposals, tuple(rejected))

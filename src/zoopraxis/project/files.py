@@ -37,12 +37,12 @@ def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.nda
     return to_uint8(matte.rgba()[sl])
 
 
-def write_extractions(
-    mask_dir: str | os.PathLike, cut_dir: str | os.PathLike, rgb: np.ndarray, results: dict
-) -> None:
-    """Write each extraction's mask (in the picture's frame) to ``mask_dir/<id>.png`` (1-bit,
-    as it is) and its cropped RGBA cut-out with an edge matte (:func:`cutout_rgba`) to
-    ``cut_dir/<id>.png``; every file is encoded before any is written.
+def extraction_files(
+    mask_dir: str | os.PathLike, cut_dir: str | os.PathLike, rgb: np.ndarray | dict, results: dict
+) -> dict[Path, bytes]:
+    """The encoded files of extractions: each one's mask (in the picture's frame) as
+    ``mask_dir/<id>.png`` (1-bit, as it is) and its cropped RGBA cut-out with an edge matte
+    (:func:`cutout_rgba`) as ``cut_dir/<id>.png``; ``{path: bytes}``, nothing written.
 
     ``rgb`` is one picture for all results, or a dict of pictures keyed like ``results``.
     """
@@ -51,7 +51,14 @@ def write_extractions(
         picture = rgb[sid] if isinstance(rgb, dict) else rgb
         files[Path(mask_dir) / f"{sid}.png"] = encode_png(r.mask)
         files[Path(cut_dir) / f"{sid}.png"] = encode_png(cutout_rgba(picture, r.mask))
-    for path, data in files.items():
+    return files
+
+
+def write_extractions(
+    mask_dir: str | os.PathLike, cut_dir: str | os.PathLike, rgb: np.ndarray | dict, results: dict
+) -> None:
+    """Write :func:`extraction_files`, every file encoded before any is written, each atomically."""
+    for path, data in extraction_files(mask_dir, cut_dir, rgb, results).items():
         atomic_write_bytes(path, data)
 
 

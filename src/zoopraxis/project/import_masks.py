@@ -14,17 +14,16 @@ boxes are ``(x0, y0, x1, y1)`` pixels, ``x`` the column, ``y`` the row, both cor
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.extract import Extraction
-from zoopraxis.io import (SnapshotEntry, check_mask, list_mask_files, load_project, mask_box, read_mask, read_picture,
-                          save_project)
-from zoopraxis.io._extract_cache import import_key, read_extract_cache, write_extract_cache
-from zoopraxis.io._project import _ID
-from zoopraxis.project.files import write_extractions
+from zoopraxis.io import SnapshotEntry, check_mask, is_snapshot_id, list_mask_files, mask_box, read_mask
+from zoopraxis.project.files import extraction_files
+from zoopraxis.project.fingerprints import import_key
+from zoopraxis.project.folder import ProjectFolder
 
 
 @dataclass(frozen=True)
@@ -59,7 +58,7 @@ def _box_of(mask: np.ndarray, shape: tuple[int, int]) -> tuple[float, float, flo
 
 
 def import_masks(
-    root: str | os.PathLike, source: str | os.PathLike, *, image: str | None = None
+    root: str | os.PathLike | ProjectFolder, source: str | os.PathLike, *, image: str | None = None
 ) -> MaskImport:
     """Make every mask picture in ``source`` a mask of the project at ``root``.
 
@@ -71,7 +70,7 @@ def import_masks(
 
     Parameters
     ----------
-    root : path-like
+    root : path-like or ProjectFolder
         The project folder.
     source : path-like
         A folder of mask pictures (PNG, GIF, BMP, TIFF, WebP; 1-bit, grey, palette, RGB or
@@ -89,7 +88,8 @@ def import_masks(
     MaskError
         An empty mask, or one whose size is not its picture's (named with both sizes).
     """
-    project = load_project(root)
+    folder = ProjectFolder.of(root)
+    project = folder.project
     if image is not None and image not in project.images:
         raise ConfigError(
             f"{project.file}: image {image!r} is not one of the project's pictures "
@@ -97,7 +97,7 @@ def import_masks(
         )
     files = list_mask_files(source)
     existing = {s.id: s for s in project.snapshots}
-    bad = [p for sid, p in files.items() if not _ID.match(sid)]
+    bad = [p for sid, p in files.items() if not is_snapshot_id(sid)]
     if bad:
         raise InputFileError(
             f"{bad[0]}: {bad[0].stem!r} is not a valid snapshot id (letters, digits, _ . -, "
@@ -112,35 +112,32 @@ def import_masks(
                 f"{', '.join(new[:3])}{' ...' if len(new) > 3 else ''} belong to (--image NAME)"
             )
         image = project.images[0]
-    pictures: dict[str, np.ndarray] = {}
     results: dict[str, Extraction] = {}
     images: dict[str, str] = {}
     snapshots = list(project.snapshots)
     for sid, path in files.items():
         picture = existing[sid].image if sid in existing else image
-        if picture not in pictures:
-            pictures[picture] = read_picture(project.root / "images" / picture).rgb
-        rows, cols = pictures[picture].shape[:2]
+        rows, cols = folder.picture(picture).shape[:2]
         mask = check_mask(read_mask(path), (rows, cols), name=str(path), picture=f"its picture {picture}")
         box = _box_of(mask, (rows, cols))
         if sid in existing:
             s = existing[sid]
             if s.box is None:
-                snapshots[snapshots.index(s)] = SnapshotEntry(s.id, s.image, box, s.fg, s.bg,
-                                                              s.brush, s.excluded)
+                snapshots[snapshots.index(s)] = replace(s, box=box)  # its flags and strokes stay
         else:
             snapshots.append(SnapshotEntry(sid, picture, box))
         x0, y0, x1, y1 = (int(v) for v in box)
         results[sid] = Extraction(mask=mask, alpha=mask.astype(np.float32), box=(x0, y0, x1, y1))
         images[sid] = picture
     updated = project.with_snapshots(snapshots)
-    keys = read_extract_cache(project)
+    keys = folder.read_extract_cache()
     for sid in files:
-        keys[sid] = import_key(updated, updated.snapshot(sid))
+        keys[sid] = import_key(folder, updated.snapshot(sid))
+    encoded = extraction_files(folder.root / "masks", folder.cutouts_dir,
+                               {sid: folder.picture(images[sid]) for sid in results}, results)
     if updated != project:
-        save_project(updated)
-    write_extractions(project.root / "masks", project.root / "out" / "snapshots",
-                      {sid: pictures[images[sid]] for sid in results}, results)
-    write_extract_cache(updated, keys)
+        folder.save(updated)
+    folder.write_files(encoded, masks={sid: r.mask for sid, r in results.items()})
+    folder.write_extract_cache(keys)
     return MaskImport(added=tuple(new), replaced=tuple(sid for sid in files if sid in existing),
                       images=images)

@@ -4,7 +4,8 @@ Reads the masks (for a project: the snapshots that are not excluded, with the pr
 auxiliary contours, cycle type and seed) and orders them: contours, shape contexts, Eq. 1
 distances (the snapshot graph, Xu et al. section 3.1) and the motion cycle (section 3.2,
 :func:`zoopraxis.cycle.order_snapshots`).
-:func:`project_motion` is the ``motion.json`` that refinement reads (:class:`zoopraxis.io.MotionFile`).
+:func:`project_motion` is the ``motion.json`` that refinement reads (:class:`zoopraxis.io.MotionFile`), and
+:func:`current_motion` orders only when what ordering reads has changed.
 
 Conventions: masks are ``bool`` arrays indexed ``[row, col]``, keyed by snapshot id.
 """
@@ -19,7 +20,9 @@ import numpy as np
 
 from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.errors import SnapshotSetError
-from zoopraxis.io import MotionFile, Project, SnapshotSequence, is_project, list_mask_files, load_project, read_mask
+from zoopraxis.io import MotionFile, SnapshotSequence, is_project, list_mask_files, read_mask
+from zoopraxis.project.fingerprints import order_inputs
+from zoopraxis.project.folder import ProjectFolder
 from zoopraxis.shape import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -84,41 +87,49 @@ def order_masks(
     return dataclasses.replace(result, settings={**result.settings, **shape_settings})
 
 
-def project_masks(project: Project) -> tuple[dict[str, np.ndarray], dict[str, str]]:
-    """The masks of a project's snapshots that are not excluded, and their file names.
+def project_masks(folder: ProjectFolder) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+    """The masks of a project's snapshots that are not excluded (checked against their
+    pictures), and their file names.
 
     Raises
     ------
     SnapshotSetError
         A snapshot that takes part has no mask file yet.
+    MaskError
+        A mask that is empty or not of its picture's size.
     """
-    masks, names = {}, {}
-    for s in project.snapshots:
-        if s.excluded:
-            continue
-        path = project.root / s.mask
-        if not path.is_file():
-            raise SnapshotSetError(
-                f"{project.file}: snapshot {s.id!r} has no mask ({s.mask} is missing); "
-                "extract it or mark it excluded"
-            )
-        masks[s.id] = read_mask(path)
-        names[s.id] = str(path)
-    return masks, names
+    masks = {sid: folder.mask(sid, missing=SnapshotSetError) for sid in folder.usable()}
+    return masks, {sid: str(folder.mask_file(sid)) for sid in masks}
 
 
 def order_folder(
-    source: str | os.PathLike, *, cycle: str | None = None, seed: int | None = None, **options
+    source: str | os.PathLike | ProjectFolder, *, cycle: str | None = None, seed: int | None = None, **options
 ) -> tuple[MotionCycle, dict[str, np.ndarray]]:
     """:func:`order_masks` on a project folder or a folder of mask pictures.
 
     For a project (``project.json``), the snapshots that are not excluded take part, with
-    the project's auxiliary contours, and ``cycle`` and ``seed`` default to the project's.
-    Returns the motion cycle and the masks (for plots).
+    the project's auxiliary contours, one-animal flags and border share, and ``cycle`` and
+    ``seed`` default to the project's.
+
+    Parameters
+    ----------
+    source : path-like or ProjectFolder
+        A project, or a folder of mask pictures (id = file stem; a ``masks/`` subfolder is
+        used when present).
+    cycle : {"auto", "half", "full"} or None, keyword-only
+    seed : int or None, keyword-only
+    **options
+        The other keywords of :func:`order_masks`.
+
+    Returns
+    -------
+    MotionCycle, dict
+        The motion cycle and the masks (for plots).
     """
-    if is_project(source):
-        project = load_project(source)
-        masks, names = project_masks(project)
+    if isinstance(source, ProjectFolder) or is_project(source):
+        folder = ProjectFolder.of(source)
+        project = folder.project
+        masks, names = project_masks(folder)
         aux = {sid: [AuxiliaryContour(c["label"], c["xy"]) for c in items]
                for sid, items in project.auxiliary.items() if sid in masks}
         options.setdefault("auxiliary", aux or None)
@@ -138,17 +149,44 @@ def order_folder(
     return result, masks
 
 
-def project_motion(root: str | os.PathLike) -> MotionFile:
-    """The ``motion.json`` of a project: :func:`order_folder`'s cycle, or, with exactly two
-    snapshots taking part, the only motion there is (``trivial``): a half cycle from one to
-    the other and back (a herd photo may have just two animals that nothing hides), with no
-    ordering's energy, convergence or settings."""
-    project = load_project(root)
-    usable = [s.id for s in project.snapshots if not s.excluded]
+def project_document(folder: ProjectFolder, result: MotionCycle) -> MotionFile:
+    """A project's ``motion.json`` from its ordering: the cycle and the fingerprint of what
+    ordering read (``inputs``), so ``zoopraxis animate`` orders again only when that changes."""
+    return MotionFile.from_json({**result.to_json(), "inputs": order_inputs(folder)})
+
+
+def project_motion(root: str | os.PathLike | ProjectFolder) -> MotionFile:
+    """The ``motion.json`` of a project (with ``inputs``): :func:`order_folder`'s cycle, or,
+    with exactly two snapshots taking part, the only motion there is (``trivial``): a half
+    cycle from one to the other and back (a herd photo may have just two animals that
+    nothing hides), with no ordering's energy, convergence or settings."""
+    folder = ProjectFolder.of(root)
+    usable = folder.usable()
     if len(usable) == 2:
         a, b = usable
-        return MotionFile(cycle="half", order=(a, b), outliers=(), extremes=(a, b), filled=(), seed=project.seed,
-                          snapshots=(a, b), tree={},
-                          sequences={a: SnapshotSequence((), (a, b)), b: SnapshotSequence((), (b, a))}, trivial=True)
-    result, _ = order_folder(root)
-    return MotionFile.from_json(result.to_json())
+        return MotionFile(cycle="half", order=(a, b), outliers=(), extremes=(a, b), filled=(),
+                          seed=folder.project.seed, snapshots=(a, b), tree={},
+                          sequences={a: SnapshotSequence((), (a, b)), b: SnapshotSequence((), (b, a))}, trivial=True,
+                          inputs=order_inputs(folder))
+    result, _ = order_folder(folder)
+    return project_document(folder, result)
+
+
+def current_motion(root: str | os.PathLike | ProjectFolder) -> tuple[MotionFile, bool]:
+    """The project's motion path: ``out/motion.json`` while it fits the project (its
+    recorded ``inputs`` match what ordering reads now, and it names only snapshots that take
+    part), else ordered now and written. Returns it and whether it was ordered now.
+
+    Raises
+    ------
+    InputFileError
+        A ``motion.json`` that is not one (:func:`zoopraxis.io.read_motion`).
+    """
+    folder = ProjectFolder.of(root)
+    motion = folder.read_motion()
+    if (motion is not None and motion.order and set(motion.order) <= set(folder.usable())
+            and motion.inputs == order_inputs(folder)):
+        return motion, False
+    motion = project_motion(folder)
+    folder.write_motion(motion)
+    return motion, True

@@ -16,19 +16,19 @@ Conventions: points, polygons and origins are ``(x, y)`` float64 pixels; an affi
 from __future__ import annotations
 
 import os
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from zoopraxis.errors import ConfigError, InputFileError
+from zoopraxis.errors import ConfigError
 from zoopraxis.extract import edge_matte
-from zoopraxis.io import (MOTION_FILE, MotionFile, Project, atomic_write_bytes, atomic_write_json, check_mask, encode_png,
-                          load_project, mask_box, read_mask, read_motion, read_picture, to_uint8, write_motion)
-from zoopraxis.project.fingerprints import order_inputs, refine_inputs
+from zoopraxis.io import MotionFile, Project, RefinedFile, encode_png, mask_box, to_uint8, write_refined
+from zoopraxis.project.fingerprints import refine_inputs
+from zoopraxis.project.folder import ProjectFolder
+from zoopraxis.project.order import current_motion
 from zoopraxis.refine import RefineConfig, Refined, SnapshotCrop, refine_sequence
 
-REFINED = Path("out") / "refined"
 #: Transparent pixels kept around each cut-out.
 CROP_MARGIN = 4
 
@@ -57,49 +57,27 @@ class ProjectRefinement:
     doc: dict
 
 
-def snapshot_crop(project: Project, sid: str, pictures: dict) -> SnapshotCrop:
+def snapshot_crop(folder: ProjectFolder, sid: str) -> SnapshotCrop:
     """A project snapshot cut out of its picture: RGBA with the edge matte of its cut-out
     (:func:`zoopraxis.extract.edge_matte`: soft alpha and the animal's own colours in a band
     along the mask's boundary), cropped to the mask with a small margin, and where that
-    crop sits."""
-    entry = project.snapshot(sid)
-    mask_path = project.root / entry.mask
-    if not mask_path.is_file():
-        raise InputFileError(f"{project.file}: snapshot {sid!r} has no mask ({entry.mask}); extract it first")
-    if entry.image not in pictures:
-        pictures[entry.image] = read_picture(project.root / "images" / entry.image).rgb
-    rgb = pictures[entry.image]
-    mask = check_mask(read_mask(mask_path), rgb.shape, name=f"{mask_path} (snapshot {sid!r})", picture=entry.image)
+    crop sits (``(x, y)`` of the crop's top-left pixel in the picture).
+
+    Raises
+    ------
+    InputFileError
+        The snapshot has no mask.
+    MaskError
+        An empty mask, or one not of its picture's size.
+    """
+    mask = folder.mask(sid)
+    rgb = folder.picture(folder.snapshot(sid).image)
     x0, y0, x1, y1 = mask_box(mask)
     h, w = mask.shape
     x0, y0 = max(0, x0 - CROP_MARGIN), max(0, y0 - CROP_MARGIN)
     x1, y1 = min(w - 1, x1 + CROP_MARGIN), min(h - 1, y1 + CROP_MARGIN)
     rgba = to_uint8(edge_matte(rgb, mask).rgba()[y0 : y1 + 1, x0 : x1 + 1])
     return SnapshotCrop(sid, rgba, (float(x0), float(y0)))
-
-
-def current_motion(project: Project) -> tuple[MotionFile, bool]:
-    """The project's motion path: ``out/motion.json`` while it fits the project (its
-    recorded ``inputs`` match what ordering reads now, and it names only snapshots that take
-    part), else ordered now and written. Returns it and whether it was ordered now.
-
-    Raises
-    ------
-    InputFileError
-        A ``motion.json`` that is not one (:func:`zoopraxis.io.read_motion`).
-    """
-    from zoopraxis.project.order import project_motion
-
-    path = project.root / MOTION_FILE
-    usable = {s.id for s in project.snapshots if not s.excluded}
-    key = order_inputs(project)
-    if path.is_file():
-        motion = read_motion(path)
-        if motion.order and set(motion.order) <= usable and motion.inputs == key:
-            return motion, False
-    motion = replace(project_motion(project.root), inputs=key)
-    write_motion(path, motion)
-    return motion, True
 
 
 def _branches(motion: MotionFile, order: list[str], usable: set[str]) -> list[tuple[str, str]]:
@@ -163,8 +141,16 @@ def refinement_json(r: Refined, motion: MotionFile, config: RefineConfig) -> dic
     }
 
 
-def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConfig()) -> ProjectRefinement:
+def refine_project(root: str | os.PathLike | ProjectFolder, *,
+                   config: RefineConfig = RefineConfig()) -> ProjectRefinement:
     """Refine a project's snapshots on its motion path and write ``out/refined/``.
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project (ordered first when ``out/motion.json`` is missing or stale).
+    config : RefineConfig, keyword-only
+        The refinement's settings.
 
     Raises
     ------
@@ -178,32 +164,32 @@ def refine_project(root: str | os.PathLike, *, config: RefineConfig = RefineConf
     """
     from zoopraxis.viz import as_found, pose_only, refine_sheet, trajectory_png
 
-    project = load_project(root)
-    motion, ordered = current_motion(project)
+    folder = ProjectFolder.of(root)
+    project = folder.project
+    motion, ordered = current_motion(folder)
     order = list(motion.order)
     if len(order) < 2:
         raise ConfigError(f"{project.file}: the motion path has {len(order)} snapshot(s); refinement needs 2")
     ref = _reference(project, order)
-    pictures: dict = {}
     extra = _branches(motion, order, {s.id for s in project.snapshots if not s.excluded})
     ids = order + [sid for sid, _ in extra]
-    crops = [snapshot_crop(project, sid, pictures) for sid in ids]
+    crops = [snapshot_crop(folder, sid) for sid in ids]
     branches = {ids.index(sid): ids.index(parent) for sid, parent in extra}
     refined = refine_sequence(crops, reference=order.index(ref), stable=_polygons(project.stable_region),
                               appearance=_polygons(project.appearance_regions), branches=branches, config=config)
-    folder = project.root / REFINED
-    files = {folder / f"{sid}.png": encode_png(pic) for sid, pic in zip(refined.ids, refined.pictures)}
+    out = folder.refined_dir
+    files = {out / f"{sid}.png": encode_png(pic) for sid, pic in zip(refined.ids, refined.pictures)}
     raw = [c.rgba for c in crops]
     posed = pose_only(raw, refined)
     sheet = refine_sheet({"found": as_found(raw, refined), "pose": posed, "refined": refined.pictures}, refined.ids)
-    files[folder / "sheet.png"] = encode_png(sheet)
-    files[folder / "trajectories.png"] = trajectory_png(posed, refined)
-    doc = {**refinement_json(refined, motion, config), "inputs": refine_inputs(project, motion)}
-    for path, data in files.items():
-        atomic_write_bytes(path, data)
-    atomic_write_json(folder / "refined.json", doc)
-    keep = set(files) | {folder / "refined.json"}
-    for old in folder.glob("*.png"):
+    files[out / "sheet.png"] = encode_png(sheet)
+    files[out / "trajectories.png"] = trajectory_png(posed, refined)
+    doc = {**refinement_json(refined, motion, config), "inputs": refine_inputs(folder, motion)}
+    RefinedFile.from_json(doc, name=str(folder.refined_file))  # never write what cannot be read
+    folder.write_files(files)
+    write_refined(folder.refined_file, doc)
+    keep = set(files) | {folder.refined_file}
+    for old in out.glob("*.png"):
         if old not in keep:
             old.unlink()
-    return ProjectRefinement(refined, folder, ordered, tuple(sorted(keep)), doc)
+    return ProjectRefinement(refined, out, ordered, tuple(sorted(keep)), doc)

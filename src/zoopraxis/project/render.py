@@ -14,7 +14,6 @@ Conventions: points ``(x, y)`` float64 pixels; pictures indexed ``[row, col]``.
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -23,8 +22,8 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
-from zoopraxis.io import (MOTION_FILE, Animation, load_project, read_animation, read_mask, read_motion, read_picture,
-                          write_animation)
+from zoopraxis.io import Animation, RefinedFile, read_animation, read_motion, read_picture, write_animation
+from zoopraxis.project.folder import ProjectFolder
 from zoopraxis.refine import apply_affine
 from zoopraxis.render import AnchorTrack, Individual, PoseLibrary, Trajectory, inpaint, render_frame
 
@@ -61,27 +60,31 @@ class RenderSettings:
                        shutter=pick(self.shutter, animation.shutter), loop=pick(self.loop, animation.loop))
 
 
-def refined_library(root: Path) -> tuple[dict, PoseLibrary]:
-    """``refined.json`` and the :class:`PoseLibrary` of ``out/refined/`` (refined first when missing)."""
-    folder = root / "out" / "refined"
-    path = folder / "refined.json"
-    if not path.is_file():
+def refined_library(root: str | os.PathLike | ProjectFolder, *, dissolve: float = 1.0) -> tuple[RefinedFile, PoseLibrary]:
+    """``refined.json`` and the :class:`PoseLibrary` of ``out/refined/`` (refined first when
+    missing); ``dissolve`` is the library's cross-dissolve width (the project's
+    ``animation.dissolve``).
+
+    Raises
+    ------
+    InputFileError
+        A ``refined.json`` that is not one of this release, a refined picture missing or
+        without alpha.
+    """
+    folder = ProjectFolder.of(root)
+    refined = folder.read_refined()
+    if refined is None:
         from zoopraxis.project.refine import refine_project
 
-        refine_project(root)
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-        entries = doc["snapshots"]
-        points = {sid: np.asarray(e["points"], np.float64) for sid, e in entries.items()}
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InputFileError(f"{path}: not a refined.json of this release ({exc}); run zoopraxis refine again") from None
+        refine_project(folder)
+        refined = folder.read_refined()
     pictures = {}
-    for sid, e in entries.items():
-        rgba = read_picture(folder / e["file"])
+    for sid, e in refined.snapshots.items():
+        rgba = read_picture(folder.refined_dir / e.file)
         if rgba.alpha is None:
-            raise InputFileError(f"{folder / e['file']}: a refined snapshot without alpha")
+            raise InputFileError(f"{folder.refined_dir / e.file}: a refined snapshot without alpha")
         pictures[sid] = rgba.rgba8()
-    return doc, PoseLibrary(pictures, points)
+    return refined, PoseLibrary(pictures, {sid: e.points for sid, e in refined.snapshots.items()}, dissolve=dissolve)
 
 
 def anchor_track(library: PoseLibrary, loop: tuple[str, ...], cache: dict, *, feet: dict | None = None,
@@ -94,7 +97,7 @@ def anchor_track(library: PoseLibrary, loop: tuple[str, ...], cache: dict, *, fe
     return cache[loop]
 
 
-def marked_feet(project, doc: dict) -> dict:
+def marked_feet(project, refined: RefinedFile) -> dict:
     """The project's marked feet on the refinement canvas: the pose map of each snapshot
     into the reference's picture, times the canvas scale, less its origin.
 
@@ -105,16 +108,12 @@ def marked_feet(project, doc: dict) -> dict:
     """
     if not project.feet:
         return {}
-    missing = sorted(set(doc["snapshots"]) - set(project.feet))
+    missing = sorted(set(refined.snapshots) - set(project.feet))
     if missing:
         raise ConfigError(f"{project.file}: feet: marked on some snapshots but not on {', '.join(missing)}; "
                           "mark every snapshot's feet, or none")
-    scale = float(doc["canvas"].get("scale", 1.0))
-    origin = np.asarray(doc["canvas"]["origin"], np.float64)
-    out = {}
-    for sid in doc["snapshots"]:
-        out[sid] = scale * apply_affine(np.asarray(doc["snapshots"][sid]["pose"], np.float64), project.feet[sid]) - origin
-    return out
+    origin = np.asarray(refined.origin, np.float64)
+    return {sid: refined.scale * apply_affine(e.pose, project.feet[sid]) - origin for sid, e in refined.snapshots.items()}
 
 
 def anchored_loop(library: PoseLibrary, loop: tuple[str, ...], path: Trajectory, offset: float,
@@ -214,7 +213,41 @@ class Scene:
         return seconds
 
 
-def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSettings()) -> Scene:
+def scene_individuals(folder: ProjectFolder, refined: RefinedFile, library: PoseLibrary, anim: Animation,
+                      ids, *, own_rates: bool = True) -> list[Individual]:
+    """The individuals ``ids`` as the render plays them: each one's motion sequence from
+    ``out/motion.json`` (the loop in the direction its anchored feet push it along its
+    trajectory), its rate (its own in ``anim.individuals`` when ``own_rates``, else
+    ``anim.rate``), its trajectory and anchor track, and where it stands (its ``rest`` map).
+
+    Conventions: trajectories ``(x, y)`` pixels of the picture.
+    """
+    project = folder.project
+    motion = read_motion(folder.motion_file)
+    tracks: dict = {}
+    feet = marked_feet(project, refined)
+    individuals = []
+    for sid in ids:
+        seq = motion.sequences[sid]
+        loop = played(tuple(s for s in seq.loop if s in library.pictures), anim.reverse)
+        lead = tuple(s for s in seq.lead_in if s in library.pictures)
+        m = anim.individuals.get(sid)
+        path = None if m is None or m.trajectory is None else Trajectory.from_points(
+            m.trajectory, smooth=m.smooth, closed=m.closed, end=m.end, name=f"{project.file}: animation.individuals.{sid}")
+        rate = m.rate if m is not None and m.rate is not None and own_rates else anim.rate
+        placement = refined.snapshots[sid].rest
+        track = None
+        if m is not None and m.anchor and path is not None:  # the feet say which way the cycle runs
+            loop, track = anchored_loop(library, loop, path, m.offset, placement, tracks, feet=feet,
+                                        pairs=project.feet_pairs)
+        individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=rate, trajectory=path,
+                                      speed=0.0 if m is None else m.speed, offset=0.0 if m is None else m.offset,
+                                      follow=False if m is None else m.follow, anchor=track, placement=placement,
+                                      scale_end=1.0 if m is None else m.scale_end, coat=anim.coat))
+    return individuals
+
+
+def prepare_scene(root: str | os.PathLike | ProjectFolder, settings: RenderSettings = RenderSettings()) -> Scene:
     """Everything :func:`render_project` renders from: the refined snapshots (refining
     first when they are missing), every individual of the reference's picture with its
     motion sequence, trajectory and anchor track, and the inpainted background.
@@ -224,42 +257,21 @@ def prepare_scene(root: str | os.PathLike, settings: RenderSettings = RenderSett
     InputFileError
         A broken project or refined folder.
     """
-    project = load_project(root)
+    folder = ProjectFolder.of(root)
+    project = folder.project
     anim = settings.over(project.animation)
-    doc, library = refined_library(project.root)
-    library.dissolve = anim.dissolve  # before any morph is prepared
-    motion = read_motion(project.root / MOTION_FILE)
-    ref = project.snapshot(doc["reference"])
-    picture = read_picture(project.root / "images" / ref.image).rgb
-    here = [sid for sid in doc["snapshots"] if project.snapshot(sid).image == ref.image]
-    individuals = []
-    tracks: dict = {}
-    feet = marked_feet(project, doc)
-    for sid in here:
-        seq = motion.sequences[sid]
-        loop = played(tuple(s for s in seq.loop if s in library.pictures), anim.reverse)
-        lead = tuple(s for s in seq.lead_in if s in library.pictures)
-        m = anim.individuals.get(sid)
-        path = None if m is None or m.trajectory is None else Trajectory.from_points(
-            m.trajectory, smooth=m.smooth, closed=m.closed, end=m.end, name=f"{project.file}: animation.individuals.{sid}")
-        rate = anim.rate if m is None or m.rate is None or settings.rate is not None else m.rate
-        placement = np.asarray(doc["snapshots"][sid]["rest"], np.float64)
-        track = None
-        if m is not None and m.anchor and path is not None:  # the feet say which way the cycle runs
-            loop, track = anchored_loop(library, loop, path, m.offset, placement, tracks, feet=feet,
-                                        pairs=project.feet_pairs)
-        individuals.append(Individual(sid, loop=loop, lead_in=lead, rate=rate, trajectory=path,
-                                      speed=0.0 if m is None else m.speed, offset=0.0 if m is None else m.offset,
-                                      follow=False if m is None else m.follow, anchor=track, placement=placement,
-                                      scale_end=1.0 if m is None else m.scale_end, coat=anim.coat))
-    masks = {s.id: read_mask(project.root / s.mask) for s in project.snapshots
-             if s.image == ref.image and (project.root / s.mask).is_file()}
+    refined, library = refined_library(folder, dissolve=anim.dissolve)
+    ref = project.snapshot(refined.reference)
+    picture = folder.picture(ref.image)
+    here = [sid for sid in refined.snapshots if project.snapshot(sid).image == ref.image]
+    individuals = scene_individuals(folder, refined, library, anim, here, own_rates=settings.rate is None)
+    masks = {s.id: folder.mask(s.id) for s in project.snapshots if s.image == ref.image and folder.has_mask(s.id)}
     background_fps = 0.0
     if anim.background is not None:  # the user's own backdrop: a picture or a clip
-        background, background_fps = backdrop_of(project.root / "images" / anim.background, picture.shape[:2])
+        background, background_fps = backdrop_of(folder.image_file(anim.background), picture.shape[:2])
     else:
         background = background_of(picture, [masks[s] for s in here], [m for s, m in masks.items() if s not in here])
-    return Scene(background, individuals, library, anim, project.root, background_fps)
+    return Scene(background, individuals, library, anim, folder.root, background_fps)
 
 
 def backdrop_of(path: Path, shape: tuple[int, int]) -> tuple[np.ndarray, float]:
@@ -283,7 +295,7 @@ def backdrop_of(path: Path, shape: tuple[int, int]) -> tuple[np.ndarray, float]:
     return cv2.resize(picture, size, interpolation=cv2.INTER_AREA).astype(np.float32), 0.0
 
 
-def render_project(root: str | os.PathLike, formats=("gif", "mp4"), *, settings: RenderSettings = RenderSettings(),
+def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, settings: RenderSettings = RenderSettings(),
                    out: str | os.PathLike | None = None, progress=None, sizes: dict | None = None) -> list[Path]:
     """Render a project's picture (:func:`prepare_scene`) and write
     ``out/animation.<format>`` for each format.
