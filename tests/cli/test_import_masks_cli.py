@@ -66,7 +66,7 @@ def test_round_trip_and_imported_masks_stay(tmp_path, pics, capsys):
 def test_replacing_a_mask_keeps_the_snapshot(tmp_path, pics, capsys):
     p = create_project(tmp_path / "p", [pics[0], pics[1]])
     snaps = [SnapshotEntry("bird", "sky1.png", (150, 95, 195, 145), fg=(((170.0, 120.0),),), excluded=True),
-             SnapshotEntry("nobox", "sky1.png")]
+             SnapshotEntry("nobox", "sky1.png", one_animal=True, brush=6.0)]
     save_project(p.with_snapshots(snaps))
     src = tmp_path / "in"
     src.mkdir()
@@ -81,6 +81,7 @@ def test_replacing_a_mask_keeps_the_snapshot(tmp_path, pics, capsys):
     back = load_project(p.root)
     assert back.snapshot("bird") == snaps[0]  # box, strokes, flag kept
     assert back.snapshot("nobox").box == (30.0, 10.0, 34.0, 19.0)
+    assert back.snapshot("nobox").one_animal and back.snapshot("nobox").brush == 6.0  # its flags stay with the box
     assert read_mask(p.root / "masks" / "bird.png").sum() == 40 * 40
 
 
