@@ -154,13 +154,10 @@ def extract(
     else:
         if auto:
             raise typer.BadParameter(f"{source}: --auto is for a project folder (zoopraxis new PROJECT PICTURE first)")
-        from zoopraxis.extract import assign_strokes, check_box, extract_many
-        from zoopraxis.io import read_picture
-        from zoopraxis.project.files import write_extractions
+        from zoopraxis.project.extract import extract_picture
 
         if not box or out is None:
             raise typer.BadParameter(f"{source}: a picture needs at least one --box and --out")
-        picture = read_picture(source)
         boxes = []
         for text in box:
             try:
@@ -169,14 +166,11 @@ def extract(
                 vals = []
             if len(vals) != 4:
                 raise typer.BadParameter(f"--box: expected X0,Y0,X1,Y1, got {text!r}")
-            boxes.append(check_box(vals, picture.shape, name=f"--box {text}"))
-        per_box = assign_strokes(boxes, [_parse_points(t, "--fg") for t in fg],
-                                 [_parse_points(t, "--bg") for t in bg])
-        ids = [f"{source.stem}-{k:02d}" for k in range(len(boxes))]
-        done = dict(zip(ids, extract_many(picture.rgb, boxes, per_box, brush=brush, names=ids)))
+            boxes.append((vals, f"--box {text}"))
+        done = extract_picture(source, [b for b, _ in boxes], out, fg=[_parse_points(t, "--fg") for t in fg],
+                               bg=[_parse_points(t, "--bg") for t in bg], brush=brush, names=[n for _, n in boxes])
         skipped = []
         cut_dir = out / "snapshots"
-        write_extractions(out / "masks", cut_dir, picture.rgb, done)
         names = {sid: sid for sid in done}
     for sid, r in done.items():
         typer.echo(f"{sid}: box {','.join(map(str, r.box))}, {int(r.mask.sum())} px")
@@ -341,7 +335,7 @@ def render(
     Example: zoopraxis render examples/flock --format gif,mp4,webp --seconds 2 --rate 1.5
     """
     _about(project)
-    from zoopraxis.project.render import RenderSettings, render_project
+    from zoopraxis.project.render import RenderConfig, render_project
 
     formats = _formats(format)
     wh = None
@@ -352,9 +346,9 @@ def render(
             wh = ()
         if len(wh) != 2 or min(wh) <= 0:
             raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}")
-    settings = RenderSettings(fps=fps, seconds=seconds, rate=rate, blur_samples=blur, size=wh, loop=loop)
+    config = RenderConfig(fps=fps, seconds=seconds, rate=rate, blur=blur, size=wh, loop=loop)
     with _progress("rendering") as progress:
-        written = render_project(project, formats, settings=settings, out=out, progress=progress)
+        written = render_project(project, formats, config=config, out=out, progress=progress)
     for path in written:
         typer.echo(f"wrote: {path}")
 

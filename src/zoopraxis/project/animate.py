@@ -37,7 +37,7 @@ class Animated:
     files: tuple[Path, ...]
 
 
-def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, settings=None,
+def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, config=None,
                     progress=None) -> Animated:
     """Run the stages of a project that are out of date (extract, order, refine), then
     render. One :class:`ProjectFolder` goes through them all, so each picture and mask is
@@ -49,7 +49,7 @@ def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp
         The project.
     formats : sequence of str
         The clips to write (:data:`zoopraxis.project.render.FORMATS`).
-    settings : RenderSettings or None, keyword-only
+    config : RenderConfig or None, keyword-only
         Overrides of the project's ``animation``.
     progress : callable or None, keyword-only
         ``progress(done, total)`` after each rendered frame.
@@ -62,7 +62,7 @@ def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp
     from zoopraxis.project.extract import extract_project
     from zoopraxis.project.order import current_motion
     from zoopraxis.project.refine import refine_project
-    from zoopraxis.project.render import RenderSettings, render_project
+    from zoopraxis.project.render import RenderConfig, render_project
 
     folder = ProjectFolder.of(root)
     ran, fresh = [], []
@@ -79,6 +79,6 @@ def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp
         ran.append("refine")
     else:
         fresh.append("refine")
-    files = render_project(folder, formats, settings=settings or RenderSettings(), progress=progress)
+    files = render_project(folder, formats, config=config or RenderConfig(), progress=progress)
     ran.append("render")
     return Animated(tuple(ran), tuple(fresh), tuple(files))

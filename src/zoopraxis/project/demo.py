@@ -95,7 +95,22 @@ def _ridge(width: int, base: float, amplitude: float, rng: np.random.Generator) 
 
 def landscape(width: int = WIDTH, height: int = HEIGHT, horizon: int = HORIZON, seed: int = SEED) -> np.ndarray:
     """A painted landscape: sky with soft clouds, two ranges of hills in haze, a meadow with
-    perspective texture. RGB float32 in [0, 1]."""
+    perspective texture.
+
+    Parameters
+    ----------
+    width, height : int
+        Its size in pixels.
+    horizon : int
+        The row where the meadow begins.
+    seed : int
+        Seed of the clouds, hills and grass.
+
+    Returns
+    -------
+    (height, width, 3) float32 array
+        RGB in [0, 1], ``[row, col]``.
+    """
     rng = np.random.default_rng(seed)
     yy = np.arange(height, dtype=np.float32)[:, None] * np.ones((1, width), np.float32)
     img = np.zeros((height, width, 3), np.float32)
@@ -134,7 +149,22 @@ def compose_herd(photos: dict[str, np.ndarray], background: np.ndarray, *, seed:
     """Place every photographed horse on ``background`` at one of the :data:`ROWS`, in a
     shuffled order (so neighbours are in unrelated phases), farther ones first. Each horse is
     lifted off its white page by an edge matte (:func:`zoopraxis.extract.edge_matte`), so the
-    page leaves no light outline on the field."""
+    page leaves no light outline on the field.
+
+    Parameters
+    ----------
+    photos : dict
+        ``{name: (h, w, 3) float32}`` photographs of one horse each on white.
+    background : (H, W, 3) float32 array
+        The scene (:func:`landscape`), at least 960 x 540 for the :data:`ROWS`.
+    seed : int, keyword-only
+        Seed of the shuffle and the horses' places.
+
+    Returns
+    -------
+    Herd
+        Boxes ``(x0, y0, x1, y1)`` pixels of the still, both corners inside.
+    """
     rng = np.random.default_rng(seed)
     names = list(photos)
     rng.shuffle(names)
@@ -185,10 +215,30 @@ def sample_photos() -> dict[str, np.ndarray]:
 def run_demo(out: str | os.PathLike, *, seconds: float = 6.0, fps: float = 25.0,
              formats=("gif", "mp4"), width: int = WIDTH, height: int = HEIGHT, blur: int = 5) -> dict:
     """Compose the herd still, run the pipeline on it and write the contract's files into
-    ``out``. Returns what was made (paths, the motion cycle, the herd, the project folder).
+    ``out``.
 
     The clip loops seamlessly: every horse makes a whole number of strides and laps of its
-    wrapping track in ``seconds`` (:func:`_gallops` picks each horse's rate)."""
+    wrapping track in ``seconds`` (:func:`_gallops` picks each horse's rate).
+
+    Parameters
+    ----------
+    out : path-like
+        The folder written (made when missing; its ``project/`` is made anew).
+    seconds, fps : float, keyword-only
+        The clip's length and frame rate.
+    formats : sequence of str, keyword-only
+        The clips (:data:`zoopraxis.project.render.FORMATS`).
+    width, height : int, keyword-only
+        The still's size in pixels (the herd is composed at 960 x 540 and resized).
+    blur : int, keyword-only
+        Motion-blur samples a frame.
+
+    Returns
+    -------
+    dict
+        ``files`` (the paths written), ``cycle`` (the :class:`~zoopraxis.cycle.MotionCycle`),
+        ``herd`` (the composed :class:`Herd`), ``project`` (the project folder's path).
+    """
     from zoopraxis.io import create_project, encode_png
     from zoopraxis.project.folder import ProjectFolder
     from zoopraxis.project.import_masks import import_masks

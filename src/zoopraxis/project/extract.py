@@ -134,9 +134,64 @@ class ProjectExtraction:
     rejected: tuple[str, ...] = ()
 
 
+def extract_picture(source: str | os.PathLike, boxes, out: str | os.PathLike, *, fg=(), bg=(), brush: float = 4.0,
+                    names=None) -> dict:
+    """GrabCut on boxes of one picture, outside any project: ``out/masks/<id>.png`` and the
+    cut-outs ``out/snapshots/<id>.png``, ids ``<picture stem>-NN`` in the order of the boxes.
+
+    Parameters
+    ----------
+    source : path-like
+        The picture.
+    boxes : sequence of (x0, y0, x1, y1)
+        Around one animal each, pixels of the picture, ``x`` the column.
+    out : path-like
+        The folder written.
+    fg, bg : sequence of polylines, keyword-only
+        Strokes, each a sequence of ``(x, y)`` points; each goes to the box it lies in
+        (:func:`zoopraxis.extract.assign_strokes`).
+    brush : float, keyword-only
+        Stroke radius in pixels.
+    names : sequence of str, optional, keyword-only
+        How errors name each box (e.g. the option it came from).
+
+    Returns
+    -------
+    dict
+        ``{id: Extraction}``.
+
+    Raises
+    ------
+    InputFileError
+        The picture cannot be read.
+    ConfigError
+        A box outside the picture or empty, a stroke outside every box.
+    MaskError
+        A box in which GrabCut finds nothing.
+    """
+    from zoopraxis.extract import assign_strokes, check_box, extract_many
+    from zoopraxis.io import read_picture
+    from zoopraxis.project.files import write_extractions
+
+    source, out = Path(source), Path(out)
+    picture = read_picture(source)
+    names = list(names) if names is not None else [f"box {k}" for k in range(len(boxes))]
+    checked = [check_box(b, picture.shape, name=n) for b, n in zip(boxes, names)]
+    per_box = assign_strokes(checked, list(fg), list(bg))
+    ids = [f"{source.stem}-{k:02d}" for k in range(len(checked))]
+    done = dict(zip(ids, extract_many(picture.rgb, checked, per_box, brush=brush, names=ids)))
+    write_extractions(out / "masks", out / "snapshots", picture.rgb, done)
+    return done
+
+
 def extraction_settings(config: ExtractConfig = ExtractConfig()) -> dict:
     """What besides a snapshot's own box and strokes decides its mask: the algorithm's
-    version and every setting of ``config`` (part of the key in ``out/extract.json``)."""
+    version and every setting of ``config`` (part of the key in ``out/extract.json``).
+
+    Parameters
+    ----------
+    config : ExtractConfig
+    """
     return {"version": EXTRACT_VERSION, "config": dataclasses.asdict(config)}
 
 

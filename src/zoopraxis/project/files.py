@@ -25,7 +25,19 @@ def cutout_rgba(rgb: np.ndarray, mask: np.ndarray, *, margin: int = 0) -> np.nda
     soft only in a narrow band along the mask's boundary; the colours are the picture's
     inside and the estimated foreground colours in the band and beyond it, so the cut-out
     laid over another background carries none of the old one. ``mask`` is not changed.
-    Conventions: ``rgb`` float in [0, 1] or uint8, ``[row, col]``; ``mask`` bool, its size.
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) array
+        The picture, float in [0, 1] or uint8, ``[row, col]``.
+    mask : (H, W) bool array
+        The animal, the picture's size.
+    margin : int, keyword-only
+        Transparent pixels kept around the crop.
+
+    Returns
+    -------
+    (h, w, 4) uint8 array
     """
     from zoopraxis.extract import edge_matte
 
@@ -44,7 +56,19 @@ def extraction_files(
     ``mask_dir/<id>.png`` (1-bit, as it is) and its cropped RGBA cut-out with an edge matte
     (:func:`cutout_rgba`) as ``cut_dir/<id>.png``; ``{path: bytes}``, nothing written.
 
-    ``rgb`` is one picture for all results, or a dict of pictures keyed like ``results``.
+    Parameters
+    ----------
+    mask_dir, cut_dir : path-like
+        Where the masks and the cut-outs go.
+    rgb : (H, W, 3) array or dict
+        One picture for all results, or a dict of pictures keyed like ``results``.
+    results : dict
+        ``{id: Extraction}``.
+
+    Returns
+    -------
+    dict
+        ``{path: bytes}``.
     """
     files = {}
     for sid, r in results.items():
@@ -57,7 +81,13 @@ def extraction_files(
 def write_extractions(
     mask_dir: str | os.PathLike, cut_dir: str | os.PathLike, rgb: np.ndarray | dict, results: dict
 ) -> None:
-    """Write :func:`extraction_files`, every file encoded before any is written, each atomically."""
+    """Write :func:`extraction_files`, every file encoded before any is written, each atomically.
+
+    Parameters
+    ----------
+    mask_dir, cut_dir, rgb, results
+        As :func:`extraction_files`'.
+    """
     for path, data in extraction_files(mask_dir, cut_dir, rgb, results).items():
         atomic_write_bytes(path, data)
 
@@ -65,7 +95,23 @@ def write_extractions(
 def contact_sheet(cutouts: dict, *, cell: int = 240, columns: int = 5, captions: bool = True) -> np.ndarray:
     """uint8 RGB grid of RGBA cut-outs over a grey checkerboard (so alpha shows), in the
     order given: each cut-out cropped to its opaque part (alpha > 0.02, with a 4-pixel
-    margin), fitted in a ``cell`` square and, with ``captions``, labelled with its key."""
+    margin), fitted in a ``cell`` square and, with ``captions``, labelled with its key.
+
+    Parameters
+    ----------
+    cutouts : dict
+        ``{caption: (h, w, 4) uint8}``.
+    cell : int, keyword-only
+        The side of each square, pixels.
+    columns : int, keyword-only
+        Squares a row at most.
+    captions : bool, keyword-only
+        Each cut-out labelled with its key (at most 36 characters).
+
+    Returns
+    -------
+    (rows, cols, 3) uint8 array
+    """
     from zoopraxis.viz import checkerboard
 
     n = max(1, len(cutouts))

@@ -47,7 +47,20 @@ def extract_key(folder: ProjectFolder, snapshot: SnapshotEntry, settings=None) -
     and ``settings`` (JSON-able: the extraction's settings and version) when given.
 
     Without ``settings`` this is the key of the snapshot alone, what :func:`import_key`
-    marks. Raises :class:`~zoopraxis.errors.InputFileError` when the picture is missing.
+    marks.
+
+    Parameters
+    ----------
+    folder : ProjectFolder
+        The project (the picture is read once through it).
+    snapshot : SnapshotEntry
+    settings : JSON-able, optional
+        :func:`zoopraxis.project.extract.extraction_settings`.
+
+    Raises
+    ------
+    InputFileError
+        The snapshot's picture is missing from ``images/``.
     """
     if folder.picture_digest(snapshot.image) == "missing":
         from zoopraxis.errors import InputFileError
@@ -60,7 +73,14 @@ def extract_key(folder: ProjectFolder, snapshot: SnapshotEntry, settings=None) -
 
 
 def import_key(folder: ProjectFolder, snapshot: SnapshotEntry) -> str:
-    """The key recorded for an imported mask: ``import:`` and the snapshot's own key."""
+    """The key recorded for an imported mask: ``import:`` and the snapshot's own key
+    (:func:`extract_key` without settings).
+
+    Parameters
+    ----------
+    folder : ProjectFolder
+    snapshot : SnapshotEntry
+    """
     return "import:" + extract_key(folder, snapshot)
 
 
@@ -75,7 +95,17 @@ def _earlier_key(folder: ProjectFolder, snapshot: SnapshotEntry) -> str:
 def up_to_date(recorded: str | None, folder: ProjectFolder, snapshot: SnapshotEntry, settings) -> bool:
     """Whether the recorded key says the snapshot's mask is current: made with these
     ``settings`` from its box and strokes, or imported (or recorded by an earlier release)
-    for the same box and strokes."""
+    for the same box and strokes.
+
+    Parameters
+    ----------
+    recorded : str or None
+        The key in ``out/extract.json`` (None: none).
+    folder : ProjectFolder
+    snapshot : SnapshotEntry
+    settings : JSON-able
+        The extraction's settings now.
+    """
     if recorded is None:
         return False
     if recorded in (extract_key(folder, snapshot, settings), import_key(folder, snapshot)):
@@ -87,7 +117,13 @@ def up_to_date(recorded: str | None, folder: ProjectFolder, snapshot: SnapshotEn
 def order_inputs(folder: ProjectFolder) -> str:
     """Fingerprint of what ordering reads: the masks of the snapshots that take part and
     their one-animal flags, the cycle type, the seed, the auxiliary contours and the border
-    share."""
+    share.
+
+    Parameters
+    ----------
+    folder : ProjectFolder
+        The project (each mask file is read once through it).
+    """
     p = folder.project
     parts = [p.cycle, p.seed, p.auxiliary, p.max_border]
     for s in sorted(p.snapshots, key=lambda s: s.id):
@@ -99,7 +135,14 @@ def order_inputs(folder: ProjectFolder) -> str:
 
 def refine_inputs(folder: ProjectFolder, motion: MotionFile) -> str:
     """Fingerprint of what refinement reads: the motion path and tree, the regions, and per
-    snapshot its mask and the picture in ``images/`` its cut-out is taken from."""
+    snapshot its mask and the picture in ``images/`` its cut-out is taken from.
+
+    Parameters
+    ----------
+    folder : ProjectFolder
+    motion : MotionFile
+        The motion path refinement follows.
+    """
     p = folder.project
     regions = [None if r is None else r.to_json() for r in (p.stable_region, p.appearance_regions)]
     parts = [list(motion.order), dict(motion.tree), regions]

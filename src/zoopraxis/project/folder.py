@@ -70,7 +70,12 @@ class ProjectFolder:
 
     @classmethod
     def of(cls, where: "str | os.PathLike | ProjectFolder") -> "ProjectFolder":
-        """``where`` itself when it is an open folder, else the folder at that path opened."""
+        """``where`` itself when it is an open folder, else the folder at that path opened.
+
+        Parameters
+        ----------
+        where : path-like or ProjectFolder
+        """
         return where if isinstance(where, ProjectFolder) else cls(where)
 
     def __repr__(self) -> str:
@@ -103,22 +108,46 @@ class ProjectFolder:
         return self.root / CUTOUTS
 
     def image_file(self, image: str) -> Path:
-        """A picture's file in ``images/``."""
+        """A picture's file in ``images/``.
+
+        Parameters
+        ----------
+        image : str
+            Its name, as ``project.json`` has it.
+        """
         return self.root / "images" / image
 
     def mask_file(self, sid: str) -> Path:
-        """A snapshot's mask file in ``masks/`` (it may not exist yet)."""
+        """A snapshot's mask file in ``masks/`` (it may not exist yet).
+
+        Parameters
+        ----------
+        sid : str
+            The snapshot's id.
+        """
         return self.root / "masks" / f"{sid}.png"
 
     # project.json ----------------------------------------------------------------------
     def save(self, project: Project) -> None:
-        """Validate and write ``project.json`` atomically, and take ``project`` as this folder's."""
+        """Validate and write ``project.json`` atomically, and take ``project`` as this folder's.
+
+        Parameters
+        ----------
+        project : Project
+            This folder's project, changed (``project.root`` is this folder).
+        """
         if Path(project.root) != self.root:
             raise ValueError(f"{project.root} is another project than {self.root}")
         save_project(project)
         self.project = project
 
     def snapshot(self, sid: str) -> SnapshotEntry:
+        """The snapshot ``sid`` of ``project.json`` (:meth:`Project.snapshot`).
+
+        Parameters
+        ----------
+        sid : str
+        """
         return self.project.snapshot(sid)
 
     def usable(self) -> list[str]:
@@ -128,6 +157,11 @@ class ProjectFolder:
     # pictures --------------------------------------------------------------------------
     def picture(self, image: str) -> np.ndarray:
         """A picture of ``images/``, RGB float32 in [0, 1] ``[row, col]``, read once.
+
+        Parameters
+        ----------
+        image : str
+            Its name, as ``project.json`` has it.
 
         Raises
         ------
@@ -140,7 +174,12 @@ class ProjectFolder:
 
     def picture_digest(self, image: str) -> str:
         """SHA-256 of a picture's bytes (hex), or ``"missing"``: its identity in fingerprints,
-        so that copying a project keeps what it made and a changed picture does not."""
+        so that copying a project keeps what it made and a changed picture does not.
+
+        Parameters
+        ----------
+        image : str
+        """
         if image not in self._digests:
             path = self.image_file(image)
             self._digests[image] = hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else "missing"
@@ -148,10 +187,21 @@ class ProjectFolder:
 
     # masks -----------------------------------------------------------------------------
     def has_mask(self, sid: str) -> bool:
+        """Whether snapshot ``sid`` has a mask file (or one was written through this folder).
+
+        Parameters
+        ----------
+        sid : str
+        """
         return sid in self._mask_bytes or self.mask_file(sid).is_file()
 
     def mask_bytes(self, sid: str) -> bytes | None:
-        """The bytes of a snapshot's mask file, read once; None when it has none."""
+        """The bytes of a snapshot's mask file, read once; None when it has none.
+
+        Parameters
+        ----------
+        sid : str
+        """
         if sid not in self._mask_bytes:
             try:
                 self._mask_bytes[sid] = self.mask_file(sid).read_bytes()
@@ -190,7 +240,15 @@ class ProjectFolder:
 
     def write_files(self, files: dict[Path, bytes], *, masks: dict[str, np.ndarray] | None = None) -> None:
         """Write encoded files atomically (every file is encoded before the first is written),
-        and take ``masks`` (``{id: mask}``, among them) as the snapshots' masks from now on."""
+        and take ``masks`` as the snapshots' masks from now on.
+
+        Parameters
+        ----------
+        files : dict
+            ``{path: bytes}``, already encoded.
+        masks : dict, optional, keyword-only
+            ``{id: (H, W) bool}`` of the masks among ``files`` (at :meth:`mask_file`).
+        """
         for path, data in files.items():
             atomic_write_bytes(path, data)
         for sid, mask in (masks or {}).items():
@@ -203,6 +261,12 @@ class ProjectFolder:
         return read_motion(self.motion_file) if self.motion_file.is_file() else None
 
     def write_motion(self, motion: MotionFile) -> Path:
+        """Write ``out/motion.json`` atomically (validated; :func:`zoopraxis.io.write_motion`).
+
+        Parameters
+        ----------
+        motion : MotionFile
+        """
         return write_motion(self.motion_file, motion)
 
     def read_refined(self) -> RefinedFile | None:
@@ -221,5 +285,11 @@ class ProjectFolder:
         return {k: v for k, v in doc.items() if isinstance(k, str) and isinstance(v, str)}
 
     def write_extract_cache(self, keys: dict[str, str]) -> Path:
-        """Write the keys atomically (sorted, so the same project gives the same bytes)."""
+        """Write ``out/extract.json`` atomically (sorted, so the same project gives the same bytes).
+
+        Parameters
+        ----------
+        keys : dict
+            ``{snapshot id: key}`` (:mod:`zoopraxis.project.fingerprints`).
+        """
         return atomic_write_json(self.root / EXTRACT_CACHE, {k: keys[k] for k in sorted(keys)})

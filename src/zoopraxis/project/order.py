@@ -58,6 +58,41 @@ def order_masks(
     The result's ``settings["silhouettes"]`` says, per snapshot, what was done to its
     silhouette where anything was.
 
+    Parameters
+    ----------
+    masks : mapping of str to (H, W) bool array
+        At least 3 silhouettes, one animal each, keyed by snapshot id.
+    cycle : {"auto", "half", "full"}, keyword-only
+        An open path (wings flapping), a loop (walking), or decided from the data.
+    seed : int or None, keyword-only
+        Seed of the annealing (None: a fresh one each call).
+    n_points : int, keyword-only
+        Outline points sampled per silhouette (over all its pieces, by outline length).
+    rotation_invariant : bool, keyword-only
+        Shape-context angles relative to the outline's tangent instead of the picture's x axis.
+    auxiliary : mapping of str to sequence of AuxiliaryContour, optional, keyword-only
+        Labelled inner contours per snapshot (paper Fig. 5), matched label to label.
+    paper_schedule : bool, keyword-only
+        The annealing schedule of the paper's Appendix A instead of ours.
+    metric : {"hellinger", "chi2", "euclidean"}, keyword-only
+        Histogram distance inside Eq. 1 (``euclidean`` is the paper's literal norm).
+    fill : bool, keyword-only
+        Put back snapshots the Eq. 5 path misses (False: the paper's path alone).
+    trim : float, keyword-only
+        Share of the best-matched points left out of Eq. 1's means (0: the paper's plain mean).
+    names : mapping of str to str, optional, keyword-only
+        How errors name each mask (its file); default its id.
+    max_border : float or None, keyword-only
+        Largest share of an outline that may lie on the picture's edge (None: 0.25).
+    one_animal : bool or collection of str, keyword-only
+        Take these masks (True: all) as one animal however their pieces lie.
+
+    Returns
+    -------
+    MotionCycle
+        The order, outliers, extremes, spanning tree, sequences, energy and settings
+        (:meth:`MotionCycle.to_json` is ``motion.json``).
+
     Raises
     ------
     SnapshotSetError
@@ -90,6 +125,15 @@ def order_masks(
 def project_masks(folder: ProjectFolder) -> tuple[dict[str, np.ndarray], dict[str, str]]:
     """The masks of a project's snapshots that are not excluded (checked against their
     pictures), and their file names.
+
+    Parameters
+    ----------
+    folder : ProjectFolder
+
+    Returns
+    -------
+    masks, names : dict, dict
+        ``{id: (H, W) bool}`` and ``{id: its file}``.
 
     Raises
     ------
@@ -151,7 +195,15 @@ def order_folder(
 
 def project_document(folder: ProjectFolder, result: MotionCycle) -> MotionFile:
     """A project's ``motion.json`` from its ordering: the cycle and the fingerprint of what
-    ordering read (``inputs``), so ``zoopraxis animate`` orders again only when that changes."""
+    ordering read (``inputs``), so ``zoopraxis animate`` orders again only when that changes.
+
+    Parameters
+    ----------
+    folder : ProjectFolder
+        The project that was ordered.
+    result : MotionCycle
+        Its ordering (:func:`order_folder`).
+    """
     return MotionFile.from_json({**result.to_json(), "inputs": order_inputs(folder)})
 
 
@@ -159,7 +211,13 @@ def project_motion(root: str | os.PathLike | ProjectFolder) -> MotionFile:
     """The ``motion.json`` of a project (with ``inputs``): :func:`order_folder`'s cycle, or,
     with exactly two snapshots taking part, the only motion there is (``trivial``): a half
     cycle from one to the other and back (a herd photo may have just two animals that
-    nothing hides), with no ordering's energy, convergence or settings."""
+    nothing hides), with no ordering's energy, convergence or settings.
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project.
+    """
     folder = ProjectFolder.of(root)
     usable = folder.usable()
     if len(usable) == 2:
@@ -175,7 +233,17 @@ def project_motion(root: str | os.PathLike | ProjectFolder) -> MotionFile:
 def current_motion(root: str | os.PathLike | ProjectFolder) -> tuple[MotionFile, bool]:
     """The project's motion path: ``out/motion.json`` while it fits the project (its
     recorded ``inputs`` match what ordering reads now, and it names only snapshots that take
-    part), else ordered now and written. Returns it and whether it was ordered now.
+    part), else ordered now and written.
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project.
+
+    Returns
+    -------
+    MotionFile, bool
+        The motion path, and whether it was ordered now.
 
     Raises
     ------

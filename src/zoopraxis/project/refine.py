@@ -63,6 +63,12 @@ def snapshot_crop(folder: ProjectFolder, sid: str) -> SnapshotCrop:
     along the mask's boundary), cropped to the mask with a small margin, and where that
     crop sits (``(x, y)`` of the crop's top-left pixel in the picture).
 
+    Parameters
+    ----------
+    folder : ProjectFolder
+    sid : str
+        The snapshot.
+
     Raises
     ------
     InputFileError
@@ -113,7 +119,17 @@ def _polygons(region) -> list[np.ndarray] | None:
 
 
 def refinement_json(r: Refined, motion: MotionFile, config: RefineConfig) -> dict:
-    """The ``refined.json`` document."""
+    """The ``refined.json`` document (without ``inputs``; :class:`zoopraxis.io.RefinedFile`).
+
+    Parameters
+    ----------
+    r : Refined
+        The refinement.
+    motion : MotionFile
+        The motion path it followed.
+    config : RefineConfig
+        Its settings.
+    """
     shift = np.linalg.norm(r.points[: r.path] - r.tracks[: r.path], axis=2)
     return {
         "reference": r.ids[r.reference],

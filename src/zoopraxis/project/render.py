@@ -32,15 +32,24 @@ SUFFIX = {"gif": ".gif", "mp4": ".mp4", "webp": ".webp", "apng": ".apng", "png":
 
 
 @dataclass(frozen=True)
-class RenderSettings:
-    """Overrides of the project's ``animation`` settings (None: the project's). ``seconds``
-    and ``rate`` (cycles a second) together decide whether the clip loops seamlessly: it
-    does when ``seconds * rate`` is a whole number (and every trajectory comes round)."""
+class RenderConfig:
+    """Overrides of the project's ``animation`` settings (None: the project's), and the
+    clip's size. ``seconds`` and ``rate`` (cycles a second) together decide whether the clip
+    loops seamlessly: it does when ``seconds * rate`` is a whole number (and every
+    trajectory comes round).
+
+    Attributes
+    ----------
+    fps, seconds, rate, blur, shutter, loop : optional
+        As :class:`zoopraxis.io.Animation`'s.
+    size : (int, int) or None
+        The frames resized to ``(width, height)``; None: the picture's size.
+    """
 
     fps: float | None = None
     seconds: float | None = None
     rate: float | None = None
-    blur_samples: int | None = None
+    blur: int | None = None
     shutter: float | None = None
     size: tuple[int, int] | None = None
     loop: bool | None = None
@@ -48,22 +57,38 @@ class RenderSettings:
     def __post_init__(self) -> None:
         bad = [(k, v) for k, v in (("fps", self.fps), ("seconds", self.seconds)) if v is not None and not v > 0]
         bad += [("rate", self.rate)] if self.rate is not None and not self.rate >= 0 else []
-        bad += [("blur", self.blur_samples)] if self.blur_samples is not None and self.blur_samples < 1 else []
+        bad += [("blur", self.blur)] if self.blur is not None and self.blur < 1 else []
         if bad:
             raise ConfigError(f"render: {bad[0][0]} must be positive, got {bad[0][1]}")
 
     def over(self, animation: Animation) -> Animation:
-        """The project's settings with these overrides."""
+        """The project's settings with these overrides.
+
+        Parameters
+        ----------
+        animation : Animation
+            The project's ``animation``.
+        """
         pick = lambda mine, theirs: theirs if mine is None else mine  # noqa: E731
         return replace(animation, fps=pick(self.fps, animation.fps), seconds=pick(self.seconds, animation.seconds),
-                       rate=pick(self.rate, animation.rate), blur=pick(self.blur_samples, animation.blur),
+                       rate=pick(self.rate, animation.rate), blur=pick(self.blur, animation.blur),
                        shutter=pick(self.shutter, animation.shutter), loop=pick(self.loop, animation.loop))
 
 
 def refined_library(root: str | os.PathLike | ProjectFolder, *, dissolve: float = 1.0) -> tuple[RefinedFile, PoseLibrary]:
     """``refined.json`` and the :class:`PoseLibrary` of ``out/refined/`` (refined first when
-    missing); ``dissolve`` is the library's cross-dissolve width (the project's
-    ``animation.dissolve``).
+    missing).
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project.
+    dissolve : float, keyword-only
+        The library's cross-dissolve width (the project's ``animation.dissolve``).
+
+    Returns
+    -------
+    RefinedFile, PoseLibrary
 
     Raises
     ------
@@ -89,8 +114,20 @@ def refined_library(root: str | os.PathLike | ProjectFolder, *, dissolve: float 
 
 def anchor_track(library: PoseLibrary, loop: tuple[str, ...], cache: dict, *, feet: dict | None = None,
                  pairs=None) -> AnchorTrack:
-    """The anchor track of a loop, computed once per distinct loop; ``feet`` (canvas
-    ``(x, y)`` by snapshot) and ``pairs`` are the project's marked feet, if any."""
+    """The anchor track of a loop, computed once per distinct loop.
+
+    Parameters
+    ----------
+    library : PoseLibrary
+    loop : tuple of str
+        The snapshots in the order played.
+    cache : dict
+        ``{loop: AnchorTrack}``, filled as tracks are made.
+    feet : dict, optional, keyword-only
+        The project's marked feet, canvas ``(x, y)`` by snapshot (:func:`marked_feet`).
+    pairs : sequence of (int, int), optional, keyword-only
+        The project's ``feet_pairs``.
+    """
     if loop not in cache:
         marked = None if not feet else {s: feet[s] for s in loop}
         cache[loop] = AnchorTrack.from_library(library, loop, feet=marked, pairs=pairs or None)
@@ -100,6 +137,16 @@ def anchor_track(library: PoseLibrary, loop: tuple[str, ...], cache: dict, *, fe
 def marked_feet(project, refined: RefinedFile) -> dict:
     """The project's marked feet on the refinement canvas: the pose map of each snapshot
     into the reference's picture, times the canvas scale, less its origin.
+
+    Parameters
+    ----------
+    project : Project
+    refined : RefinedFile
+
+    Returns
+    -------
+    dict
+        ``{id: (k, 2) float64}`` canvas ``(x, y)``; empty when no feet are marked.
 
     Raises
     ------
@@ -126,7 +173,27 @@ def anchored_loop(library: PoseLibrary, loop: tuple[str, ...], path: Trajectory,
     would moonwalk. The loop is reversed (from the same first pose) when the track's
     heading, mapped into the picture, points against the trajectory. (On Muybridge's
     gallop this plays the plates against the order of the cut-outs' repository, whose
-    animation order is not checked against the plates.)"""
+    animation order is not checked against the plates.)
+
+    Parameters
+    ----------
+    library : PoseLibrary
+    loop : tuple of str
+    path : Trajectory
+        The individual's trajectory, ``(x, y)`` pixels of the picture.
+    offset : float
+        Where along it the individual starts, pixels.
+    placement : (2, 3) float64
+        The canvas into the individual's picture (its ``rest`` map).
+    cache : dict
+        As :func:`anchor_track`'s.
+    **marked
+        ``feet`` and ``pairs`` of :func:`anchor_track`.
+
+    Returns
+    -------
+    tuple of str, AnchorTrack
+    """
     track = anchor_track(library, loop, cache, **marked)
     forward = placement[:, :2] @ track.heading
     along = path.position(offset + 1.0) - path.position(offset)
@@ -138,7 +205,17 @@ def anchored_loop(library: PoseLibrary, loop: tuple[str, ...], path: Trajectory,
 
 def played(loop: tuple[str, ...], reverse: bool) -> tuple[str, ...]:
     """The loop in the direction it is played: the ordering cannot tell which way a cycle
-    runs in time, so the project may say ``animation.reverse``."""
+    runs in time, so the project may say ``animation.reverse``: from the same first pose,
+    the rest reversed.
+
+    Parameters
+    ----------
+    loop : tuple of str
+    reverse : bool
+
+    >>> played(("a", "b", "c"), True)
+    ('a', 'c', 'b')
+    """
     return (loop[0],) + tuple(reversed(loop[1:])) if reverse and len(loop) > 2 else loop
 
 
@@ -146,7 +223,21 @@ def background_of(rgb: np.ndarray, animated: list[np.ndarray], others: list[np.n
                   method: str = "exemplar") -> np.ndarray:
     """The picture with the ``animated`` animals removed (each mask grown by ``grow``
     pixels) and the holes filled (:func:`zoopraxis.render.inpaint`), copying from neither
-    them nor the ``others`` (animals that stay): RGB float32 in [0, 1]."""
+    them nor the ``others`` (animals that stay): RGB float32 in [0, 1].
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) float array
+        The picture, ``[row, col]``.
+    animated : sequence of (H, W) bool
+        The masks of the animals that move away.
+    others : sequence of (H, W) bool
+        The masks of the animals that stay.
+    grow : int, keyword-only
+        Pixels each hole is grown by (the mask's soft edge).
+    method : str, keyword-only
+        The inpainting (:func:`zoopraxis.render.inpaint`).
+    """
     kernel = np.ones((2 * grow + 1, 2 * grow + 1), np.uint8)
 
     def union(masks):
@@ -175,13 +266,25 @@ class Scene:
     background_fps: float = 0.0
 
     def backdrop(self, t: float) -> np.ndarray:
-        """The background at time ``t``: the picture, or the clip's frame (played on, looped)."""
+        """The background at time ``t`` (seconds): the picture, or the clip's frame (played
+        on, looped).
+
+        Parameters
+        ----------
+        t : float
+        """
         if self.background.ndim == 3:
             return self.background
         return self.background[int(np.floor(t * self.background_fps + 1e-9)) % len(self.background)]
 
     def frame(self, t: float) -> np.ndarray:
-        """The RGB ``uint8`` frame at time ``t``."""
+        """The RGB ``uint8`` frame at time ``t``.
+
+        Parameters
+        ----------
+        t : float
+            Seconds from the clip's start.
+        """
         a = self.animation
         return render_frame(self.backdrop(t), self.individuals, self.library, t, fps=a.fps,
                             blur_samples=a.blur, shutter=a.shutter)
@@ -190,7 +293,17 @@ class Scene:
         """The first duration from ``seconds`` (in whole frames, up to ``longest`` times as
         long) in which every individual plays whole cycles (its lead-in aside) and comes
         round a wrapping or closed trajectory (or there and back on a returning one) a whole
-        number of times; ``seconds`` when there is none."""
+        number of times; ``seconds`` when there is none.
+
+        Parameters
+        ----------
+        seconds : float
+            The length asked for.
+        longest : float, keyword-only
+            How many times as long the loop may be.
+        tol : float, keyword-only
+            Relative tolerance of "whole".
+        """
         fps = self.animation.fps
         periods = []
         for ind in self.individuals:
@@ -221,6 +334,19 @@ def scene_individuals(folder: ProjectFolder, refined: RefinedFile, library: Pose
     ``anim.rate``), its trajectory and anchor track, and where it stands (its ``rest`` map).
 
     Conventions: trajectories ``(x, y)`` pixels of the picture.
+
+    Parameters
+    ----------
+    folder : ProjectFolder
+    refined : RefinedFile
+    library : PoseLibrary
+        The refined snapshots (:func:`refined_library`).
+    anim : Animation
+        The timing and the individuals' motions.
+    ids : sequence of str
+        The individuals.
+    own_rates : bool, keyword-only
+        Each individual at its own ``rate`` where it has one.
     """
     project = folder.project
     motion = read_motion(folder.motion_file)
@@ -247,10 +373,22 @@ def scene_individuals(folder: ProjectFolder, refined: RefinedFile, library: Pose
     return individuals
 
 
-def prepare_scene(root: str | os.PathLike | ProjectFolder, settings: RenderSettings = RenderSettings()) -> Scene:
+def prepare_scene(root: str | os.PathLike | ProjectFolder, config: RenderConfig = RenderConfig()) -> Scene:
     """Everything :func:`render_project` renders from: the refined snapshots (refining
     first when they are missing), every individual of the reference's picture with its
     motion sequence, trajectory and anchor track, and the inpainted background.
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project.
+    config : RenderConfig
+        Overrides of the project's ``animation`` settings.
+
+    Returns
+    -------
+    Scene
+        ``scene.frame(t)`` is the RGB ``uint8`` frame at ``t`` seconds.
 
     Raises
     ------
@@ -259,12 +397,12 @@ def prepare_scene(root: str | os.PathLike | ProjectFolder, settings: RenderSetti
     """
     folder = ProjectFolder.of(root)
     project = folder.project
-    anim = settings.over(project.animation)
+    anim = config.over(project.animation)
     refined, library = refined_library(folder, dissolve=anim.dissolve)
     ref = project.snapshot(refined.reference)
     picture = folder.picture(ref.image)
     here = [sid for sid in refined.snapshots if project.snapshot(sid).image == ref.image]
-    individuals = scene_individuals(folder, refined, library, anim, here, own_rates=settings.rate is None)
+    individuals = scene_individuals(folder, refined, library, anim, here, own_rates=config.rate is None)
     masks = {s.id: folder.mask(s.id) for s in project.snapshots if s.image == ref.image and folder.has_mask(s.id)}
     background_fps = 0.0
     if anim.background is not None:  # the user's own backdrop: a picture or a clip
@@ -276,7 +414,20 @@ def prepare_scene(root: str | os.PathLike | ProjectFolder, settings: RenderSetti
 
 def backdrop_of(path: Path, shape: tuple[int, int]) -> tuple[np.ndarray, float]:
     """A picture, or the frames of a clip (GIF, MP4, WebP, APNG) and its frame rate, as RGB
-    float32 in [0, 1] resized to ``shape = (rows, cols)``.
+    float32 in [0, 1] resized to ``shape``.
+
+    Parameters
+    ----------
+    path : Path
+        The file (``animation.background``).
+    shape : (int, int)
+        ``(rows, cols)`` of the picture animated.
+
+    Returns
+    -------
+    ndarray, float
+        ``(rows, cols, 3)`` for a picture (frame rate 0) or ``(n, rows, cols, 3)`` for a clip,
+        and its frame rate.
 
     Raises
     ------
@@ -295,13 +446,32 @@ def backdrop_of(path: Path, shape: tuple[int, int]) -> tuple[np.ndarray, float]:
     return cv2.resize(picture, size, interpolation=cv2.INTER_AREA).astype(np.float32), 0.0
 
 
-def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, settings: RenderSettings = RenderSettings(),
+def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, config: RenderConfig = RenderConfig(),
                    out: str | os.PathLike | None = None, progress=None, sizes: dict | None = None) -> list[Path]:
     """Render a project's picture (:func:`prepare_scene`) and write
     ``out/animation.<format>`` for each format.
 
-    ``sizes`` maps a format to its own ``(width, height)`` (e.g. a smaller GIF beside a
-    full-size MP4); the frames are rendered once.
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project (refined first when ``out/refined/`` is missing).
+    formats : sequence of str
+        Any of :data:`FORMATS`: ``gif``, ``mp4``, ``webp``, ``apng``, ``png`` (a folder of
+        frames, ``out/frames``), ``sheet`` (a contact sheet of the frames).
+    config : RenderConfig, keyword-only
+        Overrides of the project's ``animation`` settings, and the frames' size.
+    out : path-like or None, keyword-only
+        The folder written (None: the project's ``out/``).
+    progress : callable or None, keyword-only
+        Called as ``progress(done, total)`` after each frame is rendered.
+    sizes : dict, optional, keyword-only
+        A format's own ``(width, height)`` (e.g. a smaller GIF beside a full-size MP4); the
+        frames are rendered once.
+
+    Returns
+    -------
+    list of Path
+        The files (or the frame folder) written, one per format.
 
     Raises
     ------
@@ -313,15 +483,15 @@ def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4
     unknown = sorted(set(formats) - set(FORMATS))
     if unknown:
         raise ConfigError(f"render: unknown format {unknown[0]!r} (expected {', '.join(FORMATS)})")
-    scene = prepare_scene(root, settings)
+    scene = prepare_scene(root, config)
     anim = scene.animation
     seconds = scene.loop_seconds(anim.seconds) if anim.loop else anim.seconds
     n = max(1, int(round(seconds * anim.fps)))
     frames = []
     for k in range(n):
         frame = scene.frame(k / anim.fps)
-        if settings.size is not None:
-            frame = cv2.resize(frame, settings.size, interpolation=cv2.INTER_AREA)
+        if config.size is not None:
+            frame = cv2.resize(frame, config.size, interpolation=cv2.INTER_AREA)
         frames.append(frame)
         if progress is not None:
             progress(k + 1, n)
