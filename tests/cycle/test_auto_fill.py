@@ -11,8 +11,8 @@ from zoopraxis.shape import describe_masks, distance_matrix
 def _decision(masks):
     d = distance_matrix(list(describe_masks(masks).values()))
     out = find_outliers(d)
-    a, b = extremal_pair(d, ~out)
-    return decide_cycle(d, np.flatnonzero(~out), a, b)
+    a, b = extremal_pair(d, inliers=~out)
+    return decide_cycle(d, a, b, nodes=np.flatnonzero(~out))
 
 
 def flock_masks(path):

@@ -23,8 +23,8 @@ def test_spectral_and_tour_recover_a_circle():
     d, rank = _circle(20)
     nodes = np.arange(20)
     a, b = np.unravel_index(d.argmax(), d.shape)
-    assert _is_cyclic_order(spectral_order(d, nodes, closed=True), rank)
-    assert _is_cyclic_order(tour_order(d, nodes, a, b, closed=True), rank)
+    assert _is_cyclic_order(spectral_order(d, closed=True, nodes=nodes).path, rank)
+    assert _is_cyclic_order(tour_order(d, a, b, closed=True, nodes=nodes).path, rank)
 
 
 def test_shortest_path_matches_networkx():
@@ -37,8 +37,8 @@ def test_shortest_path_matches_networkx():
             if w[i, j] > 0:
                 g.add_edge(i, j, weight=w[i, j])
     ref = nx.shortest_path(g, a, b, weight="weight")
-    assert shortest_path_order(d, range(12), a, b, closed=False) == ref
-    loop = shortest_path_order(d, range(12), a, b, closed=True)
+    assert list(shortest_path_order(d, a, b, closed=False, nodes=range(12)).path) == ref
+    loop = shortest_path_order(d, a, b, closed=True, nodes=range(12)).path
     assert loop[0] == a and b in loop and len(set(loop)) == len(loop)
 
 
@@ -69,7 +69,7 @@ def test_two_opt_never_lengthens_the_tour_it_was_given_and_open_paths_keep_ends(
         d = np.linalg.norm(x[:, None] - x[None], axis=2)
         for closed in (False, True):
             given.clear()
-            order = tour_order(d, range(15), 2, 9, closed=closed)
+            order = list(tour_order(d, 2, 9, closed=closed, nodes=range(15)).path)
             (before,) = given  # the nearest-neighbour tour, before 2-opt
             assert sorted(order) == sorted(before) == list(range(15)) and order[0] == before[0] == 2
             if not closed:

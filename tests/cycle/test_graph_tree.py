@@ -24,10 +24,10 @@ def test_outlier_rule():
 def test_extremes_skip_outliers():
     d = _dist(8, 1)
     inl = np.ones(8, bool)
-    i, j = extremal_pair(d, inl)
+    i, j = extremal_pair(d, inliers=inl)
     assert d[i, j] == d.max()
     inl[i] = False
-    k, m = extremal_pair(d, inl)
+    k, m = extremal_pair(d, inliers=inl)
     assert i not in (k, m)
 
 

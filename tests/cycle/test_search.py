@@ -49,7 +49,7 @@ def test_annealing_reaches_the_exact_optimum():
         d, a, b = _graph(rng, n)
         closed = bool(trial % 2)
         exact = exact_path(d, a, b, closed=closed)
-        found = anneal_path(d, a, b, closed=closed, rng=trial)
+        found = anneal_path(d, a, b, closed=closed, seed=trial)
         hits += found.energy.total <= exact.energy.total + 1e-9
         assert found.energy.total >= exact.energy.total - 1e-9  # exact is a true lower bound
     assert hits >= 99
@@ -64,7 +64,7 @@ def test_annealed_path_is_a_valid_path(seed, n, closed):
     allowed = np.union1d(allowed, [a, b])
     if len(allowed) < 3:
         allowed = np.arange(n)
-    r = anneal_path(d, a, b, closed=closed, nodes=allowed, rng=seed,
+    r = anneal_path(d, a, b, closed=closed, nodes=allowed, seed=seed,
                     schedule=AnnealSchedule(k=50, factor=0.8, restarts=2))
     p = list(r.path)
     assert len(set(p)) == len(p)
@@ -79,10 +79,10 @@ def test_annealed_path_is_a_valid_path(seed, n, closed):
 
 def test_seeded_and_reports_convergence():
     d, a, b = _graph(np.random.default_rng(3), 10)
-    r1 = anneal_path(d, a, b, closed=True, rng=5)
-    r2 = anneal_path(d, a, b, closed=True, rng=5)
+    r1 = anneal_path(d, a, b, closed=True, seed=5)
+    r2 = anneal_path(d, a, b, closed=True, seed=5)
     assert r1 == r2
-    one = anneal_path(d, a, b, closed=True, rng=5, schedule=AnnealSchedule(restarts=1))
+    one = anneal_path(d, a, b, closed=True, seed=5, schedule=AnnealSchedule(restarts=1))
     assert one.converged is False and one.restarts_agreeing == 1
 
 
@@ -91,7 +91,7 @@ def test_paper_schedule_reaches_the_optimum():
 
     d, a, b = _graph(np.random.default_rng(11), 9)
     exact = exact_path(d, a, b, closed=True)
-    r = anneal_path(d, a, b, closed=True, rng=0, schedule=PAPER_SCHEDULE)
+    r = anneal_path(d, a, b, closed=True, seed=0, schedule=PAPER_SCHEDULE)
     assert r.energy.total == pytest.approx(exact.energy.total, abs=1e-9)
     assert r.proposals == 2 * 500 * int(np.ceil(np.log(0.01 / 50_000) / np.log(0.992)))
 

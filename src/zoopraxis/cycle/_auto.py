@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from zoopraxis.cycle._baselines import _tour_length, tour_order
+from zoopraxis.cycle._baselines import _tour, _tour_length
 
 #: T/P above this reads as a half cycle.
 THRESHOLD = 1.15
@@ -39,6 +39,7 @@ class CycleDecision:
     Attributes
     ----------
     cycle : {"half", "full"}
+        The decided cycle type.
     confidence : float
         In [0.5, 1): a logistic function of how far the statistic is from the threshold.
     statistic : float
@@ -50,11 +51,26 @@ class CycleDecision:
     statistic: float
 
 
-def decide_cycle(distances: np.ndarray, nodes, a: int, b: int) -> CycleDecision:
-    """Half or full cycle, from the tour-over-path ratio of the inlier snapshots."""
+def decide_cycle(distances: np.ndarray, a: int, b: int, *, nodes=None) -> CycleDecision:
+    """Half or full cycle, from the tour-over-path ratio of the inlier snapshots.
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances (Eq. 1).
+    a, b : int
+        The extremal nodes (the open path runs from one to the other).
+    nodes : sequence of int, keyword-only
+        The inliers, with ``a`` and ``b``; default all.
+
+    Returns
+    -------
+    CycleDecision
+    """
     d = np.asarray(distances, dtype=np.float64)
-    closed = _tour_length(d, tour_order(d, nodes, a, b, closed=True), True)
-    open_ = _tour_length(d, tour_order(d, nodes, a, b, closed=False), False)
+    nodes = np.arange(len(d)) if nodes is None else nodes
+    closed = _tour_length(d, _tour(d, nodes, a, b, True), True)
+    open_ = _tour_length(d, _tour(d, nodes, a, b, False), False)
     ratio = closed / open_
     z = (np.log(ratio) - np.log(THRESHOLD)) / SPREAD
     confidence = float(1.0 / (1.0 + np.exp(-abs(z))))

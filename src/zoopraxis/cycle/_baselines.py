@@ -1,7 +1,12 @@
 """Baselines the motion-path search is compared against.
 
-Each takes a distance matrix, the node indices it may use and (for paths) the extremal
-nodes, and returns node indices in motion order. Conventions as in :mod:`zoopraxis.cycle`.
+Each takes the distance matrix first, then (for the paths between extremes) the extremal
+nodes, and options keyword-only, as :func:`~zoopraxis.cycle.anneal_path` does, and returns a
+:class:`~zoopraxis.cycle.PathResult` whose energy is Eq. 5 of the path it built (with the
+default lambdas). A baseline is one construction, not a search for the minimum of Eq. 5:
+``converged`` is True once it ran to its end, ``restarts_agreeing`` and ``proposals`` are 1.
+
+Conventions as in :mod:`zoopraxis.cycle`: nodes are indices into the distance matrix.
 """
 
 from __future__ import annotations
@@ -9,20 +14,60 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse.csgraph import connected_components, dijkstra
 
+from zoopraxis.cycle._energy import path_energy
+from zoopraxis.cycle._search import PathResult
+from zoopraxis.errors import ConfigError
 
-def spectral_order(distances: np.ndarray, nodes, *, closed: bool) -> list[int]:
+
+def _nodes(distances: np.ndarray, nodes) -> np.ndarray:
+    return np.arange(len(distances)) if nodes is None else np.asarray(nodes)
+
+
+def _result(d: np.ndarray, order: list[int], nodes: np.ndarray, closed: bool, what: str) -> PathResult:
+    """The PathResult of a baseline's order, its energy scaled as :func:`anneal_path` scales it
+    (by the largest distance among the nodes it may use)."""
+    if closed and len(order) < 3:
+        raise ConfigError(f"{what}: the loop it built has {len(order)} nodes ({order}); a closed "
+                          "path needs at least 3 (give more nodes, or extremes farther apart)")
+    used = np.union1d(nodes, order).astype(np.intp)
+    scale = float(d[np.ix_(used, used)].max())
+    if not scale > 0:
+        raise ConfigError(f"{what}: all distances between its nodes are zero")
+    path = tuple(int(v) for v in order)
+    return PathResult(path=path, closed=closed, energy=path_energy(d, path, closed=closed, scale=scale),
+                      converged=True, restarts_agreeing=1, proposals=1)
+
+
+def spectral_order(distances: np.ndarray, *, closed: bool, nodes: np.ndarray | None = None) -> PathResult:
     """Spectral seriation: the angle of each node in the plane of the Laplacian's 2nd and 3rd
     eigenvectors (circular, for loops) or the Fiedler vector (linear, for open paths).
 
     Affinities ``exp(-(D / sigma)^2)`` with sigma the median distance; normalised Laplacian.
+    Every node is on the path, which starts wherever the seriation puts it (it has no
+    extremes).
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances (Eq. 1).
+    closed : bool, keyword-only
+        Order around a loop (full cycle) instead of along a line (half cycle).
+    nodes : array of int, keyword-only
+        Nodes to order (the inliers); default all.
+
+    Returns
+    -------
+    PathResult
+        Every node of ``nodes``, in seriation order.
 
     References
     ----------
     Coifman, Shkolnisky, Sigworth, Singer, "Graph Laplacian tomography from unknown random
     projections", IEEE TIP 2008 (circular ordering from the first non-trivial eigenvectors).
     """
-    nodes = np.asarray(nodes)
-    d = np.asarray(distances, dtype=np.float64)[np.ix_(nodes, nodes)]
+    nodes = _nodes(distances, nodes)
+    d_all = np.asarray(distances, dtype=np.float64)
+    d = d_all[np.ix_(nodes, nodes)]
     sigma = np.median(d[~np.eye(len(nodes), dtype=bool)])
     w = np.exp(-((d / sigma) ** 2))
     deg = w.sum(axis=1)
@@ -33,7 +78,8 @@ def spectral_order(distances: np.ndarray, nodes, *, closed: bool) -> list[int]:
         key = np.arctan2(v[:, 2], v[:, 1])
     else:
         key = v[:, 1]
-    return [int(x) for x in nodes[np.argsort(key, kind="stable")]]
+    order = [int(x) for x in nodes[np.argsort(key, kind="stable")]]
+    return _result(d_all, order, nodes, closed, "spectral_order")
 
 
 def knn_graph(distances: np.ndarray, k: int = 3) -> np.ndarray:
@@ -53,12 +99,38 @@ def knn_graph(distances: np.ndarray, k: int = 3) -> np.ndarray:
     return d
 
 
-def shortest_path_order(distances: np.ndarray, nodes, a: int, b: int, *, closed: bool, k: int = 3) -> list[int]:
+def shortest_path_order(distances: np.ndarray, a: int, b: int, *, closed: bool,
+                        nodes: np.ndarray | None = None, k: int = 3) -> PathResult:
     """Shortest path from a to b in the k-nearest-neighbour graph of the nodes (on the
     complete graph the direct edge is always shortest); for a loop, a second shortest path
-    back from b to a through the nodes the first one left."""
+    back from b to a through the nodes the first one left.
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances (Eq. 1).
+    a, b : int
+        The extremal nodes: the path runs from ``a`` to ``b``.
+    closed : bool, keyword-only
+        Come back from ``b`` to ``a`` (full cycle).
+    nodes : array of int, keyword-only
+        Nodes the path may use (the inliers, with ``a`` and ``b``); default all.
+    k : int, keyword-only
+        Neighbours of each node in the graph (raised until the graph is connected).
+
+    Returns
+    -------
+    PathResult
+        ``a`` first; an open path ends at ``b``.
+
+    Raises
+    ------
+    ConfigError
+        A loop whose way back adds no node (``a`` and ``b`` are neighbours): a closed path
+        needs at least 3 nodes.
+    """
     d = np.asarray(distances, dtype=np.float64)
-    nodes = [int(v) for v in nodes]
+    nodes = [int(v) for v in _nodes(distances, nodes)]
 
     def route(src: int, dst: int, allowed: list[int]) -> list[int]:
         idx = np.array(allowed)
@@ -70,11 +142,11 @@ def shortest_path_order(distances: np.ndarray, nodes, a: int, b: int, *, closed:
         return [int(idx[i]) for i in out[::-1]]
 
     there = route(a, b, nodes)
-    if not closed:
-        return there
-    left = [v for v in nodes if v not in there[1:-1]]
-    back = route(b, a, left)
-    return there + back[1:-1]
+    if closed:
+        left = [v for v in nodes if v not in there[1:-1]]
+        back = route(b, a, left)
+        there = there + back[1:-1]
+    return _result(d, there, np.asarray(nodes), closed, "shortest_path_order")
 
 
 def _tour_length(d: np.ndarray, order: list[int], closed: bool) -> float:
@@ -104,11 +176,7 @@ def two_opt(d: np.ndarray, order: list[int], *, closed: bool) -> list[int]:
     return order
 
 
-def tour_order(distances: np.ndarray, nodes, a: int, b: int, *, closed: bool) -> list[int]:
-    """Greedy nearest-neighbour tour from a over every node, then 2-opt.
-
-    For an open path the tour ends at b (b is held back until last)."""
-    d = np.asarray(distances, dtype=np.float64)
+def _tour(d: np.ndarray, nodes, a: int, b: int, closed: bool) -> list[int]:
     todo = [int(v) for v in nodes if v != a and (closed or v != b)]
     order = [a]
     while todo:
@@ -121,8 +189,59 @@ def tour_order(distances: np.ndarray, nodes, a: int, b: int, *, closed: bool) ->
     return two_opt(d, order, closed=closed)
 
 
-def random_order(nodes, a: int, b: int, *, closed: bool, rng=None) -> list[int]:
-    """Every node in random order (an open path keeps a first and b last)."""
-    rng = np.random.default_rng(rng)
+def tour_order(distances: np.ndarray, a: int, b: int, *, closed: bool,
+               nodes: np.ndarray | None = None) -> PathResult:
+    """Greedy nearest-neighbour tour from a over every node, then 2-opt.
+
+    For an open path the tour ends at b (b is held back until last).
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances (Eq. 1).
+    a, b : int
+        The extremal nodes: the tour starts at ``a``; an open one ends at ``b``.
+    closed : bool, keyword-only
+        A closed tour (full cycle) instead of an open path (half cycle).
+    nodes : array of int, keyword-only
+        Nodes to visit (the inliers, with ``a`` and ``b``); default all.
+
+    Returns
+    -------
+    PathResult
+        Every node of ``nodes``, ``a`` first.
+    """
+    d = np.asarray(distances, dtype=np.float64)
+    nodes = _nodes(distances, nodes)
+    return _result(d, _tour(d, nodes, a, b, closed), nodes, closed, "tour_order")
+
+
+def random_order(distances: np.ndarray, a: int, b: int, *, closed: bool,
+                 nodes: np.ndarray | None = None,
+                 seed: np.random.Generator | int | None = None) -> PathResult:
+    """Every node in random order (an open path keeps a first and b last; a loop has b
+    halfway).
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances (Eq. 1); only the energy of the result uses them.
+    a, b : int
+        The extremal nodes.
+    closed : bool, keyword-only
+        A loop (full cycle) instead of an open path (half cycle).
+    nodes : array of int, keyword-only
+        Nodes to shuffle (the inliers, with ``a`` and ``b``); default all.
+    seed : Generator, int or None, keyword-only
+        Seeds the shuffle (``np.random.default_rng(seed)``).
+
+    Returns
+    -------
+    PathResult
+        Every node of ``nodes``, ``a`` first.
+    """
+    nodes = _nodes(distances, nodes)
+    rng = np.random.default_rng(seed)
     rest = [int(v) for v in rng.permutation([v for v in nodes if v not in (a, b)])]
-    return [a] + rest + [b] if not closed else [a] + rest[: len(rest) // 2] + [b] + rest[len(rest) // 2 :]
+    order = [a] + rest + [b] if not closed else [a] + rest[: len(rest) // 2] + [b] + rest[len(rest) // 2 :]
+    return _result(np.asarray(distances, dtype=np.float64), order, nodes, closed, "random_order")

@@ -26,7 +26,19 @@ LAMBDA2 = 0.5
 
 @dataclass(frozen=True)
 class Energy:
-    """The terms of Eq. 5 for one path (distances normalised by the graph's maximum)."""
+    """The terms of Eq. 5 for one path (distances normalised by the graph's maximum).
+
+    Attributes
+    ----------
+    total : float
+        C, Eq. 5: ``local + lambda1 * uniformity + lambda2 * (1 - distinction)``.
+    local : float
+        C_s, Eq. 2: mean distance between adjacent nodes.
+    uniformity : float
+        C_u, Eq. 3: variance of the distances between adjacent nodes.
+    distinction : float
+        C_d, Eq. 4: mean distance over all ordered pairs of distinct nodes.
+    """
 
     total: float
     local: float
@@ -34,6 +46,7 @@ class Energy:
     distinction: float
 
     def to_dict(self) -> dict[str, float]:
+        """The four terms by name (``motion.json``'s ``energy``)."""
         return {"total": self.total, "local": self.local, "uniformity": self.uniformity,
                 "distinction": self.distinction}
 
@@ -66,9 +79,21 @@ def path_energy(
         Node indices, at least 2 (3 for a closed path), no repeats.
     closed : bool, keyword-only
         A full cycle: the last node links back to the first.
+    lambda1, lambda2 : float, keyword-only
+        Weights of uniformity and distinction (paper: 2.5 and 0.5).
     scale : float, keyword-only
         Divide distances by this instead of ``distances.max()`` (the max over the inliers of
         the whole graph when ``distances`` is a sub-matrix).
+
+    Returns
+    -------
+    Energy
+        The terms of Eq. 5.
+
+    Raises
+    ------
+    ConfigError
+        A path with repeats or too few nodes.
 
     References
     ----------

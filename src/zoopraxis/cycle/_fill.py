@@ -26,6 +26,7 @@ def fill_gaps(distances: np.ndarray, path, nodes, *, closed: bool, factor: float
     Parameters
     ----------
     distances : (n, n) array
+        Snapshot distances (Eq. 1).
     path : sequence of int
         The motion path; an open path keeps its two ends.
     nodes : sequence of int

@@ -30,10 +30,25 @@ def find_outliers(distances: np.ndarray, *, c: float = 2.0) -> np.ndarray:
     ``mu`` and ``sigma`` are the mean and standard deviation of all distances between
     distinct snapshots (the paper models them as Gaussian); c = 2.0 as in the paper.
 
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances (Eq. 1): square, symmetric, finite, non-negative, zero diagonal,
+        n >= 3.
+    c : float, keyword-only
+        Standard deviations above the mean.
+
     Returns
     -------
     (n,) bool
         True for outliers.
+
+    Raises
+    ------
+    ConfigError
+        ``distances`` is not such a matrix.
+    SnapshotSetError
+        Fewer than 3 snapshots.
 
     References
     ----------
@@ -47,8 +62,26 @@ def find_outliers(distances: np.ndarray, *, c: float = 2.0) -> np.ndarray:
     return nearest > threshold
 
 
-def extremal_pair(distances: np.ndarray, inliers: np.ndarray | None = None) -> tuple[int, int]:
-    """The two inlier snapshots with the largest distance, lower index first."""
+def extremal_pair(distances: np.ndarray, *, inliers: np.ndarray | None = None) -> tuple[int, int]:
+    """The two inlier snapshots with the largest distance, lower index first.
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances (Eq. 1).
+    inliers : (n,) bool, keyword-only
+        Snapshots that may be extremes (``~find_outliers(distances)``); default all.
+
+    Returns
+    -------
+    (int, int)
+        Node indices, lower first.
+
+    Raises
+    ------
+    SnapshotSetError
+        Fewer than 2 inliers, or every distance between them zero.
+    """
     d = np.asarray(distances, dtype=np.float64)
     idx = np.arange(d.shape[0]) if inliers is None else np.flatnonzero(inliers)
     if len(idx) < 2:

@@ -76,6 +76,7 @@ class MotionCycle:
         Snapshots on the motion path, in motion order (a full cycle closes from the last
         back to the first).
     outliers : tuple of str
+        Snapshots set aside as outliers (section 3.2).
     extremes : tuple of str
         The two most distant inliers.
     energy : Energy
@@ -87,6 +88,7 @@ class MotionCycle:
     settings : dict
         The resolved settings that produced the result (written to ``motion.json``).
     seed : int
+        The seed of the annealing (the one drawn when none was given).
     parent : dict
         Spanning tree: ``parent[id]`` for every snapshot off the motion path.
     """
@@ -107,6 +109,7 @@ class MotionCycle:
 
     @property
     def closed(self) -> bool:
+        """The cycle is full (the path is a loop)."""
         return self.cycle == "full"
 
     def sequence(self, snapshot: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
@@ -168,13 +171,22 @@ def order_snapshots(
     ids : sequence of str, optional
         Names of the snapshots (default ``"0"``, ``"1"``, ...).
     config : OrderConfig, keyword-only
-    seed : int, keyword-only
+        The stage's settings.
+    seed : int or None, keyword-only
         Seeds the annealing; None draws one, which is recorded in the result.
+
+    Returns
+    -------
+    MotionCycle
+        The path, outliers, extremes, tree and energy, named by ``ids``.
 
     Raises
     ------
     SnapshotSetError
         Fewer than 3 snapshots, or all identical.
+    ConfigError
+        ``distances`` not a square symmetric matrix with a zero diagonal, or ``ids`` not
+        one distinct name per row.
     """
     d = check_distances(distances)
     n = d.shape[0]
@@ -193,15 +205,15 @@ def order_snapshots(
             "expected at least 3"
         )
     nodes = np.flatnonzero(~outlier)
-    a, b = extremal_pair(d, ~outlier)
+    a, b = extremal_pair(d, inliers=~outlier)
     decision = None
     cycle = config.cycle
     if cycle == "auto":
-        decision = decide_cycle(d, nodes, a, b)
+        decision = decide_cycle(d, a, b, nodes=nodes)
         cycle = decision.cycle
     scale = float(d[np.ix_(nodes, nodes)].max())
     result = anneal_path(
-        d, a, b, closed=cycle == "full", nodes=nodes, schedule=config.schedule, rng=seed,
+        d, a, b, closed=cycle == "full", nodes=nodes, schedule=config.schedule, seed=seed,
         lambda1=config.lambda1, lambda2=config.lambda2, scale=scale,
     )
     path = list(result.path)
@@ -211,8 +223,8 @@ def order_snapshots(
         energy = path_energy(d, path, closed=cycle == "full", lambda1=config.lambda1,
                              lambda2=config.lambda2, scale=scale)
     filled = tuple(ids[i] for i in path if i not in result.path)
-    parent = spanning_tree(d, path, nodes)
-    parent.update(spanning_tree(d, path + list(parent), None))
+    parent = spanning_tree(d, path, nodes=nodes)
+    parent.update(spanning_tree(d, path + list(parent)))
     return MotionCycle(
         ids=ids,
         distances=d,

@@ -28,6 +28,30 @@ class AnnealSchedule:
     energy (one run, when ``restarts == 1``, is never called converged). ``polish`` ends
     each run with steepest descent over every move, so each restart stops at a local optimum
     of the whole move set, not just where the cooling left it.
+
+    A schedule is a value that :class:`~zoopraxis.cycle.OrderConfig` holds (its
+    ``schedule``), not a stage's settings of its own; its fields are written to
+    ``motion.json`` under ``settings.schedule``.
+
+    Parameters
+    ----------
+    t0 : float
+        Starting temperature (the energy is of order 1: distances are normalised).
+    k : int or None
+        Proposals at each temperature (the paper's K); None: ``max(200, 20 * n)``.
+    factor : float
+        Cooling factor, in (0, 1).
+    limit : float
+        The last temperature, in (0, t0).
+    restarts : int
+        Independent runs, at least 1.
+    polish : bool
+        End each run with steepest descent over every move.
+
+    Raises
+    ------
+    ConfigError
+        A field out of range.
     """
 
     t0: float = 1.0
@@ -47,6 +71,7 @@ class AnnealSchedule:
             raise ConfigError(f"schedule.k: expected at least 1 proposal per level, got {self.k}")
 
     def proposals_per_level(self, n: int) -> int:
+        """Proposals at each temperature for a graph of ``n`` nodes."""
         return self.k if self.k is not None else max(200, 20 * n)
 
 
@@ -76,6 +101,8 @@ class PathResult:
         Eq. 5 terms of the path.
     converged : bool
         Exact search: always True. Annealing: at least two restarts reached this energy.
+        Baselines (:func:`tour_order` and the others): True, a construction that ran to its
+        end (not a minimum of Eq. 5).
     restarts_agreeing : int
         Annealing restarts that reached the best energy (exact search: 1).
     proposals : int
@@ -113,7 +140,7 @@ def anneal_path(
     closed: bool,
     nodes: np.ndarray | None = None,
     schedule: AnnealSchedule = DEFAULT_SCHEDULE,
-    rng: np.random.Generator | int | None = None,
+    seed: np.random.Generator | int | None = None,
     lambda1: float = LAMBDA1,
     lambda2: float = LAMBDA2,
     scale: float | None = None,
@@ -137,28 +164,46 @@ def anneal_path(
         Nodes the path may use (the inliers); default all.
     schedule : AnnealSchedule, keyword-only
         ``PAPER_SCHEDULE`` reproduces Appendix A.
-    rng : Generator, int or None, keyword-only
-        Seeds the restarts.
+    seed : Generator, int or None, keyword-only
+        Seeds the restarts (``np.random.default_rng(seed)``); the same seed gives the same
+        path.
+    lambda1, lambda2 : float, keyword-only
+        Weights of uniformity and distinction in Eq. 5 (paper: 2.5 and 0.5).
     scale : float, keyword-only
         Normalisation of the distances; default the largest distance among the nodes.
+
+    Returns
+    -------
+    PathResult
+        The best path of all restarts; ``converged`` says whether two of them agree.
+
+    Raises
+    ------
+    ConfigError
+        ``a`` and ``b`` not two distinct nodes, all distances zero, or too few nodes for a
+        closed path (3).
+
+    References
+    ----------
+    Xu et al. 2008, Appendix A.
     """
     dn, optional, scale = _prepare(distances, a, b, nodes, scale)
     pool = np.concatenate([[a, b], optional]).astype(np.int64)
-    rng = np.random.default_rng(rng)
+    rng = np.random.default_rng(seed)
     k = schedule.proposals_per_level(len(optional) + 2)
     lmin = 3 if closed else 2
     if len(optional) + 2 < lmin:
         raise ConfigError(f"a closed path needs at least 3 nodes; only {len(optional) + 2} may be used")
     results = []
     proposals = 0
-    for seed in rng.integers(0, 2**31 - 1, size=schedule.restarts):
-        sub = np.random.default_rng(int(seed))
+    for run_seed in rng.integers(0, 2**31 - 1, size=schedule.restarts):
+        sub = np.random.default_rng(int(run_seed))
         # restarts begin from paths of every length, so that long and short optima are tried
         take = sub.permutation(optional)[: int(sub.integers(max(lmin - 2, 0), len(optional) + 1))]
         init = np.concatenate([[a], take, [b]]).astype(np.int64)
         best_path, best, props, _, _ = anneal_kernel(
             dn, optional, a, b, closed, init, lmin, schedule.t0, k, schedule.factor,
-            schedule.limit, lambda1, lambda2, int(seed),
+            schedule.limit, lambda1, lambda2, int(run_seed),
         )
         if schedule.polish:
             best_path, best = polish_kernel(dn, best_path, pool, b, closed, lmin, lambda1, lambda2)
@@ -191,6 +236,32 @@ def exact_path(
     """The minimum of Eq. 5 over every path, by exhaustive search (at most 11 nodes).
 
     Same problem and arguments as :func:`anneal_path`; used to check the annealing.
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances.
+    a, b : int
+        The extremal nodes.
+    closed : bool, keyword-only
+        Search loops (full cycle) instead of open paths (half cycle).
+    nodes : array of int, keyword-only
+        Nodes the path may use (the inliers); default all; at most
+        :data:`EXACT_MAX_NODES` with ``a`` and ``b``.
+    lambda1, lambda2 : float, keyword-only
+        Weights of uniformity and distinction in Eq. 5.
+    scale : float, keyword-only
+        Normalisation of the distances; default the largest distance among the nodes.
+
+    Returns
+    -------
+    PathResult
+        The minimum (``converged`` is True; ``proposals`` counts every candidate path).
+
+    Raises
+    ------
+    ConfigError
+        More than :data:`EXACT_MAX_NODES` nodes, or the errors of :func:`anneal_path`.
     """
     dn, optional, scale = _prepare(distances, a, b, nodes, scale)
     if len(optional) + 2 > EXACT_MAX_NODES:

@@ -15,8 +15,17 @@ from dataclasses import dataclass
 import numpy as np
 
 
-def spanning_tree(distances: np.ndarray, path, nodes=None) -> dict[int, int]:
+def spanning_tree(distances: np.ndarray, path, *, nodes=None) -> dict[int, int]:
     """Attach every node of ``nodes`` (default all) to the tree grown from ``path``.
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Snapshot distances (Eq. 1).
+    path : sequence of int
+        The motion path: the tree starts as it.
+    nodes : sequence of int, keyword-only
+        Nodes to attach; default all.
 
     Returns
     -------
@@ -56,6 +65,13 @@ class MotionSequence:
     the path); ``loop`` starts where it joins the path: for a half cycle it goes to one end,
     back to the other and returns (ping-pong, the ends not doubled); for a full cycle it goes
     once around.
+
+    Attributes
+    ----------
+    lead_in : tuple of int
+        Played once, from the individual's node to the path (exclusive).
+    loop : tuple of int
+        Played over and over, from where the individual joins the path.
     """
 
     lead_in: tuple[int, ...]
@@ -63,7 +79,23 @@ class MotionSequence:
 
 
 def motion_sequence(start: int, path, parent: dict[int, int], *, closed: bool) -> MotionSequence:
-    """The motion sequence of the individual at node ``start`` (paper Fig. 12)."""
+    """The motion sequence of the individual at node ``start`` (paper Fig. 12).
+
+    Parameters
+    ----------
+    start : int
+        The individual's node.
+    path : sequence of int
+        The motion path.
+    parent : dict of int to int
+        The spanning tree (:func:`spanning_tree`); every node off the path has a parent.
+    closed : bool, keyword-only
+        The path is a loop (full cycle) instead of a ping-pong (half cycle).
+
+    Returns
+    -------
+    MotionSequence
+    """
     path = [int(v) for v in path]
     lead: list[int] = []
     v = int(start)

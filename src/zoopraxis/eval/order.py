@@ -195,17 +195,17 @@ def evaluate_sequence(
         back = {s: j for j, s in enumerate(ids)}
         out = find_outliers(d)
         nodes = np.flatnonzero(~out)
-        a, b = extremal_pair(d, ~out)
+        a, b = extremal_pair(d, inliers=~out)
         db = d_box[np.ix_(pick, pick)]
         orders = {
             "ours": [back[s] for s in ours.order],
             "ours-eq5": [back[s] for s in eq5.order],
             "ours-auto": [back[s] for s in auto.order],
-            "spectral": spectral_order(d, nodes, closed=closed),
-            "spectral-bbox": spectral_order(db, nodes, closed=closed),
-            "shortest": shortest_path_order(d, nodes, a, b, closed=closed),
-            "tour": tour_order(d, nodes, a, b, closed=closed),
-            "random": random_order(nodes, a, b, closed=closed, rng=draw_seed),
+            "spectral": list(spectral_order(d, closed=closed, nodes=nodes).path),
+            "spectral-bbox": list(spectral_order(db, closed=closed, nodes=nodes).path),
+            "shortest": list(shortest_path_order(d, a, b, closed=closed, nodes=nodes).path),
+            "tour": list(tour_order(d, a, b, closed=closed, nodes=nodes).path),
+            "random": list(random_order(d, a, b, closed=closed, nodes=nodes, seed=draw_seed).path),
         }
         row = {"n": n, "frames": [in_range[i] for i in pick], "input_gap": input_gap,
                "seconds_ours": ours_s, "converged": bool(ours.converged),
