@@ -73,11 +73,11 @@ def run() -> dict:
     for name, img, bg, truth, parts in _cases():
         seg = subtract_background(img, bg)
         find = articulate if parts else skeleton
-        body = find(seg.mask, points=30)
+        body = find(seg.mask, n_points=30)
         mesh = body_mesh(body)
         t = {
             "segmentation": median_seconds(lambda: subtract_background(img, bg), REPEATS),
-            "skeleton": median_seconds(lambda: find(seg.mask, points=30), REPEATS),
+            "skeleton": median_seconds(lambda: find(seg.mask, n_points=30), REPEATS),
             "mesh": median_seconds(lambda: body_mesh(body), REPEATS),
             "glb": median_seconds(lambda: encode_glb(mesh), REPEATS),
         }

@@ -50,7 +50,7 @@ def _check_closed(mesh: Mesh):
 @pytest.mark.parametrize("m", [3, 8, 16])
 def test_arc_mesh_is_closed_oriented_outward(m):
     sk = _arc()
-    mesh = body_mesh(sk, ring_points=m, eccentricity=0.6)
+    mesh = body_mesh(sk, n_ring_points=m, eccentricity=0.6)
     k = len(sk.points)
     assert mesh.vertices.shape == (k * m + 2, 3) and mesh.faces.shape == (2 * m * (k - 1) + 2 * m, 3)
     assert mesh.vertices.dtype == np.float64 and mesh.faces.dtype == np.int64
@@ -61,7 +61,7 @@ def test_volume_matches_the_ellipse_sections():
     # a straight tube of constant sections: the volume is close to pi a b L (plus the caps)
     k, r, e, s = 21, 10.0, 0.5, 0.01
     sk = _skeleton(np.c_[np.linspace(0, 200, k), np.full(k, 50.0)], np.full(k, r))
-    mesh = body_mesh(sk, eccentricity=e, ring_points=64, scale=s, cap=0.0)
+    mesh = body_mesh(sk, eccentricity=e, n_ring_points=64, scale=s, cap=0.0)
     m = 64
     polygon = 0.5 * m * np.sin(2 * np.pi / m) * (r * s) * (e * r * s)  # area of the inscribed M-gon
     assert signed_volume(mesh.vertices, mesh.faces) == pytest.approx(polygon * 200 * s, rel=1e-9)
@@ -69,7 +69,7 @@ def test_volume_matches_the_ellipse_sections():
 
 def test_sections_have_semi_axes_d_and_e_d_perpendicular_to_the_axis():
     sk, e, s, m = _arc(), 0.4, 0.02, 16
-    mesh = body_mesh(sk, eccentricity=e, ring_points=m, scale=s)
+    mesh = body_mesh(sk, eccentricity=e, n_ring_points=m, scale=s)
     centres = np.c_[sk.points[:, 0] * s, -sk.points[:, 1] * s, np.zeros(len(sk.points))]
     t = np.gradient(centres, axis=0)
     t[1:-1] = centres[2:] - centres[:-2]
@@ -99,7 +99,7 @@ def test_picture_to_model_axes_y_up_metres():
 
 
 def test_checks_catch_broken_meshes():
-    mesh = body_mesh(_arc(), ring_points=8)
+    mesh = body_mesh(_arc(), n_ring_points=8)
     v, f = mesh.vertices, mesh.faces
     flipped = f.copy()
     flipped[5] = flipped[5, ::-1]
@@ -116,7 +116,7 @@ def test_checks_catch_broken_meshes():
 def test_bad_settings_are_refused_and_inputs_kept():
     sk = _arc()
     before = sk.points.copy(), sk.radii.copy()
-    for kw in ({"eccentricity": 0}, {"ring_points": 2}, {"ring_points": 4.5}, {"scale": -1},
+    for kw in ({"eccentricity": 0}, {"n_ring_points": 2}, {"n_ring_points": 4.5}, {"scale": -1},
                {"min_radius": 0}, {"cap": -0.1}):
         with pytest.raises(ConfigError):
             body_mesh(sk, **kw)
@@ -130,7 +130,7 @@ def test_bad_settings_are_refused_and_inputs_kept():
 
 def test_real_sea_snake(data_dir):
     m = read_mask(data_dir / "mpeg7" / "shapes" / "sea_snake-1.gif")
-    sk = skeleton(m, points=30)
+    sk = skeleton(m, n_points=30)
     mesh = body_mesh(sk, name="sea_snake")
     assert mesh.parts == ("body",) and mesh.parents == (None,)
     _check_closed(mesh)
@@ -144,7 +144,7 @@ def test_real_sea_snake(data_dir):
 
 def test_real_camel_parts_at_their_joints(data_dir):
     mask = read_mask(data_dir / "davis" / "camel" / "masks" / "00020.png")
-    art = articulate(mask, points=30)
+    art = articulate(mask, n_points=30)
     mesh = body_mesh(art, name="camel")
     assert mesh.parts == tuple(p.name for p in art.parts) and len(art.limbs) >= 4
     assert mesh.parents == tuple(p.parent for p in art.parts)

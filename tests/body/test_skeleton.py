@@ -100,7 +100,7 @@ def test_equidistant_points_on_a_hooked_end():
 
 def test_bar_axis_radii_and_length():
     m = _bar()
-    sk = skeleton(m, points=11)
+    sk = skeleton(m, n_points=11)
     _check(sk, m, 11)
     # the axis is the bar's midline (rows 20..39: y = 29.5; the pixel ridge sits on a row),
     # from end to end (the ends, carried on from the ridge's last direction, within 1.5 px)
@@ -138,7 +138,7 @@ def test_heading_point_is_the_end_the_animal_moves_toward():
 
 def test_a_disc_has_points_too():
     m = disk((80, 80), (40.0, 40.0), 20.0)
-    sk = skeleton(m, points=5)
+    sk = skeleton(m, n_points=5)
     _check(sk, m, 5)
     assert sk.length > 30  # a diameter, not a point
 
@@ -149,7 +149,7 @@ def test_bad_masks():
     with pytest.raises(MaskError, match="2-D"):
         skeleton(np.ones((4, 4, 3), bool))
     with pytest.raises(ConfigError, match="points"):
-        skeleton(_bar(), points=1)
+        skeleton(_bar(), n_points=1)
     with pytest.raises(ConfigError, match="axis"):
         skeleton(_bar(), axis="shortest")
 
@@ -163,7 +163,7 @@ def test_rc_xy_round_trip():
 @pytest.mark.parametrize("k", [1, 2, 5, 9])
 def test_sea_snake(data_dir, k):
     m = read_mask(data_dir / "mpeg7" / "shapes" / f"sea_snake-{k}.gif")
-    sk = skeleton(m, points=30)
+    sk = skeleton(m, n_points=30)
     _check(sk, m, 30)
     # the axis follows the body: its length is that of the silhouette's geodesic diameter
     # (which cuts the inside of bends and ends at corners); measured 1.016-1.057 on 1-12
@@ -174,9 +174,9 @@ def test_sea_snake(data_dir, k):
 
 def test_lizard_parts(data_dir):
     m = read_mask(data_dir / "mpeg7" / "shapes" / "lizzard-2.gif")
-    sk = skeleton(m, points=30, head="left")
+    sk = skeleton(m, n_points=30, head="left")
     _check(sk, m, 30)
-    art = articulate(m, points=30, head="left")
+    art = articulate(m, n_points=30, head="left")
     assert np.allclose(art.axis.points, sk.points)
     assert art.parts[0].parent is None and {"body", "head", "tail"} <= {p.name for p in art.parts}
     assert len(art.limbs) >= 2
@@ -197,10 +197,10 @@ def test_lizard_parts(data_dir):
 
 def test_davis_camel(data_dir):
     m = read_mask(data_dir / "davis" / "camel" / "masks" / "00010.png")
-    sk = skeleton(m, points=30, head="right")
+    sk = skeleton(m, n_points=30, head="right")
     _check(sk, m, 30)
     assert sk.points[0, 0] > sk.points[-1, 0]
-    art = articulate(m, points=30, head="right")
+    art = articulate(m, n_points=30, head="right")
     assert len(art.limbs) >= 3  # legs and the hump reach out of the body
     for part in art.parts:
         _check(part.skeleton, m, len(part.skeleton.points))
@@ -211,9 +211,9 @@ def test_large_mask_traced_at_a_coarser_scale(data_dir):
     are at full resolution."""
     small = read_mask(data_dir / "davis" / "goat" / "masks" / "00040.png")
     big = np.array(Image.fromarray(small).resize((1632, 918), Image.NEAREST))
-    sk = skeleton(big, points=30)
+    sk = skeleton(big, n_points=30)
     _check(sk, big, 30)
-    ref = skeleton(small, points=30)
+    ref = skeleton(small, n_points=30)
     scale = 1632 / 480
     assert sk.length == pytest.approx(ref.length * scale, rel=0.1)
 
@@ -224,8 +224,8 @@ def test_body_axis_of_a_side_view_runs_head_to_tail_not_into_a_leg(data_dir):
     m = read_mask(data_dir / "davis" / "camel" / "masks" / "00020.png")
     rows = np.flatnonzero(m.any(axis=1))
     low = rows[0] + 0.75 * (rows[-1] - rows[0])
-    longest = skeleton(m, points=30, axis="longest")
-    body = skeleton(m, points=30, axis="body")
+    longest = skeleton(m, n_points=30, axis="longest")
+    body = skeleton(m, n_points=30, axis="body")
     assert max(longest.points[[0, -1], 1]) > low  # an end on the ground: a hoof
     assert max(body.points[[0, -1], 1]) < low
     assert np.ptp(body.points[:, 0]) > 0.5 * np.ptp(np.flatnonzero(m.any(0)))
@@ -245,20 +245,20 @@ def test_auto_axis_keeps_snakes_and_fish_and_lifts_side_views_off_their_legs(dat
     # top views and legless bodies: auto is the paper's longest path, every one of them
     for name in [f"sea_snake-{k}" for k in range(1, 21, 2)] + [f"fish-{k}" for k in range(1, 21, 2)]:
         m = read_mask(shapes / f"{name}.gif")
-        assert np.allclose(skeleton(m, points=20).points, skeleton(m, points=20, axis="longest").points), name
+        assert np.allclose(skeleton(m, n_points=20).points, skeleton(m, n_points=20, axis="longest").points), name
     # side views on legs whose longest path runs into a foot: auto leaves the ground for
     # most (measured on all 20 of each class: dog 16, horse 11 of those switched)
     runs_low = lifted = 0
     for name in [f"dog-{k}" for k in range(1, 21)] + [f"horse-{k}" for k in range(1, 21, 2)]:
         m = read_mask(shapes / f"{name}.gif")
-        if _axis_ends_low(skeleton(m, points=20, axis="longest"), m):
+        if _axis_ends_low(skeleton(m, n_points=20, axis="longest"), m):
             runs_low += 1
-            lifted += not _axis_ends_low(skeleton(m, points=20), m)
+            lifted += not _axis_ends_low(skeleton(m, n_points=20), m)
     assert runs_low >= 20 and lifted >= 0.7 * runs_low, (lifted, runs_low)
     # the DAVIS camel, every 20th frame: auto never ends on the ground, and its spacing is
     # equal (its tail hooks: frame 20's last step came out 6.8 px against 9.3)
     for f in range(0, 80, 20):
         m = read_mask(data_dir / "davis" / "camel" / "masks" / f"{f:05d}.png")
-        sk = skeleton(m, points=30)
+        sk = skeleton(m, n_points=30)
         assert not _axis_ends_low(sk, m), f
         _check(sk, m, 30)

@@ -17,7 +17,7 @@ def arc_mesh():
     xy = np.c_[100 + 40 * np.cos(t), 100 + 40 * np.sin(t)]
     sk = Skeleton(points=xy, radii=6 * (0.3 + np.sin(np.linspace(0, np.pi, 10))), spacing=1.0, axis=xy,
                   converged=True)
-    return body_mesh(sk, ring_points=8, name="arc")
+    return body_mesh(sk, n_ring_points=8, name="arc")
 
 
 @pytest.fixture(scope="session")
@@ -25,7 +25,7 @@ def snake_mesh(data_dir):
     from zoopraxis.io import read_mask
 
     m = read_mask(data_dir / "mpeg7" / "shapes" / "sea_snake-1.gif")
-    return body_mesh(skeleton(m, points=30), name="sea_snake")
+    return body_mesh(skeleton(m, n_points=30), name="sea_snake")
 
 
 @pytest.fixture(scope="session")
@@ -33,7 +33,7 @@ def camel_mesh(data_dir):
     from zoopraxis.io import read_mask
 
     m = read_mask(data_dir / "davis" / "camel" / "masks" / "00020.png")
-    return body_mesh(articulate(m, points=30), name="camel")
+    return body_mesh(articulate(m, n_points=30), name="camel")
 
 
 @pytest.fixture(params=["arc", "snake", "camel"])

@@ -187,7 +187,7 @@ def test_large_part_uses_uint32_indices():
 
     k = 700
     xy = np.c_[np.arange(k, dtype=float), np.zeros(k)]
-    mesh = body_mesh(Skeleton(points=xy, radii=np.full(k, 5.0), spacing=1.0, axis=xy, converged=True), ring_points=100)
+    mesh = body_mesh(Skeleton(points=xy, radii=np.full(k, 5.0), spacing=1.0, axis=xy, converged=True), n_ring_points=100)
     assert len(mesh.vertices) >= 65536
     data = encode_glb(mesh)
     doc, blob = _glb_chunks(data)

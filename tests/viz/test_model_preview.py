@@ -38,7 +38,7 @@ def _iou(a, b):
 
 def test_render_from_the_front_is_the_silhouette_and_from_behind_its_mirror(data_dir):
     m = read_mask(data_dir / "davis" / "camel" / "masks" / "00020.png")
-    mesh = body_mesh(articulate(m, points=30, head="right"), name="camel")
+    mesh = body_mesh(articulate(m, n_points=30, head="right"), name="camel")
     light = np.array([0.0, 0.0, 1.0])
     for rot in (np.eye(3), _rotation(180.0, 0.0)):
         seen = _render(mesh, rot, light, 480, 300)[..., 3] > 0.5
@@ -53,7 +53,7 @@ def test_depth_buffer_shows_the_nearer_part():
     # a bar model seen from above: its top (larger y in the mesh: Y up) is nearer the eye
     mask = np.zeros((60, 200), bool)
     mask[20:40, 10:190] = True
-    mesh = body_mesh(skeleton(mask, points=12), name="bar")
+    mesh = body_mesh(skeleton(mask, n_points=12), name="bar")
     top = _render(mesh, _rotation(0.0, 90.0), np.array([0.0, 0.0, 1.0]), 200, 100)
     assert (top[..., 3] > 0.5).mean() > 0.1
     # lit straight on, the nearest surface faces the light: bright in the middle of the bar
@@ -70,7 +70,7 @@ def _drawn(panel):
 
 def test_preview_png_and_cli(tmp_path, data_dir, capsys):
     m = read_mask(data_dir / "davis" / "camel" / "masks" / "00020.png")
-    mesh = body_mesh(skeleton(m, points=20), name="camel")
+    mesh = body_mesh(skeleton(m, n_points=20), name="camel")
     png = model_preview(mesh, size=(640, 300))
     im = Image.open(io.BytesIO(png))
     assert im.size == (640, 300)

@@ -58,7 +58,8 @@ class Joint:
     parent, child : int
         Indices into :attr:`Articulation.parts`.
     xy : (2,) float64
-        The joint: a branch point of the skeleton graph (the child's first point).
+        The joint, ``(x, y)`` pixels: a branch point of the skeleton graph (the child's first
+        point).
     angle : float
         The child's first direction less the parent's direction at the joint, wrapped to
         (-pi, pi]; the angle that motion drives.
@@ -123,7 +124,7 @@ def _direction_at(xy: np.ndarray, s_at: float, span: float, forward: bool = True
 def articulate(
     mask: np.ndarray,
     *,
-    points: int = 30,
+    n_points: int = 30,
     head: Head = "left",
     limb_fraction: float = 0.04,
     spur_ratio: float = 1.0,
@@ -145,17 +146,26 @@ def articulate(
 
     Parameters
     ----------
-    mask, points, head, spur_ratio, min_spur, axis, name
-        As for :func:`skeleton` (``points`` counts the whole axis and sets the spacing).
+    mask, n_points, head, spur_ratio, min_spur, axis, name
+        As for :func:`skeleton` (``n_points`` counts the whole axis and sets the spacing):
+        ``mask`` a ``bool`` silhouette indexed ``[row, col]``.
     limb_fraction : float, keyword-only
         How far a branch must reach, as a fraction of the axis length, to be a limb.
 
     Returns
     -------
     Articulation
-        The axis, the parts (root first) and a joint for every other part.
+        The axis, the parts (root first) and a joint for every other part, in ``(x, y)``
+        pixels of the picture.
+
+    Raises
+    ------
+    MaskError
+        The mask is empty or not a 2-D 0/1 array.
+    ConfigError
+        A setting out of range.
     """
-    k = _check_common(points, spur_ratio, min_spur, axis)
+    k = _check_common(n_points, spur_ratio, min_spur, axis)
     head = _check_head(head)
     if not (np.isfinite(limb_fraction) and 0 < limb_fraction < 1):
         raise ConfigError(f"limb_fraction: expected a fraction in (0, 1), got {limb_fraction!r}")
@@ -277,6 +287,13 @@ def heading_point(masks: Sequence[np.ndarray], *, min_shift: float = 1.0, name: 
         Two or more silhouettes of one animal in time order (say frames t - k and t + k).
     min_shift : float, keyword-only
         Pixels the centroid must move; less is an error (no direction to tell).
+    name : str, keyword-only
+        How errors name the masks.
+
+    Returns
+    -------
+    (float, float)
+        ``(x, y)`` pixels, ahead of the last silhouette by the sum of the picture's sides.
 
     Raises
     ------

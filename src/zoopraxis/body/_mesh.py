@@ -99,14 +99,34 @@ def _edges(faces: np.ndarray) -> np.ndarray:
 
 
 def is_watertight(faces: np.ndarray) -> bool:
-    """Every (undirected) edge is shared by exactly two faces."""
+    """Every (undirected) edge is shared by exactly two faces.
+
+    Parameters
+    ----------
+    faces : (F, 3) int
+        Vertex indices of each triangle.
+
+    Returns
+    -------
+    bool
+    """
     e = np.sort(_edges(faces), axis=1)
     _, counts = np.unique(e, axis=0, return_counts=True)
     return bool(counts.size) and bool((counts == 2).all())
 
 
 def is_consistently_oriented(faces: np.ndarray) -> bool:
-    """Every directed edge occurs once and its reverse once (neighbours agree on the winding)."""
+    """Every directed edge occurs once and its reverse once (neighbours agree on the winding).
+
+    Parameters
+    ----------
+    faces : (F, 3) int
+        Vertex indices of each triangle.
+
+    Returns
+    -------
+    bool
+    """
     e = _edges(faces)
     directed, counts = np.unique(e, axis=0, return_counts=True)
     if not counts.size or (counts != 1).any():
@@ -118,7 +138,20 @@ def is_consistently_oriented(faces: np.ndarray) -> bool:
 
 def signed_volume(vertices: np.ndarray, faces: np.ndarray) -> float:
     """Volume enclosed by a closed mesh: positive when its faces are counter-clockwise seen
-    from outside (outward normals), negative when they are inside out."""
+    from outside (outward normals), negative when they are inside out.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float64
+        Right-handed, Y up (metres for a :class:`Mesh`).
+    faces : (F, 3) int
+        Vertex indices of each triangle.
+
+    Returns
+    -------
+    float
+        In the cube of the vertices' unit.
+    """
     v = np.asarray(vertices, dtype=np.float64)[np.asarray(faces)]
     return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
 
@@ -131,7 +164,22 @@ def face_areas(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
 
 def degenerate_faces(vertices: np.ndarray, faces: np.ndarray, *, rel_tol: float = 1e-10) -> np.ndarray:
     """Indices of faces with a repeated vertex or an area below ``rel_tol`` times the squared
-    diagonal of the mesh's bounding box."""
+    diagonal of the mesh's bounding box.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float64
+        Right-handed, Y up.
+    faces : (F, 3) int
+        Vertex indices of each triangle.
+    rel_tol : float, keyword-only
+        Area threshold, relative to the squared bounding-box diagonal.
+
+    Returns
+    -------
+    (D,) int
+        Indices into ``faces``.
+    """
     f = np.asarray(faces)
     v = np.asarray(vertices, dtype=np.float64)
     diag2 = float(np.sum((v.max(axis=0) - v.min(axis=0)) ** 2)) if len(v) else 0.0
@@ -142,18 +190,18 @@ def degenerate_faces(vertices: np.ndarray, faces: np.ndarray, *, rel_tol: float 
 # --- construction ---------------------------------------------------------------------------
 
 
-def _check_settings(eccentricity, ring_points, scale, min_radius, cap) -> int:
+def _check_settings(eccentricity, n_ring_points, scale, min_radius, cap) -> int:
     if not (np.isfinite(eccentricity) and eccentricity > 0):
         raise ConfigError(f"eccentricity: expected a ratio > 0 (depth semi-axis over d(p)), got {eccentricity!r}")
-    if int(ring_points) != ring_points or ring_points < 3:
-        raise ConfigError(f"ring_points: expected a whole number >= 3 (vertices per ellipse), got {ring_points!r}")
+    if int(n_ring_points) != n_ring_points or n_ring_points < 3:
+        raise ConfigError(f"n_ring_points: expected a whole number >= 3 (vertices per ellipse), got {n_ring_points!r}")
     if not (np.isfinite(scale) and scale > 0):
         raise ConfigError(f"scale: expected metres per pixel > 0, got {scale!r}")
     if not (np.isfinite(min_radius) and min_radius > 0):
         raise ConfigError(f"min_radius: expected pixels > 0, got {min_radius!r}")
     if not (np.isfinite(cap) and cap >= 0):
         raise ConfigError(f"cap: expected a fraction >= 0, got {cap!r}")
-    return int(ring_points)
+    return int(n_ring_points)
 
 
 def _tangents(xy: np.ndarray) -> np.ndarray:
@@ -216,7 +264,7 @@ def body_mesh(
     body: Skeleton | Articulation,
     *,
     eccentricity: float = DEFAULT_ECCENTRICITY,
-    ring_points: int = DEFAULT_RING_POINTS,
+    n_ring_points: int = DEFAULT_RING_POINTS,
     scale: float = DEFAULT_SCALE,
     origin: Sequence[float] | None = None,
     min_radius: float = 0.5,
@@ -227,7 +275,7 @@ def body_mesh(
 
     At each skeleton point p an ellipse perpendicular to the axis (the axis direction is the
     central difference of the neighbouring points) has its centre at p, the semi-axis d(p) in
-    the picture plane and ``eccentricity * d(p)`` in depth; ``ring_points`` vertices on each
+    the picture plane and ``eccentricity * d(p)`` in depth; ``n_ring_points`` vertices on each
     ellipse (at equal parameter angles, the first in the picture plane on the left of the
     axis) are joined ring to ring into quads of two triangles, and each end is closed by a fan
     to a vertex on the axis, ``cap`` times the end's depth semi-axis beyond the last point. An
@@ -238,11 +286,11 @@ def body_mesh(
     Parameters
     ----------
     body : Skeleton or Articulation
-        Skeleton points in pixels (see :func:`~zoopraxis.body.skeleton`,
-        :func:`~zoopraxis.body.articulate`).
+        Skeleton points, ``(x, y)`` float64 pixels, y down (see
+        :func:`~zoopraxis.body.skeleton`, :func:`~zoopraxis.body.articulate`).
     eccentricity : float, keyword-only
         Depth semi-axis over the picture-plane semi-axis (1: circular sections).
-    ring_points : int, keyword-only
+    n_ring_points : int, keyword-only
         M, vertices per ellipse (>= 3).
     scale : float, keyword-only
         Metres per pixel.
@@ -259,13 +307,19 @@ def body_mesh(
     Returns
     -------
     Mesh
-        Vertices ``K * M + 2`` and faces ``2 * M * (K - 1) + 2 * M`` per part.
+        Vertices ``K * M + 2`` and faces ``2 * M * (K - 1) + 2 * M`` per part; metres,
+        right-handed, Y up (the picture's y flipped), +Z toward the viewer.
+
+    Raises
+    ------
+    ConfigError
+        A setting out of range, or ``body`` neither a Skeleton nor an Articulation.
 
     References
     ----------
     Paper section 2.2 and its Figure 1 (a snake part of ellipses around skeleton points).
     """
-    m = _check_settings(eccentricity, ring_points, scale, min_radius, cap)
+    m = _check_settings(eccentricity, n_ring_points, scale, min_radius, cap)
     if isinstance(body, Articulation):
         skeletons = [p.skeleton for p in body.parts]
         names = tuple(p.name for p in body.parts)

@@ -121,6 +121,12 @@ def colour_distance(
     Returns
     -------
     (H, W) float32
+        Indexed ``[row, col]`` as the pictures.
+
+    Raises
+    ------
+    ConfigError
+        An unknown ``space``, pictures of different sizes or of an unknown layout.
     """
     if space not in SPACES:
         raise ConfigError(f"space: expected one of {', '.join(SPACES)}, got {space!r}")
@@ -136,8 +142,18 @@ def colour_distance(
 def otsu_threshold(values: np.ndarray, *, bins: int = 256) -> float:
     """Otsu's threshold of an array of non-negative values (a histogram of ``bins`` bins).
 
-    Returns the value that maximises the between-class variance of ``values <= t`` and
-    ``values > t``; 0 for a constant array.
+    Parameters
+    ----------
+    values : array of float
+        Non-negative values (a distance image, say); any shape.
+    bins : int, keyword-only
+        Histogram bins over ``[0, values.max()]``.
+
+    Returns
+    -------
+    float
+        The value t that maximises the between-class variance of ``values <= t`` and
+        ``values > t``; 0 for a constant array.
     """
     v = np.asarray(values, dtype=np.float64).ravel()
     top = float(v.max()) if v.size else 0.0
@@ -263,6 +279,11 @@ def subtract_background(
         The clean-up of :func:`clean_mask`.
     name : str, keyword-only
         How errors name the picture (for instance its file name).
+
+    Returns
+    -------
+    Segmentation
+        The ``bool`` mask indexed ``[row, col]``, the distance image and the thresholds used.
 
     Raises
     ------

@@ -154,13 +154,13 @@ def _walk(xy: np.ndarray, s: np.ndarray, r: float, steps: int) -> tuple[np.ndarr
 
 
 def equidistant_points(
-    xy: np.ndarray, k: int, *, tol: float = 1e-13, max_iter: int = 200
+    xy: np.ndarray, n_points: int, *, tol: float = 1e-13, max_iter: int = 200
 ) -> tuple[np.ndarray, float, bool]:
-    """``k`` points on an open polyline, from its first vertex to (nearly always) its last,
+    """``n_points`` points on an open polyline, from its first vertex to (nearly always) its last,
     whose consecutive Euclidean distances are all equal.
 
     The iteration (our reading of the paper's "original iterative method"): for a trial
-    spacing r, start at the first vertex and step ``k - 1`` times to the first point further on
+    spacing r, start at the first vertex and step ``n_points - 1`` times to the first point further on
     the polyline at distance r from the current one; bisect r until the last step lands on the
     polyline's end. Where the polyline's end folds back (a hooked tail, a curled tip), no r
     may land there: the walk either overshoots or, one step short, finds every point further
@@ -172,14 +172,16 @@ def equidistant_points(
     ----------
     xy : (M, 2) float64
         ``(x, y)`` vertices, M >= 2, not all equal.
-    k : int
+    n_points : int
         Points wanted, >= 2.
     tol : float, keyword-only
         Bisection stops when the bracket of r is narrower than ``tol`` times the arc length.
+    max_iter : int, keyword-only
+        Bisection steps at most.
 
     Returns
     -------
-    points : (k, 2) float64
+    points : (n_points, 2) float64
         ``points[0] = xy[0]``; ``points[-1] = xy[-1]`` unless the end folds back.
     spacing : float
         The common distance r.
@@ -195,9 +197,9 @@ def equidistant_points(
     (True, 3.125, 3.125)
     """
     xy = np.asarray(xy, dtype=np.float64)
-    if int(k) != k or k < 2:
-        raise ConfigError(f"points: expected a whole number >= 2, got {k!r}")
-    k = int(k)
+    if int(n_points) != n_points or n_points < 2:
+        raise ConfigError(f"n_points: expected a whole number >= 2, got {n_points!r}")
+    k = int(n_points)
     if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) < 2:
         raise ConfigError(f"xy: expected an (M, 2) polyline with M >= 2, got shape {xy.shape}")
     keep = np.concatenate([[True], np.any(np.diff(xy, axis=0) != 0, axis=1)])
@@ -425,29 +427,29 @@ def _resample(an: _Analysis, xy: np.ndarray, k: int) -> Skeleton:
                     axis=xy + an.offset, converged=ok)
 
 
-def _check_common(points, spur_ratio, min_spur, axis) -> int:
+def _check_common(n_points, spur_ratio, min_spur, axis) -> int:
     if axis not in AXES:
         raise ConfigError(f"axis: expected one of {', '.join(AXES)}, got {axis!r}")
-    if isinstance(points, bool) or int(points) != points or points < 2:
-        raise ConfigError(f"points: expected a whole number >= 2, got {points!r}")
+    if isinstance(n_points, bool) or int(n_points) != n_points or n_points < 2:
+        raise ConfigError(f"n_points: expected a whole number >= 2, got {n_points!r}")
     if not (np.isfinite(spur_ratio) and spur_ratio >= 0):
         raise ConfigError(f"spur_ratio: expected a number >= 0, got {spur_ratio!r}")
     if not (np.isfinite(min_spur) and min_spur >= 0):
         raise ConfigError(f"min_spur: expected pixels >= 0, got {min_spur!r}")
-    return int(points)
+    return int(n_points)
 
 
 def skeleton(
     mask: np.ndarray,
     *,
-    points: int = 30,
+    n_points: int = 30,
     head: Head = "left",
     spur_ratio: float = 1.0,
     min_spur: float = 3.0,
     axis: str = "auto",
     name: str = "mask",
 ) -> Skeleton:
-    """The skeleton points of a silhouette: ``points`` equally spaced points along its body
+    """The skeleton points of a silhouette: ``n_points`` equally spaced points along its body
     axis, head first, with d(p) at each.
 
     The silhouette (largest component, holes filled) is thinned to the ridge of its distance
@@ -462,7 +464,7 @@ def skeleton(
     ----------
     mask : (H, W) bool
         ``True`` on the animal, indexed ``[row, col]``.
-    points : int, keyword-only
+    n_points : int, keyword-only
         K, the number of skeleton points (>= 2).
     head : "left", "right", "top", "bottom" or (x, y), keyword-only
         Which end is the head: the one nearer that side of the picture, or nearer that point
@@ -500,7 +502,7 @@ def skeleton(
     ----------
     Paper section 2.2 (skeleton points, d(p), equal spacing).
     """
-    k = _check_common(points, spur_ratio, min_spur, axis)
+    k = _check_common(n_points, spur_ratio, min_spur, axis)
     head = _check_head(head)
     an = _analyse(mask, head, spur_ratio, min_spur, axis, name)
     return _resample(an, an.main_xy, k)

@@ -15,13 +15,46 @@ from scipy import ndimage
 
 
 def rc_to_xy(rc: np.ndarray) -> np.ndarray:
-    """``(N, 2)`` ``(row, col)`` indices to ``(N, 2)`` float64 ``(x, y)`` points."""
+    """``(N, 2)`` ``(row, col)`` indices to ``(N, 2)`` float64 ``(x, y)`` points.
+
+    The one place where image indices become points: pixel ``[r, c]`` is the point
+    ``(x, y) = (c, r)`` (origin at the centre of the top-left pixel, y down).
+
+    Parameters
+    ----------
+    rc : (N, 2) array
+        ``(row, col)`` indices, as ``np.argwhere(mask)`` gives them.
+
+    Returns
+    -------
+    (N, 2) float64
+        ``(x, y)`` pixels.
+
+    Examples
+    --------
+    >>> rc_to_xy(np.array([[2, 5]]))
+    array([[5., 2.]])
+    """
     rc = np.asarray(rc)
     return np.column_stack([rc[:, 1], rc[:, 0]]).astype(np.float64)
 
 
 def xy_to_rc(xy: np.ndarray) -> np.ndarray:
-    """``(N, 2)`` ``(x, y)`` points to ``(N, 2)`` float64 ``(row, col)``."""
+    """``(N, 2)`` ``(x, y)`` points to ``(N, 2)`` float64 ``(row, col)``.
+
+    The inverse of :func:`rc_to_xy` (not rounded: a point between pixel centres keeps its
+    fraction).
+
+    Parameters
+    ----------
+    xy : (N, 2) array
+        ``(x, y)`` pixels.
+
+    Returns
+    -------
+    (N, 2) float64
+        ``(row, col)``.
+    """
     xy = np.asarray(xy, dtype=np.float64)
     return np.column_stack([xy[:, 1], xy[:, 0]])
 
@@ -35,9 +68,9 @@ def _arc(xy: np.ndarray) -> np.ndarray:
 FEET_BAND = 0.25
 #: ``axis="auto"``: a foot hangs (a side view's leg) when the chord from it to the point this
 #: far up its branch (a fraction of the silhouette's height) is within :data:`HANG_ANGLE`
-#: degrees of straight up.
+#: radians (45 degrees) of straight up.
 HANG_SPAN = 0.25
-HANG_ANGLE = 45.0
+HANG_ANGLE = np.radians(45.0)
 
 
 _OFFSETS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
@@ -202,7 +235,7 @@ def _hangs(g: _Graph, n: int, height: int) -> bool:
     if s[-1] < span:
         return False
     up = rc[0] - np.array([np.interp(span, s, rc[:, 0]), np.interp(span, s, rc[:, 1])])
-    return bool(up[0] >= np.cos(np.radians(HANG_ANGLE)) * np.hypot(*up))
+    return bool(up[0] >= np.cos(HANG_ANGLE) * np.hypot(*up))
 
 
 def _side_view(g: _Graph, a: int, b: int, height: int) -> bool:

@@ -32,7 +32,7 @@ def skeleton_cmd(
     from zoopraxis.io import read_mask
 
     where = _parse_head(head)
-    result = skeleton(read_mask(mask), points=points, head=where, axis=axis, name=str(mask))
+    result = skeleton(read_mask(mask), n_points=points, head=where, axis=axis, name=str(mask))
     _write_report(json_out, result.to_json())
     typer.echo(f"wrote: {json_out} ({len(result.points)} points {result.spacing:.2f} px apart)")
 
@@ -74,8 +74,8 @@ def model3d(
     else:
         silhouette = check_mask(read_mask(mask), picture.shape, name=f"--mask: {mask}", picture=str(image))
     find = articulate if parts else skeleton
-    body = find(silhouette, points=points, head=where, axis=axis, name=str(mask or image))
-    mesh = body_mesh(body, eccentricity=eccentricity, ring_points=rings, scale=scale, name=image.stem)
+    body = find(silhouette, n_points=points, head=where, axis=axis, name=str(mask or image))
+    mesh = body_mesh(body, eccentricity=eccentricity, n_ring_points=rings, scale=scale, name=image.stem)
     write_model(out, mesh)
     size = mesh.bounds[1] - mesh.bounds[0]
     typer.echo(f"wrote: {out} ({len(mesh.parts)} part(s): {', '.join(mesh.parts)}; {len(mesh.vertices)} vertices, "
