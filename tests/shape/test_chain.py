@@ -25,7 +25,7 @@ def test_outline_at_interpolates_on_the_closed_contour():
     # two pieces (points 0-1 and 2-3): nothing lands on the gap between them
     two = np.array([[0.0, 0.0], [1.0, 0.0], [10.0, 0.0], [11.0, 0.0]])
     pieces = np.array([0, 0, 1, 1])
-    assert np.allclose(outline_at(two, [0.5, 1.3, 1.7, 2.5], pieces), [[0.5, 0], [1, 0], [10, 0], [10.5, 0]])
+    assert np.allclose(outline_at(two, [0.5, 1.3, 1.7, 2.5], pieces=pieces), [[0.5, 0], [1, 0], [10, 0], [10.5, 0]])
 
 
 def test_carry_is_monotone_and_wraps():

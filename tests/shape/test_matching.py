@@ -95,7 +95,7 @@ def test_cyclic_correspondence_recovers_shift():
     xy = _blob(5, n=80)
     a = describe(build_shape(xy))
     b = describe(build_shape(np.roll(xy, -17, axis=0)))
-    c = correspondences(a, b, method="cyclic")
+    c = correspondences(a, b, pairing="cyclic")
     assert ((c.index_b - c.index_a) % 80 == 63).all()
     assert c.mean_cost == pytest.approx(0, abs=1e-12)
 
@@ -114,11 +114,11 @@ def test_ordered_correspondences_keep_contour_order():
     a = body | ((cc > 50) & (cc < 58) & (rr > 50) & (rr < 100))   # one leg
     b = body | ((cc > 62) & (cc < 70) & (rr > 50) & (rr < 110))   # the leg moved and longer
     da, db = (describe(build_shape(mask_contour(m, n_points=80))) for m in (a, b))
-    same = correspondences(da, da, method="ordered")
+    same = correspondences(da, da, pairing="ordered")
     assert (same.index_a == same.index_b).all()
-    pairs = correspondences(da, db, method="ordered")
+    pairs = correspondences(da, db, pairing="ordered")
     assert len(pairs.index_a) == 80 and (pairs.index_a == np.arange(80)).all()
     steps = np.diff(np.r_[pairs.index_b, pairs.index_b[0] + 80]) % 80
     assert (steps <= 80 // 8 + 1).all() and steps.sum() == 80  # monotone around the outline once
-    cyclic = correspondences(da, db, method="cyclic")
+    cyclic = correspondences(da, db, pairing="cyclic")
     assert pairs.mean_cost <= cyclic.mean_cost + 1e-12

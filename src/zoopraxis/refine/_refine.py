@@ -297,10 +297,10 @@ def refine_sequence(
                                     config=ShapeContextConfig(rotation_invariant=config.rotation_invariant)))
     if steps is None:
         steps = [snapshot_distance(a, b) for a, b in zip(descriptors[: n_path - 1], descriptors[1:n_path])]
-    positions = np.vstack([chain_outlines(descriptors[:n_path], reference), np.zeros((n - n_path, len(outlines[0])))])
+    positions = np.vstack([chain_outlines(descriptors[:n_path], reference=reference), np.zeros((n - n_path, len(outlines[0])))])
     for k in range(n_path, n):
         positions[k] = carry(positions[branches[k]], outline_map(descriptors[branches[k]], descriptors[k]))
-    tracks = np.stack([outline_at(xy, u, p) for xy, u, p in zip(outlines, positions, pieces)])  # picture coordinates
+    tracks = np.stack([outline_at(xy, u, pieces=p) for xy, u, p in zip(outlines, positions, pieces)])  # picture coordinates
     lap("correspondences")
 
     model = config.pose

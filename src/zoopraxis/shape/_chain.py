@@ -4,7 +4,7 @@ Neighbours on a motion path look alike, so their shape-context correspondences a
 reliable where a direct match from the first snapshot to a far one is not (paper section
 4.1: stable points of the first snapshot are found on every other one "via the
 correspondence from shape matching"). Each neighbour pair is matched with contour order
-kept (:func:`zoopraxis.shape.correspondences`, ``method="ordered"``), which is a monotone map
+kept (:func:`zoopraxis.shape.correspondences`, ``pairing="ordered"``), which is a monotone map
 of outline positions; the maps are made piecewise linear in the (fractional) outline index
 and composed, so a point is carried smoothly along the outline, not snapped to a neighbour.
 
@@ -31,9 +31,24 @@ def outline_map(a: Descriptor, b: Descriptor) -> tuple[np.ndarray, np.ndarray]:
     Each matched index is refined to a fraction of a point by the parabola through the
     matching costs of its two neighbours on ``b`` (at most half a point either way), so
     that composing many maps does not add up the rounding to whole points.
+
+    Parameters
+    ----------
+    a, b : Descriptor
+        Two shapes with the same number ``n`` of outline points.
+
+    Returns
+    -------
+    (x, y) : two (n + 1,) float64
+        The knots.
+
+    Raises
+    ------
+    ConfigError
+        An outline point of ``a`` without a partner on ``b``.
     """
     n = a.shape.n_outline
-    pairs = correspondences(a, b, method="ordered")
+    pairs = correspondences(a, b, pairing="ordered")
     outline = pairs.index_a < n
     ia, ib = pairs.index_a[outline], pairs.index_b[outline]
     if len(ia) != n or not np.array_equal(ia, np.arange(n)):
@@ -52,17 +67,52 @@ def outline_map(a: Descriptor, b: Descriptor) -> tuple[np.ndarray, np.ndarray]:
 
 def carry(u: np.ndarray, knots: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
     """Outline positions ``u`` (fractional, any real) mapped by :func:`outline_map`'s knots,
-    returned in ``[0, n)``."""
+    returned in ``[0, n)``.
+
+    Parameters
+    ----------
+    u : array of float
+        Fractional outline positions on the first shape.
+    knots : (x, y)
+        As :func:`outline_map` returns them.
+
+    Returns
+    -------
+    array of float64
+        Positions on the second shape, the shape of ``u``.
+    """
     x, y = knots
     n = len(x) - 1
     return np.interp(np.mod(u, n), x, y) % n
 
 
-def outline_at(xy: np.ndarray, u: np.ndarray, pieces: np.ndarray | None = None) -> np.ndarray:
+def outline_at(xy: np.ndarray, u: np.ndarray, *, pieces: np.ndarray | None = None) -> np.ndarray:
     """Points ``(x, y)`` at fractional positions ``u`` of the closed contour ``xy`` (n, 2),
     linear between neighbours. With ``pieces`` (the piece of each point,
     :attr:`zoopraxis.shape.Contour.piece`), a position between two points on different
-    pieces goes to the nearer of the two, not onto the gap between the pieces."""
+    pieces goes to the nearer of the two, not onto the gap between the pieces.
+
+    Parameters
+    ----------
+    xy : (n, 2) float64
+        The closed contour, ``(x, y)`` pixels.
+    u : array of float
+        Fractional positions, any real (taken modulo n).
+    pieces : (n,) int, keyword-only
+        The piece of each contour point.
+
+    Returns
+    -------
+    (..., 2) float64
+        ``(x, y)`` pixels, one point per position.
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])
+    >>> outline_at(square, [0.5, 3.5])
+    array([[1., 0.],
+           [0., 1.]])
+    """
     n = len(xy)
     u = np.mod(np.asarray(u, dtype=np.float64), n)
     i = np.floor(u).astype(np.intp)
@@ -74,7 +124,7 @@ def outline_at(xy: np.ndarray, u: np.ndarray, pieces: np.ndarray | None = None) 
     return (1 - f) * xy[i % n] + f * xy[(i + 1) % n]
 
 
-def chain_outlines(descriptors: Sequence[Descriptor], reference: int = 0,
+def chain_outlines(descriptors: Sequence[Descriptor], *, reference: int = 0,
                    positions: np.ndarray | None = None) -> np.ndarray:
     """Where the reference's outline points lie on every shape of a sequence.
 
@@ -82,10 +132,10 @@ def chain_outlines(descriptors: Sequence[Descriptor], reference: int = 0,
     ----------
     descriptors : sequence of Descriptor
         Shapes in sequence order, all with the same number ``n`` of outline points.
-    reference : int
+    reference : int, keyword-only
         The shape the points start on; they are carried forward and backward from it, one
         neighbour at a time.
-    positions : (k,) float, optional
+    positions : (k,) float, keyword-only
         The reference's outline positions to carry (default: its ``n`` points, ``0 .. n-1``).
 
     Returns

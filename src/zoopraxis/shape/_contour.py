@@ -175,13 +175,40 @@ def _arc_lengths(xy: np.ndarray, closed: bool) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(seg)])
 
 
-def resample_closed(xy: np.ndarray, n: int) -> np.ndarray:
-    """Resample a closed polygon to ``n`` points equally spaced by arc length.
+def resample_closed(xy: np.ndarray, n_points: int) -> np.ndarray:
+    """Resample a closed polygon to ``n_points`` points equally spaced by arc length.
 
-    Conventions: ``(x, y)`` float64 points. The first output point is the first input point;
-    the closing edge from the last vertex back to the first is part of the curve.
+    The first output point is the first input point; the closing edge from the last vertex
+    back to the first is part of the curve.
+
+    Parameters
+    ----------
+    xy : (M, 2) float64
+        ``(x, y)`` pixel vertices of the polygon.
+    n_points : int
+        Points wanted, >= 3.
+
+    Returns
+    -------
+    (n_points, 2) float64
+        ``(x, y)`` pixels.
+
+    Raises
+    ------
+    ConfigError
+        Fewer than 3 points wanted.
+    MaskError
+        A polygon of zero length.
+
+    Examples
+    --------
+    >>> resample_closed(np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]), 8)[:3]
+    array([[0., 0.],
+           [2., 0.],
+           [4., 0.]])
     """
     xy = np.asarray(xy, dtype=np.float64)
+    n = n_points
     if n < 3:
         raise ConfigError(f"n_points: expected at least 3 points on a contour, got {n}")
     s = _arc_lengths(xy, closed=True)
@@ -192,14 +219,31 @@ def resample_closed(xy: np.ndarray, n: int) -> np.ndarray:
     return np.column_stack([np.interp(t, s, pts[:, 0]), np.interp(t, s, pts[:, 1])])
 
 
-def resample_open(xy: np.ndarray, n: int) -> np.ndarray:
-    """Resample an open polyline to ``n >= 2`` points equally spaced by arc length, ends kept.
+def resample_open(xy: np.ndarray, n_points: int) -> np.ndarray:
+    """Resample an open polyline to ``n_points >= 2`` points equally spaced by arc length, ends
+    kept.
 
-    Conventions: ``(x, y)`` float64 points.
+    Parameters
+    ----------
+    xy : (M, 2) float64
+        ``(x, y)`` pixel vertices of the polyline.
+    n_points : int
+        Points wanted, >= 2.
+
+    Returns
+    -------
+    (n_points, 2) float64
+        ``(x, y)`` pixels, ``xy[0]`` first and ``xy[-1]`` last.
+
+    Raises
+    ------
+    ConfigError
+        Fewer than 2 points wanted, or a polyline of zero length.
     """
     xy = np.asarray(xy, dtype=np.float64)
+    n = n_points
     if n < 2:
-        raise ConfigError(f"n: expected at least 2 points on a polyline, got {n}")
+        raise ConfigError(f"n_points: expected at least 2 points on a polyline, got {n}")
     s = _arc_lengths(xy, closed=False)
     if s[-1] <= 0:
         raise ConfigError("polyline has zero length")
@@ -335,7 +379,7 @@ def mask_contour(
     Parameters
     ----------
     mask : (H, W) bool
-        ``True`` on the animal.
+        ``True`` on the animal, indexed ``[row, col]``.
     n_points : int, keyword-only
         Points on the returned contour, shared out between the pieces by outline length.
     fill_holes : bool, keyword-only
@@ -356,11 +400,19 @@ def mask_contour(
     name : str, keyword-only
         How errors name the mask (for instance its file name).
 
+    Returns
+    -------
+    Contour
+        ``n_points`` outline points, ``(x, y)`` float64 pixels (the pixel ``[r, c]`` is the
+        point ``(c, r)``), with what was dropped or left out.
+
     Raises
     ------
     MaskError
         An empty mask, pieces that look like two animals, too much of the outline on the
         picture's edge.
+    ConfigError
+        A setting out of range.
     """
     mask = _as_mask(mask, name)
     if border not in ("omit", "keep"):
@@ -467,6 +519,11 @@ def build_shape(
     spacing : float, keyword-only
         Arc-length spacing of the points put on the auxiliary contours; by default the mean
         spacing of the outline. Each auxiliary contour gets at least 2 points.
+
+    Returns
+    -------
+    Shape
+        The outline points first, then each auxiliary contour's, labelled.
     """
     xy = outline.xy if isinstance(outline, Contour) else np.asarray(outline, dtype=np.float64)
     if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) < 3:

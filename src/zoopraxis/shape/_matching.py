@@ -38,15 +38,30 @@ class Descriptor:
 
     @property
     def labels(self) -> np.ndarray:
+        """``(m,)`` label index of each point (see :attr:`Shape.labels`)."""
         return self.shape.labels
 
     @property
     def label_names(self) -> tuple[str, ...]:
+        """The names of the labels (see :attr:`Shape.label_names`)."""
         return self.shape.label_names
 
 
 def describe(shape: Shape, *, config: ShapeContextConfig = ShapeContextConfig()) -> Descriptor:
-    """Shape context of every point of ``shape`` (outline and auxiliary points together)."""
+    """Shape context of every point of ``shape`` (outline and auxiliary points together).
+
+    Parameters
+    ----------
+    shape : Shape
+        Labelled ``(x, y)`` float64 pixel points with their tangents.
+    config : ShapeContextConfig, keyword-only
+        The histogram bins.
+
+    Returns
+    -------
+    Descriptor
+        ``shape`` and one histogram per point.
+    """
     return Descriptor(shape, shape_context(shape.xy, config=config, tangents=shape.tangents))
 
 
@@ -135,6 +150,7 @@ def snapshot_distance(
     Parameters
     ----------
     a, b : Descriptor
+        The two shapes.
     metric : {"hellinger", "euclidean", "chi2"}, keyword-only
         Histogram distance ``||f - h||``. ``"euclidean"`` is the paper's literal norm;
         ``"chi2"`` is Belongie et al.'s matching cost; ``"hellinger"`` (the default) is the
@@ -148,6 +164,16 @@ def snapshot_distance(
         out the best-matched 30% (the default) raised the cycle-ordering score on the DAVIS
         flamingo from 0.936 to 0.949 and on the elephant from 0.902 to 0.912 (three seeds of
         40 draws each).
+
+    Returns
+    -------
+    float
+        D >= 0; 0 for identical shapes.
+
+    Raises
+    ------
+    ConfigError
+        An unknown metric or a trim out of range.
 
     References
     ----------
@@ -198,13 +224,29 @@ def distance_matrix(
     one Gram matrix per block of queries, without a Python loop over pairs or points;
     ``"chi2"`` loops over pairs.
 
-    ``metric`` and ``trim`` are those of :func:`snapshot_distance`.
+    Parameters
+    ----------
+    descriptors : sequence of Descriptor
+        The query shapes (rows).
+    targets : sequence of Descriptor, optional
+        The shapes compared against (columns); default ``descriptors``.
+    metric, trim : keyword-only
+        As for :func:`snapshot_distance`.
+    dtype : type, keyword-only
+        Float type of the batched computation (float32 halves the memory).
+    max_block_bytes : int, keyword-only
+        Memory for one block of queries.
 
     Returns
     -------
     (n, n_targets) float64
         ``D[k, l] = snapshot_distance(descriptors[k], targets[l])``; symmetric with a zero
         diagonal when ``targets`` is None.
+
+    Raises
+    ------
+    ConfigError
+        No descriptors, an unknown metric or a trim out of range.
     """
     descriptors = list(descriptors)
     same = targets is None
@@ -387,7 +429,7 @@ def _piece_cost(a: Shape, b: Shape, na: int, nb: int) -> np.ndarray | None:
 
 
 def correspondences(
-    a: Descriptor, b: Descriptor, *, method: str = "assignment"
+    a: Descriptor, b: Descriptor, *, pairing: str = "assignment"
 ) -> Correspondence:
     """One-to-one correspondences between the points of two shapes.
 
@@ -396,7 +438,8 @@ def correspondences(
     Parameters
     ----------
     a, b : Descriptor
-    method : {"assignment", "cyclic", "ordered"}, keyword-only
+        The two shapes.
+    pairing : {"assignment", "cyclic", "ordered"}, keyword-only
         ``"assignment"``: the optimal bipartite matching of the chi-squared cost
         (``scipy.optimize.linear_sum_assignment``), points paired only within a label.
         ``"cyclic"``: outline points keep their contour order (the best cyclic shift of b's
@@ -408,6 +451,17 @@ def correspondences(
         Outlines in pieces (an animal behind a post) pair each piece with its counterpart
         (:func:`piece_pairs`) wherever contour order allows.
 
+    Returns
+    -------
+    Correspondence
+        Index pairs sorted by the index into ``a``, with their matching costs.
+
+    Raises
+    ------
+    ConfigError
+        An unknown ``pairing``, or outlines of different lengths for ``"cyclic"`` and
+        ``"ordered"``.
+
     References
     ----------
     Belongie et al. 2002, section 3.2 (bipartite matching of shape contexts).
@@ -416,13 +470,13 @@ def correspondences(
     allowed = _allowed(a, b)
     if allowed is not None:
         cost = np.where(allowed[0] | allowed[1], cost, _FORBIDDEN)
-    if method == "assignment":
+    if pairing == "assignment":
         ia, ib = linear_sum_assignment(cost)
-    elif method in ("cyclic", "ordered"):
+    elif pairing in ("cyclic", "ordered"):
         na, nb = a.shape.n_outline, b.shape.n_outline
         if na != nb:
             raise ConfigError(
-                f"method={method!r}: both outlines need the same number of points, got {na} and {nb}"
+                f"pairing={pairing!r}: both outlines need the same number of points, got {na} and {nb}"
             )
         outline = cost[:na, :nb]
         extra = _piece_cost(a.shape, b.shape, na, nb)
@@ -430,13 +484,13 @@ def correspondences(
             outline = outline + extra
         s = _cyclic_shift(outline)
         ia = np.arange(na)
-        ib = (ia + s) % na if method == "cyclic" else _ordered_pairs(outline, s, max(1, na // 8))
+        ib = (ia + s) % na if pairing == "cyclic" else _ordered_pairs(outline, s, max(1, na // 8))
         if len(a.histograms) > na and len(b.histograms) > nb:
             xa, xb = linear_sum_assignment(cost[na:, nb:])
             ia = np.concatenate([ia, xa + na])
             ib = np.concatenate([ib, xb + nb])
     else:
-        raise ConfigError(f"method: expected 'assignment', 'cyclic' or 'ordered', got {method!r}")
+        raise ConfigError(f"pairing: expected 'assignment', 'cyclic' or 'ordered', got {pairing!r}")
     pair_cost = cost[ia, ib]
     keep = pair_cost < _FORBIDDEN
     order = np.argsort(ia[keep], kind="stable")

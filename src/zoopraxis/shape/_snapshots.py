@@ -35,9 +35,11 @@ def describe_silhouettes(
     Parameters
     ----------
     masks : mapping of id to (H, W) bool
+        Silhouettes indexed ``[row, col]``.
     n_points : int, keyword-only
         Outline points per snapshot.
     config : ShapeContextConfig, keyword-only
+        The shape context bins.
     auxiliary : mapping of id to sequence of AuxiliaryContour, keyword-only
         Labelled polylines of some snapshots (paper Fig. 5).
     border, max_border : keyword-only
@@ -51,10 +53,18 @@ def describe_silhouettes(
     names : mapping of id to str, keyword-only
         How errors name each snapshot (for instance its file); default the id.
 
+    Returns
+    -------
+    descriptors : dict of id to Descriptor
+    contours : dict of id to Contour
+        Outline points in ``(x, y)`` float64 pixels of each mask.
+
     Raises
     ------
     MaskError
         Naming the snapshot whose mask is unusable.
+    ConfigError
+        Auxiliary contours of a snapshot that is not among ``masks``.
     """
     auxiliary = auxiliary or {}
     unknown = sorted(set(auxiliary) - set(masks))
@@ -72,5 +82,17 @@ def describe_silhouettes(
 
 
 def describe_masks(masks: Mapping[str, np.ndarray], **options) -> dict[str, Descriptor]:
-    """The descriptors of :func:`describe_silhouettes` (same options) alone."""
+    """The descriptors of :func:`describe_silhouettes` (same options) alone.
+
+    Parameters
+    ----------
+    masks : mapping of id to (H, W) bool
+        Silhouettes indexed ``[row, col]``.
+    **options
+        Keyword-only options of :func:`describe_silhouettes`.
+
+    Returns
+    -------
+    dict of id to Descriptor
+    """
     return describe_silhouettes(masks, **options)[0]

@@ -56,7 +56,25 @@ class DenseMap:
 
 def grid_nodes(n: int, step: int) -> np.ndarray:
     """Node coordinates along an axis of ``n`` pixels: ``(k + 1/2) step - 1/2 - step`` for
-    ``k = 0 .. ceil(n / step) + 1``, the first and last outside the picture."""
+    ``k = 0 .. ceil(n / step) + 1``, the first and last outside the picture.
+
+    Parameters
+    ----------
+    n : int
+        Pixels along the axis (columns for x, rows for y).
+    step : int
+        Grid step in pixels.
+
+    Returns
+    -------
+    (ceil(n / step) + 2,) float64
+        Pixel coordinates (``x`` or ``y``, origin at the centre of the first pixel).
+
+    Examples
+    --------
+    >>> grid_nodes(16, 8)
+    array([-4.5,  3.5, 11.5, 19.5])
+    """
     count = -(-int(n) // int(step)) + 2
     return (np.arange(count) + 0.5) * step - 0.5 - step
 
@@ -74,7 +92,27 @@ def _values(f: PointMap, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
 def upsample(nodes: np.ndarray, shape: tuple[int, int], step: int) -> np.ndarray:
     """Bilinear interpolation of values on the nodes of :func:`grid_nodes` at every pixel of
     a ``(rows, cols)`` picture: ``(rows, cols, D)`` float32, ``D <= 4`` (a view of the
-    enlarged grid, which ``cv2`` takes as it is)."""
+    enlarged grid, which ``cv2`` takes as it is).
+
+    Parameters
+    ----------
+    nodes : (len(grid_nodes(rows, step)), len(grid_nodes(cols, step)), D) array
+        Values at the grid nodes, indexed ``[row, col]``.
+    shape : (int, int)
+        ``(rows, cols)`` of the picture.
+    step : int
+        The grid step the nodes were laid out with.
+
+    Returns
+    -------
+    (rows, cols, D) float32
+        Indexed ``[row, col]``.
+
+    Raises
+    ------
+    ConfigError
+        More than 4 values a node.
+    """
     h, w = shape
     g = np.ascontiguousarray(nodes, dtype=np.float32)
     rows, cols, depth = g.shape
@@ -89,6 +127,26 @@ def grid_map(f: PointMap, shape: tuple[int, int], *, step: int = 8, check: bool 
     picture, exact on the grid of :func:`grid_nodes` and bilinear in between: a list of
     ``(rows, cols, 2)`` float32 maps (the values two at a time; ``D`` must be even), with
     the measured deviation at the cell centres (NaN without ``check``).
+
+    Parameters
+    ----------
+    f : callable
+        ``(M, 2)`` ``(x, y)`` pixel points to ``(M, D)`` values; a ``grid(xs, ys)`` method
+        (as :meth:`ThinPlateSpline.grid`) is used when it has one.
+    shape : (int, int)
+        ``(rows, cols)`` of the picture.
+    step : int, keyword-only
+        Grid step in pixels (1: exact at every pixel).
+    check : bool, keyword-only
+        Measure the deviation from the exact map at the cell centres.
+
+    Returns
+    -------
+    maps : list of (rows, cols, 2) float32
+        Indexed ``[row, col]``; each holds two of the ``D`` values (``(x, y)`` for a map of
+        the plane).
+    deviation : float
+        Pixels; 0 for ``step == 1``, NaN without ``check``.
 
     Raises
     ------
@@ -121,6 +179,19 @@ def dense_map(f: PointMap, shape: tuple[int, int], *, step: int = 8, check: bool
     """The map ``f`` of ``(M, 2)`` ``(x, y)`` points at every pixel of a ``shape = (rows, cols)``
     picture (:func:`grid_map` with ``D = 2``), as a :class:`DenseMap`.
 
+    Parameters
+    ----------
+    f : callable
+        ``(M, 2)`` ``(x, y)`` pixel points to ``(M, 2)`` ``(x, y)`` points.
+    shape : (int, int)
+        ``(rows, cols)`` of the picture.
+    step, check : keyword-only
+        As for :func:`grid_map`.
+
+    Returns
+    -------
+    DenseMap
+
     Raises
     ------
     ConfigError
@@ -134,7 +205,18 @@ def dense_map(f: PointMap, shape: tuple[int, int], *, step: int = 8, check: bool
 
 def premultiply(image: np.ndarray) -> np.ndarray:
     """RGBA ``uint8`` (or float in [0, 1]) to float32 with colour times alpha, alpha in the
-    picture's own scale (255 for ``uint8``)."""
+    picture's own scale (255 for ``uint8``).
+
+    Parameters
+    ----------
+    image : (H, W, 4) uint8 or float
+        RGBA, indexed ``[row, col]``.
+
+    Returns
+    -------
+    (H, W, 4) float32
+        Premultiplied RGB and alpha, in the picture's scale.
+    """
     src = np.asarray(image, dtype=np.float32)
     scale = 255.0 if image.dtype == np.uint8 else 1.0
     out = src.copy()
@@ -142,9 +224,22 @@ def premultiply(image: np.ndarray) -> np.ndarray:
     return out
 
 
-def unpremultiply(image: np.ndarray, dtype=np.uint8) -> np.ndarray:
+def unpremultiply(image: np.ndarray, *, dtype=np.uint8) -> np.ndarray:
     """The inverse of :func:`premultiply`: colour divided by alpha (0 where alpha is 0),
-    rounded and saturated for ``uint8``."""
+    rounded and saturated for ``uint8``.
+
+    Parameters
+    ----------
+    image : (H, W, 4) float32
+        Premultiplied RGBA, indexed ``[row, col]``, in the scale of ``dtype`` (255 for
+        ``uint8``, else 1).
+    dtype : dtype, keyword-only
+        Of the result.
+
+    Returns
+    -------
+    (H, W, 4) array of ``dtype``
+    """
     img = np.asarray(image, dtype=np.float32)
     scale = 255.0 if dtype == np.uint8 else 1.0
     alpha = np.ascontiguousarray(img[..., 3])
@@ -159,7 +254,19 @@ def unpremultiply(image: np.ndarray, dtype=np.uint8) -> np.ndarray:
 
 def remap(image: np.ndarray, xy: np.ndarray) -> np.ndarray:
     """``cv2.remap`` of a float32 picture by an ``(H, W, 2)`` backward map, bilinear,
-    transparent black outside."""
+    transparent black outside.
+
+    Parameters
+    ----------
+    image : (h, w[, C]) float32
+        Indexed ``[row, col]``.
+    xy : (H, W, 2) array
+        For each output pixel ``[row, col]``, the ``(x, y)`` pixel of ``image`` it takes.
+
+    Returns
+    -------
+    (H, W[, C]) float32
+    """
     return cv2.remap(image, np.asarray(xy, dtype=np.float32), None, cv2.INTER_LINEAR,
                      borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
@@ -173,6 +280,29 @@ def warp_image(image: np.ndarray, backward: PointMap, *, out_shape: tuple[int, i
     divided after, so edges get no dark fringe. Returns the warped image (same dtype; uint8
     is rounded) and the :class:`DenseMap` used (with its measured deviation, NaN without
     ``check``).
+
+    Parameters
+    ----------
+    image : (H, W[, C]) uint8 or float
+        Indexed ``[row, col]``; 4 channels are RGBA.
+    backward : callable
+        ``(M, 2)`` ``(x, y)`` output pixels to ``(M, 2)`` ``(x, y)`` input pixels (a
+        :class:`ThinPlateSpline`, say).
+    out_shape : (int, int), keyword-only
+        ``(rows, cols)`` of the output; default the input's.
+    step, check : keyword-only
+        As for :func:`grid_map`.
+
+    Returns
+    -------
+    warped : array
+        The image's dtype, ``out_shape`` rows and columns.
+    dense_map : DenseMap
+
+    Raises
+    ------
+    ConfigError
+        As :func:`dense_map`.
     """
     img = np.asarray(image)
     out_shape = img.shape[:2] if out_shape is None else tuple(int(v) for v in out_shape)
@@ -183,7 +313,7 @@ def warp_image(image: np.ndarray, backward: PointMap, *, out_shape: tuple[int, i
     if out.ndim == 2 and img.ndim == 3:
         out = out[..., None]
     if rgba:
-        return unpremultiply(out, img.dtype if img.dtype == np.uint8 else np.float32).astype(img.dtype, copy=False), dmap
+        return unpremultiply(out, dtype=img.dtype if img.dtype == np.uint8 else np.float32).astype(img.dtype, copy=False), dmap
     if img.dtype == np.uint8:
         return np.clip(np.round(out), 0, 255).astype(np.uint8), dmap
     return out.astype(img.dtype, copy=False), dmap

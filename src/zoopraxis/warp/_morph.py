@@ -29,22 +29,65 @@ from zoopraxis.warp._tps import ThinPlateSpline
 
 
 def frame_anchors(shape: tuple[int, int]) -> np.ndarray:
-    """The 4 corners and 4 edge midpoints of a ``(rows, cols)`` picture, ``(x, y)``."""
+    """The 4 corners and 4 edge midpoints of a ``(rows, cols)`` picture, ``(x, y)``.
+
+    Parameters
+    ----------
+    shape : (int, int)
+        ``(rows, cols)`` of the picture.
+
+    Returns
+    -------
+    (8, 2) float64
+        ``(x, y)`` pixels, row by row from the top-left corner.
+
+    Examples
+    --------
+    >>> frame_anchors((3, 5))[:4]
+    array([[0., 0.],
+           [2., 0.],
+           [4., 0.],
+           [0., 1.]])
+    """
     h, w = shape
     xs, ys = (0.0, (w - 1) / 2, w - 1.0), (0.0, (h - 1) / 2, h - 1.0)
     return np.array([(x, y) for y in ys for x in xs if not (x == xs[1] and y == ys[1])])
 
 
-def outline_pairs(src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, method: str = "ordered",
+def outline_pairs(src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, pairing: str = "ordered",
                   one_animal: bool = False, names: tuple[str, str] = ("SRC", "DST")) -> tuple[np.ndarray, np.ndarray]:
     """Corresponding outline points ``(n, 2)`` of two RGBA pictures' silhouettes, in contour
-    order (:func:`zoopraxis.shape.correspondences` with ``method``). A silhouette in pieces
+    order (:func:`zoopraxis.shape.correspondences` with ``pairing``). A silhouette in pieces
     (an animal behind a post) is every piece's outline (:func:`zoopraxis.shape.mask_contour`);
-    the picture's edge is outline like any other, since the whole silhouette is warped."""
+    the picture's edge is outline like any other, since the whole silhouette is warped.
+
+    Parameters
+    ----------
+    src, dst : (H, W, 4) uint8
+        RGBA pictures indexed ``[row, col]``; the silhouette is ``alpha > 127``.
+    n_points : int, keyword-only
+        Outline points traced on each silhouette.
+    pairing : {"ordered", "cyclic", "assignment"}, keyword-only
+        How the points are paired (:func:`zoopraxis.shape.correspondences`).
+    one_animal : bool, keyword-only
+        Take a silhouette whose pieces look like two animals as one.
+    names : (str, str), keyword-only
+        How errors name the two pictures.
+
+    Returns
+    -------
+    src_xy, dst_xy : (n, 2) float64
+        Paired points, ``(x, y)`` pixels; ``src_xy[i]`` corresponds to ``dst_xy[i]``.
+
+    Raises
+    ------
+    MaskError
+        An empty silhouette, or one whose pieces look like two animals.
+    """
     contours = [mask_contour(p[..., 3] > 127, n_points=n_points, border="keep", one_animal=one_animal, name=n)
                 for p, n in zip((src, dst), names)]
     da, db = (describe(build_shape(c)) for c in contours)
-    pairs = correspondences(da, db, method=method)
+    pairs = correspondences(da, db, pairing=pairing)
     return contours[0].xy[pairs.index_a], contours[1].xy[pairs.index_b]
 
 
@@ -104,7 +147,7 @@ class Morph:
             raise ConfigError(f"morph: dissolve must lie in (0, 1], got {dissolve}")
         self.dissolve = float(dissolve)
         if pairs is None:
-            pairs = outline_pairs(src, dst, n_points=n_points, method=pairing, one_animal=one_animal, names=names)
+            pairs = outline_pairs(src, dst, n_points=n_points, pairing=pairing, one_animal=one_animal, names=names)
         self.pairs = (np.asarray(pairs[0], np.float64), np.asarray(pairs[1], np.float64))
         self.shape = src.shape[:2]
         self.smoothing = float(smoothing)
@@ -120,6 +163,18 @@ class Morph:
         points land on ``(1 - t) a + t b``, blended ``1 - t`` and ``t`` in premultiplied
         colour. Same size and dtype as the pictures; with ``premultiplied``, float32 in
         premultiplied colour (:func:`zoopraxis.warp.premultiply`'s scale), for compositing.
+
+        Parameters
+        ----------
+        t : float
+            Where between the two pictures, in (0, 1).
+        premultiplied : bool, keyword-only
+            Return float32 premultiplied colour instead of the pictures' dtype.
+
+        Returns
+        -------
+        (H, W, 4) array
+            RGBA indexed ``[row, col]``.
 
         Raises
         ------
@@ -139,14 +194,28 @@ class Morph:
             w = float(np.clip((t - 0.5) / self.dissolve + 0.5, 0.0, 1.0))
             w = w * w * (3 - 2 * w)
         blend = cv2.addWeighted(wa, 1 - w, wb, w, 0.0)
-        return blend if premultiplied else unpremultiply(blend, self.dtype)
+        return blend if premultiplied else unpremultiply(blend, dtype=self.dtype)
 
 
 def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points: int = 100,
           smoothing: float = 100.0, step: int = 8, pairing: str = "ordered", one_animal: bool = False,
           names: tuple[str, str] = ("SRC", "DST")) -> list[np.ndarray]:
     """In-between pictures of ``src`` and ``dst`` at each ``t`` of ``times`` (0 < t < 1):
-    :meth:`Morph.at` for each (see :class:`Morph` for the parameters).
+    :meth:`Morph.at` for each.
+
+    Parameters
+    ----------
+    src, dst : (H, W, 4) uint8
+        RGBA pictures of the same size, indexed ``[row, col]``; alpha is the silhouette.
+    times : sequence of float
+        Each in (0, 1).
+    n_points, smoothing, step, pairing, one_animal, names : keyword-only
+        As for :class:`Morph`.
+
+    Returns
+    -------
+    list of (H, W, 4) uint8
+        One in-between per ``t``.
 
     Raises
     ------
@@ -163,5 +232,17 @@ def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points:
 
 
 def cross_dissolve(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
-    """``(1 - t) a + t b`` of two RGBA ``uint8`` pictures in premultiplied colour."""
-    return unpremultiply(cv2.addWeighted(premultiply(a), 1 - t, premultiply(b), t, 0.0), a.dtype)
+    """``(1 - t) a + t b`` of two RGBA ``uint8`` pictures in premultiplied colour.
+
+    Parameters
+    ----------
+    a, b : (H, W, 4) uint8
+        RGBA pictures of the same size, indexed ``[row, col]``.
+    t : float
+        Weight of ``b``, in [0, 1].
+
+    Returns
+    -------
+    (H, W, 4) uint8
+    """
+    return unpremultiply(cv2.addWeighted(premultiply(a), 1 - t, premultiply(b), t, 0.0), dtype=a.dtype)

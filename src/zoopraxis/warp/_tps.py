@@ -26,7 +26,23 @@ BLOCK = 65536
 
 
 def tps_kernel(r2: np.ndarray) -> np.ndarray:
-    """``U = r^2 log r`` from squared distances ``r2`` (``0`` at ``r = 0``)."""
+    """``U = r^2 log r`` from squared distances ``r2`` (``0`` at ``r = 0``).
+
+    Parameters
+    ----------
+    r2 : array of float
+        Squared distances between ``(x, y)`` points, pixels squared; any shape.
+
+    Returns
+    -------
+    array of float64
+        ``U``, the shape of ``r2``; computed as ``r2 * log(r2) / 2``.
+
+    Examples
+    --------
+    >>> round(float(tps_kernel(np.e**2)), 6)  # U(e) = e^2
+    7.389056
+    """
     r2 = np.asarray(r2, dtype=np.float64)
     u = np.log(np.maximum(r2, 1e-300))  # 0 * log(1e-300) = 0 at r = 0
     u *= r2
@@ -50,6 +66,24 @@ class ThinPlateSpline:
     ``[1, x, y]`` of the affine part. ``D`` is 2 for a map of the plane; a larger ``D``
     fits several maps with the same control points in one solve (e.g. the two backward maps
     of a morph, side by side).
+
+    Parameters
+    ----------
+    centres : (N, 2) float64
+        The control points ``c_i``, ``(x, y)`` pixels.
+    weights : (N, D) float64
+        ``w_i``, the kernel weights.
+    affine : (3, D) float64
+        ``a0`` and the rows of ``A``: the map's affine part applied to ``[1, x, y]``.
+    smoothing : float
+        The ``lam`` the spline was fitted with.
+
+    Examples
+    --------
+    >>> src = np.array([[0.0, 0.0], [10.0, 0.0], [0.0, 10.0], [10.0, 10.0]])
+    >>> tps = ThinPlateSpline.fit(src, src + [2.0, -1.0])
+    >>> np.round(tps.transform([[5.0, 5.0]]), 9)
+    array([[7., 4.]])
     """
 
     def __init__(self, centres: np.ndarray, weights: np.ndarray, affine: np.ndarray, smoothing: float):
@@ -70,6 +104,10 @@ class ThinPlateSpline:
             Their targets: ``(x, y)`` pixels for ``D = 2``, or several maps side by side.
         smoothing : float, keyword-only
             ``0`` interpolates; larger values trade exactness for smoothness (noisy matches).
+
+        Returns
+        -------
+        ThinPlateSpline
 
         Raises
         ------
@@ -121,7 +159,18 @@ class ThinPlateSpline:
         return cls(src, sol[:n], sol[n:], float(smoothing))
 
     def transform(self, points) -> np.ndarray:
-        """The exact map of ``(M, 2)`` ``(x, y)`` points (in blocks of :data:`BLOCK`)."""
+        """The exact map of ``(M, 2)`` ``(x, y)`` points (in blocks of :data:`BLOCK`).
+
+        Parameters
+        ----------
+        points : (M, 2) array_like
+            ``(x, y)`` pixels.
+
+        Returns
+        -------
+        (M, D) float64
+            The mapped points (``(x, y)`` pixels for ``D = 2``).
+        """
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         out = np.empty((len(pts), self.weights.shape[1]))
         for s in range(0, len(pts), BLOCK):
@@ -137,6 +186,16 @@ class ThinPlateSpline:
 
         The same values as :meth:`transform` on the grid's points, computed with the
         squared distances split as ``(x - cx)^2 + (y - cy)^2`` (one broadcast add).
+
+        Parameters
+        ----------
+        xs, ys : array_like of float
+            The grid's x (columns) and y (rows), pixels.
+
+        Returns
+        -------
+        (len(ys), len(xs), D) float64
+            Indexed ``[row, col]`` of the grid.
         """
         xs = np.asarray(xs, dtype=np.float64).ravel()
         ys = np.asarray(ys, dtype=np.float64).ravel()
