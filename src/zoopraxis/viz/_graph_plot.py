@@ -17,7 +17,19 @@ from zoopraxis.io import mask_box
 
 
 def mds_layout(distances: np.ndarray) -> np.ndarray:
-    """Classical MDS of a distance matrix to ``(n, 2)`` positions (largest two eigenvalues)."""
+    """Classical MDS of a distance matrix to ``(n, 2)`` positions (largest two eigenvalues).
+
+    Parameters
+    ----------
+    distances : (n, n) array
+        Symmetric distances.
+
+    Returns
+    -------
+    (n, 2) float64
+        Plot positions ``(x, y)``, centred on 0, in the distances' unit (the sign of each
+        axis is arbitrary).
+    """
     d = np.asarray(distances, dtype=np.float64)
     n = d.shape[0]
     j = np.eye(n) - 1.0 / n
@@ -67,6 +79,22 @@ def render_graph_png(
     (when ``masks`` is given). The motion path is a thick black line (closed for a full
     cycle) with numbered steps, spanning-tree edges are dashed blue, the extremes are ringed
     green and outliers red.
+
+    Parameters
+    ----------
+    result : MotionCycle
+        The ordering (:func:`zoopraxis.cycle.order_snapshots`).
+    masks : mapping of id to (H, W) bool, optional
+        Silhouettes, indexed ``[row, col]``, drawn as the nodes' thumbnails.
+    title : str, keyword-only
+        Above the plot.
+    dpi : int, keyword-only
+        Resolution of the PNG.
+
+    Returns
+    -------
+    bytes
+        A PNG.
     """
     import matplotlib
 

@@ -2,7 +2,7 @@
 
 Conventions: the mesh is in metres, right-handed, Y up, +Z toward the viewer of the source
 picture (:mod:`zoopraxis.body._mesh`). The first view looks along -Z, as the camera of the
-picture did; the second turns the model ``turn`` degrees about Y and looks down on it a little.
+picture did; the second turns the model ``turn_deg`` degrees about Y and looks down on it a little.
 """
 
 from __future__ import annotations
@@ -60,25 +60,27 @@ def _render(mesh: Mesh, rotation: np.ndarray, light: np.ndarray, width: int, hei
     return np.clip(out, 0.0, 1.0)
 
 
-def _rotation(turn: float, tilt: float) -> np.ndarray:
-    a, b = np.radians(turn), np.radians(tilt)
+def _rotation(turn_deg: float, tilt_deg: float) -> np.ndarray:
+    """Turn about Y then tilt about X, both in degrees (the view a person picks)."""
+    a, b = np.radians(turn_deg), np.radians(tilt_deg)
     about_y = np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), 0, np.cos(a)]])
     about_x = np.array([[1, 0, 0], [0, np.cos(b), -np.sin(b)], [0, np.sin(b), np.cos(b)]])
     return about_x @ about_y
 
 
-def model_preview(mesh: Mesh, *, size: tuple[int, int] = (960, 420), turn: float = 55.0,
-                  tilt: float = 25.0) -> bytes:
+def model_preview(mesh: Mesh, *, size: tuple[int, int] = (960, 420), turn_deg: float = 55.0,
+                  tilt_deg: float = 25.0) -> bytes:
     """PNG bytes: ``mesh`` shaded from the source picture's viewpoint and from a turned one.
 
     Parameters
     ----------
     mesh : Mesh
-        The model (metres, Y up).
+        The model (metres, right-handed, Y up).
     size : (int, int), keyword-only
         Width and height of the picture in pixels.
-    turn, tilt : float, keyword-only
-        The second view: degrees turned about the vertical axis, then tilted to look down.
+    turn_deg, tilt_deg : float, keyword-only
+        The second view: degrees turned about the vertical axis, then tilted to look down
+        (degrees, as a person picks a view).
 
     Returns
     -------
@@ -92,7 +94,8 @@ def model_preview(mesh: Mesh, *, size: tuple[int, int] = (960, 420), turn: float
 
     light = np.array([-0.5, 0.7, 0.5])
     light /= np.linalg.norm(light)
-    views = [("as photographed", np.eye(3)), (f"turned {turn:g}°, from {tilt:g}° above", _rotation(turn, tilt))]
+    views = [("as photographed", np.eye(3)),
+             (f"turned {turn_deg:g}°, from {tilt_deg:g}° above", _rotation(turn_deg, tilt_deg))]
     dpi = 100
     fig, axes = plt.subplots(1, 2, figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
     w, h = size[0] // 2, int(size[1] * 0.85)

@@ -25,7 +25,20 @@ def _over(rgba: np.ndarray, background: np.ndarray) -> np.ndarray:
 
 def pose_only(crops: Sequence[np.ndarray], refined: Refined) -> list[np.ndarray]:
     """Each cut-out on the refinement canvas by its pose map alone (before the morphology
-    and appearance steps)."""
+    and appearance steps).
+
+    Parameters
+    ----------
+    crops : sequence of (h, w, 4) uint8
+        The cut-outs, RGBA indexed ``[row, col]``, in the order of ``refined.ids``.
+    refined : Refined
+        The refinement; its ``placements`` map each cut-out's ``(x, y)`` onto the canvas.
+
+    Returns
+    -------
+    list of (H, W, 4) uint8
+        Canvas-size pictures.
+    """
     h, w = refined.pictures[0].shape[:2]
     return [cv2.warpAffine(c, p, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
             for c, p in zip(crops, refined.placements)]
@@ -33,7 +46,20 @@ def pose_only(crops: Sequence[np.ndarray], refined: Refined) -> list[np.ndarray]
 
 def as_found(crops: Sequence[np.ndarray], refined: Refined) -> list[np.ndarray]:
     """Each cut-out at its own size, shifted onto the canvas so that its centre lands where
-    its refined version's is: the snapshots as the picture has them, side by side."""
+    its refined version's is: the snapshots as the picture has them, side by side.
+
+    Parameters
+    ----------
+    crops : sequence of (h, w, 4) uint8
+        The cut-outs, RGBA indexed ``[row, col]``, in the order of ``refined.ids``.
+    refined : Refined
+        The refinement whose placements give the centres.
+
+    Returns
+    -------
+    list of (H, W, 4) uint8
+        Canvas-size pictures.
+    """
     h, w = refined.pictures[0].shape[:2]
     out = []
     for crop, placed in zip(crops, refined.placements):
@@ -53,7 +79,24 @@ def _caption(sid: str, width: int = 26) -> str:
 def refine_sheet(rows: dict[str, Sequence[np.ndarray]], ids: Sequence[str], *, cell: int = 180,
                  columns: int = 10) -> np.ndarray:
     """RGB ``uint8`` sheet: one band per entry of ``rows`` (label to canvas-size pictures),
-    the snapshots side by side in path order at one common scale, over a checkerboard."""
+    the snapshots side by side in path order at one common scale, over a checkerboard.
+
+    Parameters
+    ----------
+    rows : dict of str to sequence of (H, W, 4) uint8
+        Label of each band to its RGBA pictures (all of one size), one per id.
+    ids : sequence of str
+        The snapshots' captions, in order.
+    cell : int, keyword-only
+        Side of each picture's square cell, pixels.
+    columns : int, keyword-only
+        Cells per line; more snapshots wrap onto further lines of the band.
+
+    Returns
+    -------
+    (rows, cols, 3) uint8
+        RGB indexed ``[row, col]``.
+    """
     h, w = next(iter(rows.values()))[0].shape[:2]
     scale = (cell - 8) / max(h, w)
     th, tw = max(1, int(round(h * scale))), max(1, int(round(w * scale)))
@@ -81,10 +124,27 @@ def refine_sheet(rows: dict[str, Sequence[np.ndarray]], ids: Sequence[str], *, c
     return np.asarray(out)
 
 
-def trajectory_png(before: Sequence[np.ndarray], refined: Refined, *, points: int = 16, dpi: int = 110) -> bytes:
+def trajectory_png(before: Sequence[np.ndarray], refined: Refined, *, n_points: int = 16, dpi: int = 110) -> bytes:
     """PNG of two panels: (a) the pose-normalised snapshots superimposed with the
-    trajectories of ``points`` outline points over the sequence, (b) the refined snapshots
-    with the regressed trajectories (Xu et al. Fig. 9)."""
+    trajectories of ``n_points`` outline points over the sequence, (b) the refined snapshots
+    with the regressed trajectories (Xu et al. Fig. 9).
+
+    Parameters
+    ----------
+    before : sequence of (H, W, 4) uint8
+        The pose-normalised snapshots (:func:`pose_only`), RGBA indexed ``[row, col]``.
+    refined : Refined
+        The refinement; its tracks and points are ``(x, y)`` canvas pixels.
+    n_points : int, keyword-only
+        Trajectories drawn, spread evenly over the outline.
+    dpi : int, keyword-only
+        Resolution of the PNG.
+
+    Returns
+    -------
+    bytes
+        An RGB(A) PNG.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -92,7 +152,7 @@ def trajectory_png(before: Sequence[np.ndarray], refined: Refined, *, points: in
 
     h, w = refined.pictures[0].shape[:2]
     n = refined.path  # the trajectories run along the motion path; branches are left out
-    pick = np.linspace(0, refined.tracks.shape[1], points, endpoint=False).astype(int)
+    pick = np.linspace(0, refined.tracks.shape[1], n_points, endpoint=False).astype(int)
     fig, axes = plt.subplots(1, 2, figsize=(2 * 5.0, 5.0 * h / w + 0.6), dpi=dpi)
     panels = ((axes[0], before[:n], refined.tracks[:n], "(a) pose only: trajectories as matched"),
               (axes[1], refined.pictures[:n], refined.points[:n],
