@@ -99,7 +99,7 @@ def test_appearance_transfer_moves_the_region_and_keeps_the_silhouette():
 
 
 def test_scale_model_and_the_auto_fallbacks():
-    from zoopraxis.refine import anisotropy, pose_affines, turn
+    from zoopraxis.refine import anisotropy, pose_affines, turn_deg
 
     src = _random_points(seed=7)
     dst = 1.4 * (src - 100) + [120, 90] + np.random.default_rng(8).normal(0, 0.3, src.shape)
@@ -107,14 +107,14 @@ def test_scale_model_and_the_auto_fallbacks():
     # least squares of [x - mx, y - my] s = [x' - mx', y' - my'], solved independently
     cs, cd = src - src.mean(0), dst - dst.mean(0)
     s = np.linalg.lstsq(cs.reshape(-1, 1), cd.reshape(-1), rcond=None)[0][0]
-    assert np.allclose(ours[:, :2], s * np.eye(2)) and abs(turn(ours)) < 1e-12
+    assert np.allclose(ours[:, :2], s * np.eye(2)) and abs(turn_deg(ours)) < 1e-12
     a = np.deg2rad(30)
     rot = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0]])
-    assert abs(turn(rot) - 30) < 1e-9 and abs(anisotropy(rot) - 1) < 1e-12
+    assert abs(turn_deg(rot) - 30) < 1e-9 and abs(anisotropy(rot) - 1) < 1e-12
     # auto: a sheared match falls back to a similarity, a turned one to a scale
     ref = src
     sheared = apply_affine(np.array([[1.0, 0.35, 0], [0, 1.0, 0]]), src)  # stretch 1.42, turn 10 degrees
     turned = apply_affine(rot, src)
     affines, used = pose_affines(np.stack([ref, sheared, turned, 1.1 * src]), 0, np.arange(len(src)), model="auto")
     assert used == ("identity", "similarity", "scale", "affine")
-    assert abs(turn(affines[2])) < 1e-9
+    assert abs(turn_deg(affines[2])) < 1e-9

@@ -8,9 +8,9 @@ Conventions: points, polygons and origins are ``(x, y)`` float64 pixels; picture
 
 from zoopraxis.refine._appearance import region_mask, transfer
 from zoopraxis.refine._morphology import Regression, regress, sequence_params
-from zoopraxis.refine._pose import anisotropy, apply_affine, auto_stable, fit_affine, invert_affine, pose_affines, turn
+from zoopraxis.refine._pose import anisotropy, apply_affine, auto_stable, fit_affine, invert_affine, pose_affines, turn_deg
 from zoopraxis.refine._refine import Refined, RefineConfig, SnapshotCrop, refine_sequence
 
 __all__ = ["RefineConfig", "Refined", "Regression", "SnapshotCrop", "anisotropy", "apply_affine", "auto_stable",
            "fit_affine", "invert_affine", "pose_affines", "refine_sequence", "region_mask", "regress",
-           "sequence_params", "transfer", "turn"]
+           "sequence_params", "transfer", "turn_deg"]

@@ -113,10 +113,10 @@ def auto_stable(tracks: np.ndarray, reference: int, *, fraction: float = 0.4, mo
 
 
 #: ``"auto"`` pose: a fit that stretches one direction more than this against the other, or
-#: turns the snapshot by more than :data:`MAX_TURN` degrees, is taken for a fit to
+#: turns the snapshot by more than :data:`MAX_TURN_DEG` degrees, is taken for a fit to
 #: mismatched points, and the next simpler model is tried.
 MAX_ANISOTROPY = 1.25
-MAX_TURN = 15.0
+MAX_TURN_DEG = 15.0
 #: ... or changes its size more than this either way.
 MAX_SIZE = 3.0
 
@@ -127,7 +127,7 @@ def anisotropy(a: np.ndarray) -> float:
     return float(sv[0] / max(sv[1], 1e-12))
 
 
-def turn(a: np.ndarray) -> float:
+def turn_deg(a: np.ndarray) -> float:
     """The rotation of an affine map's linear part, degrees (its polar decomposition's)."""
     u, _, vt = np.linalg.svd(a[:, :2])
     r = u @ vt
@@ -142,7 +142,7 @@ def pose_affines(tracks: np.ndarray, reference: int, stable: np.ndarray, *, mode
 
     ``model="auto"`` tries an affine map, then a similarity, then a uniform scale, and keeps
     the first that stretches one direction at most :data:`MAX_ANISOTROPY` times the other,
-    turns the snapshot by at most :data:`MAX_TURN` degrees and changes its size at most
+    turns the snapshot by at most :data:`MAX_TURN_DEG` degrees and changes its size at most
     :data:`MAX_SIZE` times; failing all, the centroids are brought together (``"shift"``). On a flock of birds in
     different wing phases (a real illustration), the affine fits stretched some birds 2 to
     7 times more in one direction than the other and the similarities turned the last ones
@@ -159,7 +159,7 @@ def pose_affines(tracks: np.ndarray, reference: int, stable: np.ndarray, *, mode
             for how in ("affine", "similarity", "scale", "shift"):
                 out[k] = fit_affine(pts[stable], tracks[reference][stable], model=how, name=label)
                 size = np.sqrt(abs(np.linalg.det(out[k][:, :2])))
-                if (anisotropy(out[k]) <= MAX_ANISOTROPY and abs(turn(out[k])) <= MAX_TURN
+                if (anisotropy(out[k]) <= MAX_ANISOTROPY and abs(turn_deg(out[k])) <= MAX_TURN_DEG
                         and 1 / MAX_SIZE <= size <= MAX_SIZE):
                     break
         else:
