@@ -26,6 +26,16 @@ MODEL_SUFFIXES = tuple(ENCODERS)
 def model_suffix(path: str | os.PathLike) -> str:
     """The lower-case suffix of ``path`` if it names a known model format.
 
+    Parameters
+    ----------
+    path : str or path-like
+        A file name.
+
+    Returns
+    -------
+    str
+        One of :data:`MODEL_SUFFIXES`.
+
     Raises
     ------
     ConfigError
@@ -39,12 +49,48 @@ def model_suffix(path: str | os.PathLike) -> str:
 
 
 def encode_model(mesh: Mesh, suffix: str) -> bytes:
-    """``mesh`` in the format of ``suffix`` (``".glb"``, ``".gltf"``, ``".wrl"``, ``".obj"``)."""
+    """``mesh`` in the format of ``suffix`` (``".glb"``, ``".gltf"``, ``".wrl"``, ``".obj"``).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+    suffix : str
+        One of :data:`MODEL_SUFFIXES` (any case).
+
+    Returns
+    -------
+    bytes
+        The file's content.
+
+    Raises
+    ------
+    ConfigError
+        An unknown suffix.
+    """
     return ENCODERS[model_suffix("model" + suffix)](mesh)
 
 
 def write_model(path: str | os.PathLike, mesh: Mesh) -> Path:
-    """Write ``mesh`` to ``path`` in the format its suffix names, atomically."""
+    """Write ``mesh`` to ``path`` in the format its suffix names, atomically.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file; its suffix picks the format.
+    mesh : Mesh
+        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    ConfigError
+        An unknown suffix.
+    """
     from zoopraxis.io import atomic_write_bytes
 
     return atomic_write_bytes(path, ENCODERS[model_suffix(path)](mesh))

@@ -116,12 +116,34 @@ def build_gltf(mesh: Mesh, *, colour: tuple[float, float, float, float] = COLOUR
 
 
 def encode_glb(mesh: Mesh) -> bytes:
-    """``mesh`` as a binary glTF (GLB) file."""
+    """``mesh`` as a binary glTF (GLB) file.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+
+    Returns
+    -------
+    bytes
+        The ``.glb`` file: one node per part at its joint, little-endian buffers.
+    """
     return b"".join(build_gltf(mesh).save_to_bytes())
 
 
 def encode_gltf(mesh: Mesh) -> bytes:
-    """``mesh`` as a glTF JSON file (UTF-8) with its buffer embedded as a base64 data URI."""
+    """``mesh`` as a glTF JSON file (UTF-8) with its buffer embedded as a base64 data URI.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+
+    Returns
+    -------
+    bytes
+        The ``.gltf`` file, keys sorted.
+    """
     doc = build_gltf(mesh)
     blob = doc.binary_blob()
     doc.buffers[0].uri = "data:application/octet-stream;base64," + base64.b64encode(blob).decode("ascii")

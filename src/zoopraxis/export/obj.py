@@ -24,7 +24,18 @@ def _rows(prefix: str, a: np.ndarray) -> str:
 
 
 def encode_obj(mesh: Mesh) -> bytes:
-    """``mesh`` as an OBJ file (UTF-8 text)."""
+    """``mesh`` as an OBJ file (UTF-8 text).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+
+    Returns
+    -------
+    bytes
+        The ``.obj`` file: vertices, normals and one group per part.
+    """
     out = [f"# {mesh.name}: {len(mesh.parts)} part(s), metres, Y up; written by zoopraxis\n",
            f"o {_name(mesh.name)}\n", _rows("v", mesh.vertices), _rows("vn", mesh.normals)]
     face_part = mesh.face_part

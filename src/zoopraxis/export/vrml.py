@@ -191,7 +191,22 @@ def mesh_nodes(mesh: Mesh, *, colour: tuple[float, float, float] = COLOUR) -> li
 
 
 def encode_vrml(mesh: Mesh, *, extra: Sequence[Node] = (), routes: Sequence[Route] = ()) -> bytes:
-    """``mesh`` as a VRML 2.0 file (UTF-8), with ``extra`` nodes and ``routes`` after it."""
+    """``mesh`` as a VRML 2.0 file (UTF-8), with ``extra`` nodes and ``routes`` after it.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+    extra : sequence of Node, keyword-only
+        Nodes written after the model's (interpolators, a time sensor).
+    routes : sequence of Route, keyword-only
+        ROUTE statements written last.
+
+    Returns
+    -------
+    bytes
+        The ``.wrl`` file.
+    """
     scene = Scene(tuple(mesh_nodes(mesh)) + tuple(extra), tuple(routes))
     comment = f"{mesh.name}: {len(mesh.parts)} part(s), metres, Y up; written by zoopraxis"
     return format_scene(scene, comment=comment).encode("utf-8")
