@@ -26,6 +26,18 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
 
     The parent folder is created if needed. The bytes go to a temporary file beside the
     target, are flushed and fsynced, then renamed over the target in one step.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to write.
+    data : bytes
+        Its whole content.
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -47,7 +59,20 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
-    """Write UTF-8 ``text`` to ``path`` atomically."""
+    """Write UTF-8 ``text`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to write.
+    text : str
+        Its whole content.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
@@ -57,7 +82,27 @@ def encode_json(obj: Any) -> bytes:
 
 
 def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:
-    """Write ``obj`` as deterministic JSON to ``path`` atomically."""
+    """Write ``obj`` as deterministic JSON to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to write.
+    obj : JSON-serialisable
+        Written with sorted keys, a two-space indent and a final newline; NaN is refused.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    ValueError
+        ``obj`` holds NaN or infinity.
+    TypeError
+        ``obj`` holds something JSON cannot encode.
+    """
     return atomic_write_bytes(path, encode_json(obj))
 
 

@@ -16,6 +16,16 @@ from zoopraxis.shape import AuxiliaryContour
 def read_auxiliary(path: str | os.PathLike) -> dict[str, list[AuxiliaryContour]]:
     """Read labelled auxiliary contours (paper Fig. 5) keyed by snapshot id.
 
+    Parameters
+    ----------
+    path : str or path-like
+        A JSON file ``{snapshot id: [{"label": str, "xy": [[x, y], ...]}]}``.
+
+    Returns
+    -------
+    dict of str to list of AuxiliaryContour
+        Polylines in ``(x, y)`` float64 pixels of each snapshot's mask.
+
     Raises
     ------
     InputFileError

@@ -66,6 +66,11 @@ def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS) 
     max_pixels : int, keyword-only
         Pictures with more pixels are refused.
 
+    Returns
+    -------
+    (H, W) bool
+        Indexed ``[row, col]``.
+
     Raises
     ------
     InputFileError
@@ -88,6 +93,16 @@ def list_mask_files(source: str | os.PathLike) -> dict[str, Path]:
 
     ``source`` is a folder of mask pictures, or a folder with a ``masks/`` subfolder (a
     project folder). Hidden files are skipped.
+
+    Parameters
+    ----------
+    source : str or path-like
+        The folder.
+
+    Returns
+    -------
+    dict of str to Path
+        Snapshot id to file, ids sorted.
 
     Raises
     ------
@@ -120,6 +135,18 @@ def read_masks_folder(
     source: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS
 ) -> dict[str, np.ndarray]:
     """Read every mask of a folder (see :func:`list_mask_files`), keyed by snapshot id.
+
+    Parameters
+    ----------
+    source : str or path-like
+        A folder of masks, or a project folder with ``masks/``.
+    max_pixels : int, keyword-only
+        Pictures with more pixels are refused.
+
+    Returns
+    -------
+    dict of str to (H, W) bool
+        Masks indexed ``[row, col]``, ids sorted.
 
     Raises
     ------

@@ -38,7 +38,15 @@ _REMEDY = "; delete it to order again"
 @dataclass(frozen=True)
 class SnapshotSequence:
     """One individual's motion: ``lead_in`` played once (its walk through the spanning tree
-    to the path), then ``loop`` over and over."""
+    to the path), then ``loop`` over and over.
+
+    Attributes
+    ----------
+    lead_in : tuple of str
+        Snapshot ids played once.
+    loop : tuple of str
+        Snapshot ids played over and over.
+    """
 
     lead_in: tuple[str, ...]
     loop: tuple[str, ...]

@@ -52,7 +52,23 @@ class Picture:
 
 
 def to_uint8(unit: np.ndarray) -> np.ndarray:
-    """Values in [0, 1] to ``uint8`` 0-255, rounded and saturated."""
+    """Values in [0, 1] to ``uint8`` 0-255, rounded and saturated.
+
+    Parameters
+    ----------
+    unit : array of float
+        A picture (or any values) in [0, 1].
+
+    Returns
+    -------
+    array of uint8
+        The shape of ``unit``.
+
+    Examples
+    --------
+    >>> to_uint8(np.array([0.0, 0.5, 1.2]))
+    array([  0, 128, 255], dtype=uint8)
+    """
     return np.clip(np.round(np.asarray(unit) * 255.0), 0, 255).astype(np.uint8)
 
 
@@ -98,7 +114,18 @@ def _to_unit(a: np.ndarray) -> np.ndarray:
 
 
 def decode_picture(im: Image.Image) -> Picture:
-    """Normalise a decoded Pillow image to a :class:`Picture` (orientation applied)."""
+    """Normalise a decoded Pillow image to a :class:`Picture` (orientation applied).
+
+    Parameters
+    ----------
+    im : PIL.Image.Image
+        Any mode: greyscale, palette, 16-bit, CMYK, with or without alpha.
+
+    Returns
+    -------
+    Picture
+        ``(H, W, 3)`` float32 RGB in [0, 1] indexed ``[row, col]``, alpha apart.
+    """
     mode = im.mode
     im = ImageOps.exif_transpose(im)
     alpha = None
@@ -126,8 +153,14 @@ def read_picture(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXEL
     Parameters
     ----------
     path : path-like
+        The picture file.
     max_pixels : int, keyword-only
         Pictures with more pixels are refused before they are decoded (decompression bombs).
+
+    Returns
+    -------
+    Picture
+        ``(H, W, 3)`` float32 RGB in [0, 1] indexed ``[row, col]``, alpha apart.
 
     Raises
     ------

@@ -335,7 +335,24 @@ def _upgrade(doc: dict, file: Path) -> dict:
 
 
 def parse_project(doc, root: Path) -> Project:
-    """Validate a decoded ``project.json`` document and return the :class:`Project`."""
+    """Validate a decoded ``project.json`` document and return the :class:`Project`.
+
+    Parameters
+    ----------
+    doc : object
+        The decoded JSON.
+    root : Path
+        The project folder (errors name ``root/project.json``).
+
+    Returns
+    -------
+    Project
+
+    Raises
+    ------
+    InputFileError
+        A key that is unknown, missing or of the wrong type (named with its path).
+    """
     file = Path(root) / PROJECT_FILE
     r = _Reader(file)
     r.obj(doc, "", {"schema_version", "images", "snapshots"},
@@ -515,6 +532,15 @@ def _region(r: _Reader, raw, where: str, ids: set[str]) -> Region | None:
 def load_project(root: str | os.PathLike) -> Project:
     """Read and validate ``root/project.json``.
 
+    Parameters
+    ----------
+    root : str or path-like
+        The project folder.
+
+    Returns
+    -------
+    Project
+
     Raises
     ------
     InputFileError
@@ -535,12 +561,38 @@ def load_project(root: str | os.PathLike) -> Project:
 
 
 def is_project(root: str | os.PathLike) -> bool:
-    """Whether ``root`` holds a ``project.json``."""
+    """Whether ``root`` holds a ``project.json``.
+
+    Parameters
+    ----------
+    root : str or path-like
+        A folder.
+
+    Returns
+    -------
+    bool
+    """
     return (Path(root) / PROJECT_FILE).is_file()
 
 
 def save_project(project: Project) -> Path:
-    """Validate and write ``project.json`` atomically; returns its path."""
+    """Validate and write ``project.json`` atomically; returns its path.
+
+    Parameters
+    ----------
+    project : Project
+        Written to ``project.root / "project.json"``.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    InputFileError
+        A project that would not read back.
+    """
     doc = project.to_json()
     parse_project(json.loads(json.dumps(doc)), project.root)  # never write what we cannot read
     return atomic_write_json(project.file, doc)
@@ -551,6 +603,20 @@ def create_project(root: str | os.PathLike, images, *, read=None) -> Project:
 
     Each picture is checked with ``read`` (default :func:`zoopraxis.io.read_picture`)
     before anything is written; the folder must not exist yet or be empty.
+
+    Parameters
+    ----------
+    root : str or path-like
+        The new project folder.
+    images : sequence of path-like
+        Pictures to copy into ``root/images``.
+    read : callable, keyword-only
+        Checks one picture (raises when it is unreadable).
+
+    Returns
+    -------
+    Project
+        The new project, saved.
 
     Raises
     ------
