@@ -29,9 +29,22 @@ from zoopraxis.io import largest_piece, mask_box, read_mask, read_picture, to_ui
 TARGET_IOU = 0.85
 
 
-def padded_box(mask: np.ndarray, pad: float = 0.1) -> tuple[float, float, float, float]:
+def padded_box(mask: np.ndarray, *, pad: float = 0.1) -> tuple[float, float, float, float]:
     """Bounding box ``(x0, y0, x1, y1)`` of a mask, grown by ``pad`` of its size on each side
-    and clipped to the picture."""
+    and clipped to the picture.
+
+    Parameters
+    ----------
+    mask : (H, W) bool
+        Indexed ``[row, col]``, not empty.
+    pad : float, keyword-only
+        Growth on each side, as a fraction of the box's width (height).
+
+    Returns
+    -------
+    (x0, y0, x1, y1) : float
+        Pixels, ``(x, y)`` corners.
+    """
     x0, y0, x1, y1 = mask_box(mask)
     pw = pad * (x1 - x0 + 1)
     ph = pad * (y1 - y0 + 1)
@@ -41,7 +54,18 @@ def padded_box(mask: np.ndarray, pad: float = 0.1) -> tuple[float, float, float,
 
 def next_click(pred: np.ndarray, gt: np.ndarray) -> tuple[tuple[float, float], str] | None:
     """The simulated user's next dot: the interior-most point of the largest error region,
-    ``"fg"`` where the animal was missed, ``"bg"`` where background was taken. None if no error."""
+    ``"fg"`` where the animal was missed, ``"bg"`` where background was taken. None if no error.
+
+    Parameters
+    ----------
+    pred, gt : (H, W) bool
+        The prediction and the truth, indexed ``[row, col]``.
+
+    Returns
+    -------
+    ((x, y), kind) or None
+        The dot in ``(x, y)`` float pixels and ``"fg"`` or ``"bg"``.
+    """
     best = None
     for kind, err in (("fg", gt & ~pred), ("bg", pred & ~gt)):
         region = largest_piece(err, fill_holes=False)
@@ -57,7 +81,25 @@ def next_click(pred: np.ndarray, gt: np.ndarray) -> tuple[tuple[float, float], s
 
 
 def plain_grabcut(rgb, box, fg=(), bg=(), *, brush: float = 4.0, iterations: int = 5) -> np.ndarray:
-    """OpenCV GrabCut on the whole picture: the reference the issue measures against."""
+    """OpenCV GrabCut on the whole picture: the reference the issue measures against.
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) float
+        RGB in [0, 1], indexed ``[row, col]``.
+    box : (x0, y0, x1, y1)
+        Pixels.
+    fg, bg : sequences of (x, y) strokes
+        Dots or polylines in pixels.
+    brush : float, keyword-only
+        Stroke radius in pixels.
+    iterations : int, keyword-only
+        GrabCut iterations.
+
+    Returns
+    -------
+    (H, W) bool
+    """
     img = to_uint8(rgb)
     h, w = img.shape[:2]
     x0, y0, x1, y1 = (int(round(v)) for v in box)
@@ -75,6 +117,17 @@ def plain_grabcut(rgb, box, fg=(), bg=(), *, brush: float = 4.0, iterations: int
 
 
 def ours(rgb, box, fg=(), bg=(), *, brush: float = 4.0) -> np.ndarray:
+    """:func:`zoopraxis.extract.extract`'s mask, or an empty mask where it finds no animal.
+
+    Parameters
+    ----------
+    rgb, box, fg, bg, brush
+        As for :func:`plain_grabcut`.
+
+    Returns
+    -------
+    (H, W) bool
+    """
     try:
         return extract(rgb, box, fg=fg, bg=bg, brush=brush).mask
     except MaskError:
@@ -85,7 +138,26 @@ METHODS: dict[str, Callable] = {"ours": ours, "grabcut": plain_grabcut}
 
 
 def run_clicks(method: Callable, rgb, gt, *, max_strokes: int = 10, brush: float = 4.0) -> dict:
-    """IoU after 0..max_strokes simulated dots, NoC@85 and the time of the box-only run."""
+    """IoU after 0..max_strokes simulated dots, NoC@85 and the time of the box-only run.
+
+    Parameters
+    ----------
+    method : callable
+        ``method(rgb, box, fg, bg, brush=...) -> (H, W) bool``, as :func:`ours`.
+    rgb : (H, W, 3) float
+        RGB in [0, 1], indexed ``[row, col]``.
+    gt : (H, W) bool
+        The true mask.
+    max_strokes : int, keyword-only
+        Simulated dots at most.
+    brush : float, keyword-only
+        Stroke radius in pixels.
+
+    Returns
+    -------
+    dict
+        ``iou`` after each dot, ``noc85``, ``seconds`` (the box-only run) and the ``box``.
+    """
     box = padded_box(gt)
     fg: list = []
     bg: list = []
@@ -118,7 +190,26 @@ def evaluate_extract(
     progress: Callable[[str], None] | None = None,
 ) -> dict:
     """Run the protocol on every ``step``-th frame of each sequence folder (``frames/*.jpg``
-    with ``masks/*.png``)."""
+    with ``masks/*.png``).
+
+    Parameters
+    ----------
+    folders : sequence of path-like
+        Sequence folders.
+    step : int, keyword-only
+        Every ``step``-th frame is scored.
+    max_strokes : int, keyword-only
+        Simulated dots at most per frame.
+    methods : sequence of {"ours", "grabcut"}, keyword-only
+        Methods to score.
+    progress : callable, keyword-only
+        Called with a line of text per sequence.
+
+    Returns
+    -------
+    dict
+        ``protocol`` and per-sequence ``sequences`` (JSON-ready).
+    """
     report = {"protocol": {"step": step, "max_strokes": max_strokes, "pad": 0.1, "target": TARGET_IOU,
                            "methods": list(methods)},
               "sequences": []}
@@ -154,7 +245,19 @@ def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> st
     """Per-sequence table: IoU from the box (each method's side by side), after 1/3/5 strokes,
     NoC@85, seconds per box-only snapshot; the mean over all sequences and, when some of them
     are in ``tuned_on`` (default: :data:`zoopraxis.extract._extract.TUNED_ON`, the sequences the
-    extraction's settings were chosen on), the means over those and over the held-out rest."""
+    extraction's settings were chosen on), the means over those and over the held-out rest.
+
+    Parameters
+    ----------
+    report : dict
+        As :func:`evaluate_extract` returns it.
+    tuned_on : sequence of str, keyword-only
+        Names of the sequences the settings were tuned on.
+
+    Returns
+    -------
+    str
+    """
     from zoopraxis.extract._extract import TUNED_ON
 
     tuned_on = TUNED_ON if tuned_on is None else tuple(tuned_on)
@@ -191,7 +294,20 @@ def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> st
 
 def mean_summary(report: dict, names: Sequence[str]) -> dict:
     """Per method, the mean over the named sequences of their summaries (IoU after each
-    stroke, NoC@85, seconds)."""
+    stroke, NoC@85, seconds).
+
+    Parameters
+    ----------
+    report : dict
+        As :func:`evaluate_extract` returns it.
+    names : sequence of str
+        Sequences to average over.
+
+    Returns
+    -------
+    dict
+        Method name to its mean summary.
+    """
     seqs = [s for s in report["sequences"] if s["name"] in set(names)]
     return {
         m: {

@@ -38,7 +38,24 @@ def _rgba(frame: Path, mask: np.ndarray) -> np.ndarray:
 def evaluate_interp(folders: Sequence[str | Path], *, ks: Sequence[int] = (1, 2, 3), step: int = 10,
                     progress: Callable[[str], None] | None = None) -> dict:
     """Run the protocol on every ``step``-th frame ``t`` of each sequence folder
-    (``frames/*.jpg`` with ``masks/*.png``) for which ``t - k`` and ``t + k`` exist."""
+    (``frames/*.jpg`` with ``masks/*.png``) for which ``t - k`` and ``t + k`` exist.
+
+    Parameters
+    ----------
+    folders : sequence of path-like
+        Sequence folders.
+    ks : sequence of int, keyword-only
+        Half-gaps: the frames ``t - k`` and ``t + k`` are morphed and compared with ``t``.
+    step : int, keyword-only
+        Every ``step``-th frame is a ``t``.
+    progress : callable, keyword-only
+        Called with a line of text per sequence.
+
+    Returns
+    -------
+    dict
+        ``protocol`` and per-sequence ``sequences`` (JSON-ready).
+    """
     report = {"protocol": {"ks": list(ks), "step": step}, "sequences": []}
     for folder in map(Path, folders):
         frames = sorted((folder / "frames").glob("*.jpg"))
@@ -85,7 +102,17 @@ def evaluate_interp(folders: Sequence[str | Path], *, ks: Sequence[int] = (1, 2,
 
 
 def format_interp(report: dict) -> str:
-    """Per-sequence table: mean IoU of the middle in-between for each k, ours and baselines."""
+    """Per-sequence table: mean IoU of the middle in-between for each k, ours and baselines.
+
+    Parameters
+    ----------
+    report : dict
+        As :func:`evaluate_interp` returns it.
+
+    Returns
+    -------
+    str
+    """
     ks = report["protocol"]["ks"]
     head = f"{'sequence':14s}" + "".join(f"{f'k={k} ' + m:>16s}" for k in ks for m in METHODS)
     lines = [head, "-" * len(head)]

@@ -16,7 +16,22 @@ from scipy.stats import kendalltau
 def true_phase(frames, period: float, anchors=None) -> np.ndarray:
     """Phase ``(t mod period) / period`` of each frame, or piecewise linear through
     ``anchors`` ``[[frame, phase], ...]`` (a pace that changes), continued periodically
-    with the given period beyond the first and last anchor."""
+    with the given period beyond the first and last anchor.
+
+    Parameters
+    ----------
+    frames : sequence of int
+        Frame numbers.
+    period : float
+        Frames per cycle.
+    anchors : sequence of (frame, phase), optional
+        Known phases (``cycle.json``'s ``phase_anchors``).
+
+    Returns
+    -------
+    (len(frames),) float64
+        Phases in [0, 1).
+    """
     t = np.asarray(frames, dtype=np.float64)
     if not anchors:
         return np.mod(t / period, 1.0)
@@ -36,6 +51,15 @@ def cyclic_triple_score(phases) -> float:
 
     ``phases[i]`` is the true phase of the i-th snapshot of the returned loop. Triples with
     two equal phases have no orientation and are left out; NaN when no triple is left.
+        Parameters
+    ----------
+    phases : sequence of float
+        True phase of each returned snapshot, in returned order.
+
+    Returns
+    -------
+    float
+        In [0.5, 1]; NaN with fewer than 3 usable snapshots.
     """
     p = np.asarray(phases, dtype=np.float64)
     if len(p) < 3:
@@ -52,12 +76,33 @@ def cyclic_triple_score(phases) -> float:
 
 
 def folded_phase(phases) -> np.ndarray:
-    """Half-cycle phase ``1 - |2 phi - 1|``: 0 at one extreme, 1 at the other."""
+    """Half-cycle phase ``1 - |2 phi - 1|``: 0 at one extreme, 1 at the other.
+
+    Parameters
+    ----------
+    phases : sequence of float
+        Phases in [0, 1).
+
+    Returns
+    -------
+    array of float64
+    """
     return 1.0 - np.abs(2.0 * np.asarray(phases, dtype=np.float64) - 1.0)
 
 
 def half_cycle_score(phases) -> float:
-    """``|Kendall tau|`` between place on the returned path and the folded phase."""
+    """``|Kendall tau|`` between place on the returned path and the folded phase.
+
+    Parameters
+    ----------
+    phases : sequence of float
+        True phase of each snapshot on the returned path, in path order.
+
+    Returns
+    -------
+    float
+        In [0, 1]; NaN for fewer than 2 snapshots or a constant folded phase.
+    """
     f = folded_phase(phases)
     if len(f) < 2 or np.ptp(f) == 0:
         return float("nan")
@@ -66,7 +111,18 @@ def half_cycle_score(phases) -> float:
 
 
 def largest_gap(phases) -> float:
-    """Largest circular gap, in cycles, between consecutive phases of a set of snapshots."""
+    """Largest circular gap, in cycles, between consecutive phases of a set of snapshots.
+
+    Parameters
+    ----------
+    phases : sequence of float
+        Phases (taken modulo 1).
+
+    Returns
+    -------
+    float
+        In (0, 1]; 1 for no snapshot.
+    """
     p = np.sort(np.mod(np.asarray(phases, dtype=np.float64), 1.0))
     if len(p) == 0:
         return 1.0
@@ -75,5 +131,16 @@ def largest_gap(phases) -> float:
 
 
 def mask_iou(a: np.ndarray, b: np.ndarray) -> float:
-    """Intersection over union of two ``bool`` masks of one shape (0 when both are empty)."""
+    """Intersection over union of two ``bool`` masks of one shape (0 when both are empty).
+
+    Parameters
+    ----------
+    a, b : (H, W) bool
+        Masks indexed ``[row, col]``.
+
+    Returns
+    -------
+    float
+        In [0, 1].
+    """
     return float((a & b).sum() / max((a | b).sum(), 1))

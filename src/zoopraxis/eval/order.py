@@ -52,7 +52,23 @@ MAX_GAP = 0.25
 
 
 def read_cycle(folder: Path) -> dict:
-    """``cycle.json`` of a sequence folder, with a clear error when it is missing or broken."""
+    """``cycle.json`` of a sequence folder, with a clear error when it is missing or broken.
+
+    Parameters
+    ----------
+    folder : Path
+        A sequence folder.
+
+    Returns
+    -------
+    dict
+        The decoded ``cycle.json``.
+
+    Raises
+    ------
+    InputFileError
+        Missing or not valid JSON.
+    """
     path = Path(folder) / "cycle.json"
     try:
         return json.loads(path.read_text(encoding="utf-8"))
@@ -62,8 +78,21 @@ def read_cycle(folder: Path) -> dict:
         raise InputFileError(f"{path}: not valid JSON ({exc})") from None
 
 
-def bbox_iou_distances(masks: Sequence[np.ndarray], size: int = 64) -> np.ndarray:
-    """``1 - IoU`` of masks cropped to their bounding boxes and resized to ``size`` squared."""
+def bbox_iou_distances(masks: Sequence[np.ndarray], *, size: int = 64) -> np.ndarray:
+    """``1 - IoU`` of masks cropped to their bounding boxes and resized to ``size`` squared.
+
+    Parameters
+    ----------
+    masks : sequence of (H, W) bool
+        Silhouettes indexed ``[row, col]``, not empty.
+    size : int, keyword-only
+        Side of the square each crop is resized to, pixels.
+
+    Returns
+    -------
+    (n, n) float64
+        Symmetric, zero diagonal.
+    """
     crops = []
     for m in masks:
         x0, y0, x1, y1 = mask_box(m)
@@ -101,7 +130,18 @@ def occluded(masks: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """The masks seen behind a post and a rope that stand still in the picture: the post a
     column band 4% as wide as the union of the masks' boxes, 45% of the way across it; the
     rope a row band 2% as high, 75% of the way down (through the legs of a side view).
-    Conventions: masks ``bool`` ``[row, col]``."""
+    Conventions: masks ``bool`` ``[row, col]``.
+
+    Parameters
+    ----------
+    masks : dict of str to (H, W) bool
+        Silhouettes of one sequence, of one size.
+
+    Returns
+    -------
+    dict of str to (H, W) bool
+        New masks, the bands cleared.
+    """
     c0, r0, c1, r1 = mask_box(np.any(np.stack(list(masks.values())), axis=0))
     col, width = int(c0 + 0.45 * (c1 - c0)), max(2, int(0.04 * (c1 - c0)))
     row, height = int(r0 + 0.75 * (r1 - r0)), max(2, int(0.02 * (r1 - r0)))
@@ -256,6 +296,23 @@ def evaluate_order(
     A sequence with a ``silhouette_period_frames`` is scored against it and, in a second
     entry named ``<name>@gait``, against its gait period. ``options`` go to
     :func:`evaluate_sequence` (``n_points``, ``metric``).
+        Parameters
+    ----------
+    folders : sequence of path-like
+        Sequence folders, each with ``cycle.json`` and masks.
+    draws : int, keyword-only
+        Random draws per sequence.
+    seed : int, keyword-only
+        Seeds the draws.
+    progress : callable, keyword-only
+        Called with a line of text per sequence.
+    **options
+        Keyword-only options of :func:`evaluate_sequence`.
+
+    Returns
+    -------
+    dict
+        ``protocol``, ``sequences`` and the ``mean`` score of each method (JSON-ready).
     """
     seqs = []
     for f in folders:
@@ -283,7 +340,17 @@ def evaluate_order(
 
 
 def format_table(report: dict) -> str:
-    """A terminal table: mean score per sequence and method, then coverage and auto rows."""
+    """A terminal table: mean score per sequence and method, then coverage and auto rows.
+
+    Parameters
+    ----------
+    report : dict
+        As :func:`evaluate_order` returns it.
+
+    Returns
+    -------
+    str
+    """
     cols = list(METHODS)
     width = max(14, *(len(s["name"]) for s in report["sequences"])) + 2
     head = "sequence".ljust(width) + "".join(c.rjust(14) for c in cols)
