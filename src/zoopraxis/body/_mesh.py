@@ -121,11 +121,12 @@ def is_consistently_oriented(faces: np.ndarray) -> bool:
     Parameters
     ----------
     faces : (F, 3) int
-        Vertex indices of each triangle.
+        As for :func:`is_watertight`.
 
     Returns
     -------
     bool
+        False also where a directed edge occurs twice (two faces wound against each other).
     """
     e = _edges(faces)
     directed, counts = np.unique(e, axis=0, return_counts=True)

@@ -239,19 +239,11 @@ def exact_path(
 
     Parameters
     ----------
-    distances : (n, n) array
-        Snapshot distances.
-    a, b : int
-        The extremal nodes.
-    closed : bool, keyword-only
-        Search loops (full cycle) instead of open paths (half cycle).
+    distances, a, b, closed, lambda1, lambda2, scale
+        As for :func:`anneal_path`.
     nodes : array of int, keyword-only
         Nodes the path may use (the inliers); default all; at most
         :data:`EXACT_MAX_NODES` with ``a`` and ``b``.
-    lambda1, lambda2 : float, keyword-only
-        Weights of uniformity and distinction in Eq. 5.
-    scale : float, keyword-only
-        Normalisation of the distances; default the largest distance among the nodes.
 
     Returns
     -------

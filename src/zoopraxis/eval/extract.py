@@ -208,7 +208,7 @@ def evaluate_extract(
     Returns
     -------
     dict
-        ``protocol`` and per-sequence ``sequences`` (JSON-ready).
+        The ``protocol`` and, per sequence, each method's clicks and IoU (JSON-ready).
     """
     report = {"protocol": {"step": step, "max_strokes": max_strokes, "pad": 0.1, "target": TARGET_IOU,
                            "methods": list(methods)},

@@ -29,7 +29,7 @@ def model_suffix(path: str | os.PathLike) -> str:
     Parameters
     ----------
     path : str or path-like
-        A file name.
+        A file name such as ``horse.glb`` (the suffix in any case).
 
     Returns
     -------
@@ -79,12 +79,12 @@ def write_model(path: str | os.PathLike, mesh: Mesh) -> Path:
     path : str or path-like
         The file; its suffix picks the format.
     mesh : Mesh
-        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+        The model, as for :func:`encode_model`.
 
     Returns
     -------
     Path
-        ``path``.
+        ``path``, holding the model.
 
     Raises
     ------

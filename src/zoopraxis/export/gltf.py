@@ -137,7 +137,7 @@ def encode_gltf(mesh: Mesh) -> bytes:
     Parameters
     ----------
     mesh : Mesh
-        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+        The model, as for :func:`encode_glb`.
 
     Returns
     -------

@@ -29,7 +29,7 @@ def encode_obj(mesh: Mesh) -> bytes:
     Parameters
     ----------
     mesh : Mesh
-        Metres, right-handed, Y up (:func:`zoopraxis.body.body_mesh`).
+        The model (metres, Y up, as OBJ has no unit of its own).
 
     Returns
     -------

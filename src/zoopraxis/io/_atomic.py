@@ -94,7 +94,7 @@ def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:
     Returns
     -------
     Path
-        ``path``.
+        ``path``, now holding the JSON.
 
     Raises
     ------

@@ -347,6 +347,7 @@ def parse_project(doc, root: Path) -> Project:
     Returns
     -------
     Project
+        Rooted at ``root``.
 
     Raises
     ------

@@ -225,10 +225,8 @@ def resample_open(xy: np.ndarray, n_points: int) -> np.ndarray:
 
     Parameters
     ----------
-    xy : (M, 2) float64
-        ``(x, y)`` pixel vertices of the polyline.
-    n_points : int
-        Points wanted, >= 2.
+    xy, n_points
+        As for :func:`resample_closed` (the vertices of a polyline; ``n_points >= 2``).
 
     Returns
     -------
