@@ -132,7 +132,9 @@ def test_cli_eval_bullseye(cli_run) -> None:
 
 
 def test_the_api_gives_what_the_command_line_wrote(slice_root, report) -> None:
-    lines: list[str] = []
-    rep = evaluate_bullseye(slice_root, classes=3, progress=lines.append)
-    assert lines and all(isinstance(s, str) for s in lines)
+    lines: list[tuple] = []
+    rep = evaluate_bullseye(slice_root, classes=3, progress=lambda done, total, message: lines.append((done, total, message)))
+    assert lines and all(isinstance(m, str) and m for _, _, m in lines)
+    steps = [done for done, _, _ in lines]
+    assert steps == sorted(steps) and lines[-1][0] == lines[-1][1]  # counts up to the total
     assert rep["scores"] == report["scores"] and rep["per_class"] == report["per_class"]

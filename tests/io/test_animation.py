@@ -241,7 +241,7 @@ def test_bad_input_raises_before_writing(tmp_path, name, frames, options, messag
 
 @pytest.mark.parametrize("name", ["a.gif", "a.mp4", "frames"])
 def test_failure_midway_leaves_nothing(tmp_path, name):
-    def progress(done, total):
+    def progress(done, total, message):
         if done == 3:
             raise RuntimeError("stopped by the user")
 
@@ -254,7 +254,7 @@ def test_failure_keeps_the_old_file(tmp_path):
     path = write_animation(CLIP[:4], tmp_path / "a.mp4", fps=FPS)
     old = path.read_bytes()
 
-    def progress(done, total):
+    def progress(done, total, message):
         if done == 2:
             raise RuntimeError("stopped")
 

@@ -75,14 +75,15 @@ def _parse_head(head: str) -> str | tuple[float, float]:
 
 @contextmanager
 def _progress(label: str):
-    """A progress bar on stderr, as a ``progress(done, total)`` callback.
+    """A progress bar on stderr, as a ``progress(done, total, message)`` callback
+    (:mod:`zoopraxis.progress`; the bar shows the counts).
 
     The bar (and its label) appears with the first report, so that a stage refusing its
     input before any work says only its one-line error.
     """
     state: dict = {"bar": None, "shown": 0}
 
-    def progress(done: int, total: int) -> None:
+    def progress(done: int, total: int, message: str = "") -> None:
         if state["bar"] is None:
             state["bar"] = typer.progressbar(length=100, label=label, file=sys.stderr).__enter__()
         now = int(100 * done / max(total, 1))

@@ -10,6 +10,11 @@ import typer
 from zoopraxis.cli._app import _sequences, _write_report, eval_app
 
 
+def _say(done: int, total: int, message: str) -> None:
+    """Progress of an evaluation: its message on stderr, so stdout holds the report alone."""
+    typer.echo(message, err=True)
+
+
 @eval_app.command("order")
 def eval_order(
     dirs: list[Path] = typer.Argument(..., help="Sequence folders with masks/ and cycle.json."),
@@ -35,7 +40,7 @@ def eval_order(
 
             raise ConfigError(f"--frames: expected FIRST-LAST frame numbers, FIRST <= LAST, got {frames!r}")
         options["ranges"] = [(int(first), int(last))]
-    report = evaluate_order(dirs, draws=draws, seed=seed, progress=lambda s: typer.echo(s, err=True), **options)
+    report = evaluate_order(dirs, draws=draws, seed=seed, progress=_say, **options)
     typer.echo(format_table(report))
     _write_report(json_out, report)
 
@@ -55,7 +60,7 @@ def eval_extract(
 
     dirs = _sequences(dirs, "frames")
     report = evaluate_extract(dirs, step=step, max_strokes=strokes,
-                              progress=lambda s: typer.echo(s, err=True))
+                              progress=_say)
     typer.echo(format_extract(report))
     _write_report(json_out, report)
 
@@ -73,7 +78,7 @@ def eval_interp(
     from zoopraxis.eval.interp import evaluate_interp, format_interp
 
     dirs = _sequences(dirs, "frames")
-    report = evaluate_interp(dirs, step=step, progress=lambda s: typer.echo(s, err=True))
+    report = evaluate_interp(dirs, step=step, progress=_say)
     typer.echo(format_interp(report))
     _write_report(json_out, report)
 
@@ -92,6 +97,6 @@ def eval_bullseye(
     from zoopraxis.eval.bullseye import evaluate_bullseye, format_bullseye
 
     report = evaluate_bullseye(root, classes=classes or None, one_to_one_queries=one_to_one,
-                               progress=lambda s: typer.echo(s, err=True))
+                               progress=_say)
     typer.echo(format_bullseye(report))
     _write_report(json_out, report)

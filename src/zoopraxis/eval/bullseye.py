@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io import read_mask
+from zoopraxis.progress import Progress, notify
 from zoopraxis.shape import (
     DEFAULT_TRIM,
     Descriptor,
@@ -126,7 +127,7 @@ def evaluate_bullseye(
     *,
     classes: int | None = None,
     one_to_one_queries: int = 0,
-    progress: Callable[[str], None] | None = None,
+    progress: Progress | None = None,
 ) -> dict:
     """Bullseye retrieval score of the Eq. 1 shape distance on MPEG-7 CE-Shape-1 part B.
 
@@ -146,7 +147,8 @@ def evaluate_bullseye(
         angles) for this many queries spread evenly over the shapes (every ``n / K``-th),
         and score them the same way. About 1 s per query per 260 shapes.
     progress : callable, optional, keyword-only
-        Called with short progress lines.
+        ``progress(done, total, message)`` (:mod:`zoopraxis.progress`) after the read, each
+        variant and each query.
 
     Returns
     -------
@@ -175,7 +177,6 @@ def evaluate_bullseye(
     X. Xu, L. Wan, X. Liu, T.-T. Wong, L. Wang, C.-S. Leung, "Animating animal motion from
     still", ACM TOG 27(5) (SIGGRAPH Asia 2008), Eq. 1.
     """
-    say = progress if progress is not None else (lambda _s: None)
     root = Path(root)
     items = _list_shapes(root)
     names = sorted({c for c, _, _ in items})
@@ -190,6 +191,10 @@ def evaluate_bullseye(
     labels = np.array([names.index(c) for c, _, _ in items], dtype=np.intp)
     sizes = np.bincount(labels)
     seconds: dict[str, float] = {}
+    total = 1 + 2 * len(VARIANTS) + one_to_one_queries  # steps: the read, each variant, each query
+
+    def say(done: int, message: str) -> None:
+        notify(progress, done, total, message)
 
     t0 = time.perf_counter()
     shapes = []
@@ -209,7 +214,7 @@ def evaluate_bullseye(
         dropped += contour.dropped_area
         shapes.append(build_shape(contour))
     seconds["read"] = time.perf_counter() - t0
-    say(f"read {n} shapes of {len(names)} classes in {seconds['read']:.1f} s")
+    say(1, f"read {n} shapes of {len(names)} classes in {seconds['read']:.1f} s")
 
     descs: dict[bool, list[Descriptor]] = {}
     t0 = time.perf_counter()
@@ -221,14 +226,14 @@ def evaluate_bullseye(
     per_class: dict[str, float] = {}
     runs = [(name + ("_rotation_invariant" if rot else ""), metric, trim, rot)
             for name, metric, trim in VARIANTS for rot in (False, True)]
-    for key, metric, trim, rot in runs:
+    for step, (key, metric, trim, rot) in enumerate(runs, start=2):
         dlist = descs[rot]
         t0 = time.perf_counter()
         dist = distance_matrix(dlist, dtype=np.float32, metric=metric, trim=trim)
         seconds[key] = time.perf_counter() - t0
         hits = bullseye_hits(dist, labels)
         scores[key] = _score(hits, labels, sizes)
-        say(f"{key}: {scores[key]:.2%} ({n}x{n} distances in {seconds[key]:.1f} s)")
+        say(step, f"{key}: {scores[key]:.2%} ({n}x{n} distances in {seconds[key]:.1f} s)")
         if key == runs[0][0]:
             per_class = {
                 c: float(hits[labels == i].sum() / sizes[i] ** 2) for i, c in enumerate(names)
@@ -244,13 +249,13 @@ def evaluate_bullseye(
             cost[i] = [correspondences(base[q], b).mean_cost for b in base]
             if (i + 1) % 10 == 0 or i + 1 == k:
                 el = time.perf_counter() - t0
-                say(f"one-to-one: {i + 1}/{k} queries, {el / (i + 1):.1f} s per query")
+                say(1 + len(runs) + i + 1, f"one-to-one: {i + 1}/{k} queries, {el / (i + 1):.1f} s per query")
         seconds["one_to_one_chi2"] = time.perf_counter() - t0
         seconds["one_to_one_chi2_per_query"] = seconds["one_to_one_chi2"] / k
         hits = bullseye_hits(cost, labels, queries)
         scores["one_to_one_chi2"] = _score(hits, labels[queries], sizes)
         scores["one_to_one_queries"] = int(k)
-        say(f"one_to_one_chi2: {scores['one_to_one_chi2']:.2%} on {k} queries")
+        say(total, f"one_to_one_chi2: {scores['one_to_one_chi2']:.2%} on {k} queries")
 
     return {
         "shapes": n,

@@ -25,6 +25,7 @@ from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.eval.metrics import mask_iou
 from zoopraxis.extract import extract
 from zoopraxis.io import largest_piece, mask_box, read_mask, read_picture, to_uint8
+from zoopraxis.progress import Progress, notify
 
 TARGET_IOU = 0.85
 
@@ -187,7 +188,7 @@ def evaluate_extract(
     step: int = 10,
     max_strokes: int = 10,
     methods: Sequence[str] = ("ours", "grabcut"),
-    progress: Callable[[str], None] | None = None,
+    progress: Progress | None = None,
 ) -> dict:
     """Run the protocol on every ``step``-th frame of each sequence folder (``frames/*.jpg``
     with ``masks/*.png``).
@@ -203,7 +204,7 @@ def evaluate_extract(
     methods : sequence of {"ours", "grabcut"}, keyword-only
         Methods to score.
     progress : callable, keyword-only
-        Called with a line of text per sequence.
+        ``progress(done, total, message)`` (:mod:`zoopraxis.progress`) after each sequence.
 
     Returns
     -------
@@ -234,9 +235,8 @@ def evaluate_extract(
                 "seconds": float(np.mean([r["seconds"] for r in rows])),
             }
         report["sequences"].append(seq)
-        if progress:
-            progress(f"{folder.name}: {len(seq['frames'])} frames, " + ", ".join(
-                f"{m} {seq['summary'][m]['iou'][0]:.3f}" for m in methods))
+        notify(progress, len(report["sequences"]), len(folders), f"{folder.name}: {len(seq['frames'])} frames, "
+               + ", ".join(f"{m} {seq['summary'][m]['iou'][0]:.3f}" for m in methods))
     report["mean"] = mean_summary(report, [s["name"] for s in report["sequences"]])
     return report
 

@@ -13,7 +13,7 @@ Conventions: masks ``bool`` ``[row, col]``.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +22,7 @@ from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.eval.metrics import mask_iou
 from zoopraxis.io import read_mask, read_picture, to_uint8
 from zoopraxis.warp import cross_dissolve, morph
+from zoopraxis.progress import Progress, notify
 
 METHODS = ("ours", "nearest", "dissolve")
 
@@ -36,7 +37,7 @@ def _rgba(frame: Path, mask: np.ndarray) -> np.ndarray:
 
 
 def evaluate_interp(folders: Sequence[str | Path], *, ks: Sequence[int] = (1, 2, 3), step: int = 10,
-                    progress: Callable[[str], None] | None = None) -> dict:
+                    progress: Progress | None = None) -> dict:
     """Run the protocol on every ``step``-th frame ``t`` of each sequence folder
     (``frames/*.jpg`` with ``masks/*.png``) for which ``t - k`` and ``t + k`` exist.
 
@@ -49,7 +50,7 @@ def evaluate_interp(folders: Sequence[str | Path], *, ks: Sequence[int] = (1, 2,
     step : int, keyword-only
         Every ``step``-th frame is a ``t``.
     progress : callable, keyword-only
-        Called with a line of text per sequence.
+        ``progress(done, total, message)`` (:mod:`zoopraxis.progress`) after each sequence.
 
     Returns
     -------
@@ -90,8 +91,8 @@ def evaluate_interp(folders: Sequence[str | Path], *, ks: Sequence[int] = (1, 2,
         seq["mean"] = {k: {m: float(np.mean(v)) if v else None for m, v in s.items()}
                        for k, s in seq["scores"].items()}
         report["sequences"].append(seq)
-        if progress:
-            progress(f"{folder.name}: " + ", ".join(f"k={k} ours{_cell(seq['mean'][str(k)]['ours'])}" for k in ks))
+        notify(progress, len(report["sequences"]), len(folders),
+               f"{folder.name}: " + ", ".join(f"k={k} ours{_cell(seq['mean'][str(k)]['ours'])}" for k in ks))
     report["mean"] = {}
     for k in ks:
         report["mean"][str(k)] = {}

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 import cv2
@@ -45,6 +45,7 @@ from zoopraxis.eval.metrics import (
 )
 from zoopraxis.io import list_mask_files, mask_box, read_mask
 from zoopraxis.shape import DEFAULT_METRIC, describe_masks, distance_matrix
+from zoopraxis.progress import Progress, notify
 
 METHODS = ("ours", "ours-eq5", "ours-auto", "spectral", "spectral-bbox", "shortest", "tour", "random")
 MIN_RETURNED = 6
@@ -288,7 +289,7 @@ def evaluate_order(
     *,
     draws: int = 200,
     seed: int = 0,
-    progress: Callable[[str], None] | None = None,
+    progress: Progress | None = None,
     **options,
 ) -> dict:
     """:func:`evaluate_sequence` on every folder, plus each method's mean over the usable ones.
@@ -305,7 +306,7 @@ def evaluate_order(
     seed : int, keyword-only
         Seeds the draws.
     progress : callable, keyword-only
-        Called with a line of text per sequence.
+        ``progress(done, total, message)`` (:mod:`zoopraxis.progress`) after each sequence.
     **options
         Keyword-only options of :func:`evaluate_sequence`.
 
@@ -315,13 +316,12 @@ def evaluate_order(
         ``protocol``, ``sequences`` and the ``mean`` score of each method (JSON-ready).
     """
     seqs = []
-    for f in folders:
-        f = Path(f)
+    for done, f in enumerate(map(Path, folders), start=1):
         r = evaluate_sequence(f, draws=draws, seed=seed, **options)
         seqs.append(r)
-        if progress:
-            progress(f"{r['name']}: " + (f"skipped ({r['skipped']})" if "skipped" in r else
-                                          f"{len(r['draws'])} draws, ours {r['summary']['ours']['score']:.3f}"))
+        notify(progress, done, len(folders), f"{r['name']}: " + (
+            f"skipped ({r['skipped']})" if "skipped" in r else
+            f"{len(r['draws'])} draws, ours {r['summary']['ours']['score']:.3f}"))
         if "skipped" not in r and r["period_key"] == "silhouette_period_frames":
             g = evaluate_sequence(f, draws=draws, seed=seed, period_key="period_frames", **options)
             g["name"] = f"{r['name']}@gait"

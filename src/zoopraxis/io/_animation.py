@@ -52,7 +52,7 @@ import logging
 import math
 import os
 import re
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from fractions import Fraction
 from io import BytesIO
 from numbers import Real
@@ -63,6 +63,7 @@ import numpy as np
 from PIL import Image, features
 
 from zoopraxis.errors import ConfigError
+from zoopraxis.progress import Progress
 from zoopraxis.io._atomic import (
     atomic_folder,
     atomic_output,
@@ -267,7 +268,7 @@ def encode_gif(
     loop: bool = True,
     background: tuple[int, int, int] = (255, 255, 255),
     dither: bool = False,
-    progress: Callable[[int, int], None] | None = None,
+    progress: Progress | None = None,
 ) -> bytes:
     """Encode checked frames as an animated GIF with one global palette (see module notes)."""
     n = len(frames)
@@ -292,7 +293,7 @@ def encode_gif(
         im.putpalette(palette_bytes)
         images.append(im)
         if progress is not None:
-            progress(i + 1, n)
+            progress(i + 1, n, f"frame {i + 1}")
     options: dict[str, Any] = {
         "save_all": True,
         "append_images": images[1:],
@@ -440,7 +441,7 @@ def _write_mp4(
     fps: float,
     background: tuple[int, int, int],
     crf: int,
-    progress: Callable[[int, int], None] | None,
+    progress: Progress | None,
 ) -> None:
     try:
         import imageio.v2 as imageio
@@ -474,7 +475,7 @@ def _write_mp4(
             for i, frame in enumerate(frames):
                 writer.append_data(_even(_flatten(frame, background)))
                 if progress is not None:
-                    progress(i + 1, n)
+                    progress(i + 1, n, f"frame {i + 1}")
         finally:
             writer.close()
 
@@ -494,7 +495,7 @@ def write_animation(
     crf: int = 18,
     dither: bool = False,
     columns: int | None = None,
-    progress: Callable[[int, int], None] | None = None,
+    progress: Progress | None = None,
 ) -> Path:
     """Write a clip as GIF, MP4, animated WebP, APNG, a PNG sequence or a sprite sheet.
 
@@ -524,8 +525,8 @@ def write_animation(
         GIF only: Floyd-Steinberg dithering against the global palette.
     columns : int, optional
         Sheet only: frames per row (default: about square).
-    progress : callable(done, total), optional
-        Called after each frame is encoded.
+    progress : callable, optional
+        ``progress(done, total, message)`` after each frame is encoded (:mod:`zoopraxis.progress`).
 
     Returns
     -------
@@ -577,7 +578,7 @@ def write_animation(
             for i, frame in enumerate(frames):
                 (tmp / f"frame-{i:05d}.png").write_bytes(encode_png(frame))
                 if progress is not None:
-                    progress(i + 1, n)
+                    progress(i + 1, n, f"frame {i + 1}")
             (tmp / SEQUENCE_SIDECAR).write_bytes(encode_json({
                 "fps": fps, "frame_count": n, "frame_size": [w, h], "loop": bool(loop),
                 "pattern": "frame-%05d.png",

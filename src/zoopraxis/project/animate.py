@@ -52,7 +52,7 @@ def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp
     config : RenderConfig or None, keyword-only
         Overrides of the project's ``animation``.
     progress : callable or None, keyword-only
-        ``progress(done, total)`` after each rendered frame.
+        ``progress(done, total, message)`` after each rendered frame (:mod:`zoopraxis.progress`).
 
     Raises
     ------

@@ -23,6 +23,7 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io import Animation, RefinedFile, read_animation, read_motion, read_picture, write_animation
+from zoopraxis.progress import notify
 from zoopraxis.project.folder import ProjectFolder
 from zoopraxis.refine import apply_affine
 from zoopraxis.render import AnchorTrack, Individual, PoseLibrary, Trajectory, inpaint, render_frame
@@ -463,7 +464,7 @@ def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4
     out : path-like or None, keyword-only
         The folder written (None: the project's ``out/``).
     progress : callable or None, keyword-only
-        Called as ``progress(done, total)`` after each frame is rendered.
+        ``progress(done, total, message)`` after each frame is rendered (:mod:`zoopraxis.progress`).
     sizes : dict, optional, keyword-only
         A format's own ``(width, height)`` (e.g. a smaller GIF beside a full-size MP4); the
         frames are rendered once.
@@ -493,8 +494,7 @@ def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4
         if config.size is not None:
             frame = cv2.resize(frame, config.size, interpolation=cv2.INTER_AREA)
         frames.append(frame)
-        if progress is not None:
-            progress(k + 1, n)
+        notify(progress, k + 1, n, f"frame {k + 1}")
     folder = Path(out) if out is not None else scene.root / "out"
     written = []
     for fmt in formats:
