@@ -57,32 +57,14 @@ def model3d(
     Example: zoopraxis model3d goat.jpg --background empty.jpg --points 30 --out goat.glb --preview goat.png
     """
     _about(image)
-    from zoopraxis.body import articulate, skeleton, subtract_background
-    from zoopraxis.body._mesh import body_mesh
-    from zoopraxis.errors import ConfigError
-    from zoopraxis.export import model_suffix, write_model
-    from zoopraxis.io import check_mask, read_mask, read_picture
+    from zoopraxis.project.model3d import model_from_picture
 
-    model_suffix(out)
-    if (background is None) == (mask is None):
-        raise ConfigError("model3d: give either --background BG or --mask MASK (one of them)")
-    where = _parse_head(head)
-    picture = read_picture(image)
-    if background is not None:
-        bg = read_picture(background)
-        silhouette = subtract_background(picture.rgb, bg.rgb, name=str(image)).mask
-    else:
-        silhouette = check_mask(read_mask(mask), picture.shape, name=f"--mask: {mask}", picture=str(image))
-    find = articulate if parts else skeleton
-    body = find(silhouette, n_points=points, head=where, axis=axis, name=str(mask or image))
-    mesh = body_mesh(body, eccentricity=eccentricity, n_ring_points=rings, scale=scale, name=image.stem)
-    write_model(out, mesh)
+    made = model_from_picture(image, out, background=background, mask=mask, n_points=points,
+                              eccentricity=eccentricity, n_ring_points=rings, parts=parts, head=_parse_head(head),
+                              axis=axis, scale=scale, preview=preview)
+    mesh = made.mesh
     size = mesh.bounds[1] - mesh.bounds[0]
     typer.echo(f"wrote: {out} ({len(mesh.parts)} part(s): {', '.join(mesh.parts)}; {len(mesh.vertices)} vertices, "
                f"{len(mesh.faces)} triangles; {size[0]:.2f} x {size[1]:.2f} x {size[2]:.2f} m)")
     if preview is not None:
-        from zoopraxis.io import atomic_write_bytes
-        from zoopraxis.viz import model_preview
-
-        atomic_write_bytes(preview, model_preview(mesh))
         typer.echo(f"wrote: {preview}")

@@ -12,6 +12,8 @@ Each module serves one command of ``zoopraxis`` over a project folder (``project
 - :mod:`~zoopraxis.project.render`: ``zoopraxis render``;
 - :mod:`~zoopraxis.project.animate`: ``zoopraxis animate`` (every stage that is out of date,
   then the render);
+- :mod:`~zoopraxis.project.model3d`: ``zoopraxis model3d`` (a 3D model from one picture,
+  Panagiotakis and Tziritas section 2.2);
 - :mod:`~zoopraxis.project.demo`: ``zoopraxis demo`` (the pipeline on the sample inside the
   package);
 - beside them, :mod:`~zoopraxis.project.folder` (:class:`ProjectFolder`: the folder opened
