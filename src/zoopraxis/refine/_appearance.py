@@ -18,7 +18,7 @@ from collections.abc import Sequence
 import cv2
 import numpy as np
 
-from zoopraxis.warp import ThinPlateSpline, dense_map, frame_anchors, premultiply, remap, unpremultiply
+from zoopraxis.warp import spline_maps, warp_picture
 
 
 def region_mask(shape: tuple[int, int], polygons: Sequence[np.ndarray]) -> np.ndarray:
@@ -54,13 +54,9 @@ def transfer(reference: np.ndarray, target: np.ndarray, region: np.ndarray, ref_
     weight : (H, W) float32
         The blend weight used (the warped, feathered region inside both silhouettes).
     """
-    shape = target.shape[:2]
-    anchors = frame_anchors(shape)
-    backward = ThinPlateSpline.fit(np.vstack([target_points, anchors]), np.vstack([ref_points, anchors]),
-                                   smoothing=smoothing)
-    xy = dense_map(backward, shape, step=step, check=False).xy
-    warped = unpremultiply(remap(premultiply(reference), xy))
-    weight = remap(np.ascontiguousarray(region, dtype=np.float32), xy)
+    (xy,) = spline_maps(target_points, [ref_points], target.shape[:2], smoothing=smoothing, step=step)
+    warped = warp_picture(reference, xy)
+    weight = warp_picture(np.asarray(region, dtype=np.float32), xy)
     if feather > 0:
         weight = cv2.GaussianBlur(weight * (weight > 0.5), (0, 0), feather) if weight.any() else weight
     weight *= (warped[..., 3] > 127) & (target[..., 3] > 0)

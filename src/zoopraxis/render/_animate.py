@@ -33,7 +33,7 @@ from zoopraxis.io import mask_box
 from zoopraxis.refine import Refined, apply_affine
 from zoopraxis.render._anchor import AnchorTrack
 from zoopraxis.render._trajectory import Trajectory
-from zoopraxis.warp import Morph, ThinPlateSpline, frame_anchors, grid_map, premultiply, remap
+from zoopraxis.warp import Morph, premultiply, spline_maps, warp_picture
 
 
 COATS = ("morph", "own")
@@ -87,11 +87,7 @@ class PoseLibrary:
                 raise ConfigError(f"pose library: no refined snapshot {sid!r}")
         if t <= 1e-6 or a == b or t >= 1 - 1e-6:
             sid = a if t < 0.5 or a == b else b
-            if not premultiplied:
-                return self.pictures[sid]
-            if sid not in self._premultiplied:
-                self._premultiplied[sid] = premultiply(self.pictures[sid])
-            return self._premultiplied[sid]
+            return self._premul(sid) if premultiplied else self.pictures[sid]
         key = (a, b)
         if key not in self._morphs:
             self._morphs[key] = Morph(self.pictures[a], self.pictures[b], pairs=(self.points[a], self.points[b]),
@@ -114,11 +110,8 @@ class PoseLibrary:
         target = (1 - t) * self.points[a] + t * self.points[b]
         if own == a and t <= 1e-6:
             return self._premul(own)
-        anchors = frame_anchors(self.shape)
-        warp = ThinPlateSpline.fit(np.vstack([target, anchors]), np.vstack([self.points[own], anchors]),
-                                   smoothing=self.smoothing)
-        (xy,), _ = grid_map(warp, self.shape, step=self.step, check=False)
-        return remap(self._premul(own), xy)
+        (xy,) = spline_maps(target, [self.points[own]], self.shape, smoothing=self.smoothing, step=self.step)
+        return warp_picture(self._premul(own), xy, premultiplied=True)
 
 
 @dataclass(frozen=True)

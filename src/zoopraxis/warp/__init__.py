@@ -14,10 +14,12 @@ from zoopraxis.warp._grid import (
     unpremultiply,
     upsample,
     warp_image,
+    warp_picture,
 )
-from zoopraxis.warp._morph import Morph, cross_dissolve, frame_anchors, morph, outline_pairs
+from zoopraxis.warp._morph import Morph, cross_dissolve, morph, outline_pairs
+from zoopraxis.warp._point_warp import frame_anchors, spline_maps
 from zoopraxis.warp._tps import ThinPlateSpline, tps_kernel
 
 __all__ = ["DenseMap", "Morph", "ThinPlateSpline", "cross_dissolve", "dense_map", "frame_anchors", "grid_map",
-           "grid_nodes", "morph", "outline_pairs", "premultiply", "remap", "tps_kernel", "unpremultiply",
-           "upsample", "warp_image"]
+           "grid_nodes", "morph", "outline_pairs", "premultiply", "remap", "spline_maps", "tps_kernel",
+           "unpremultiply", "upsample", "warp_image", "warp_picture"]

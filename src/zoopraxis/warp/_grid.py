@@ -164,26 +164,57 @@ def remap(image: np.ndarray, xy: np.ndarray) -> np.ndarray:
                      borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
 
+def warp_picture(picture: np.ndarray, xy: np.ndarray, *, premultiplied: bool = False) -> np.ndarray:
+    """Resample ``picture`` by a backward map: output pixel ``[row, col]`` takes the input at
+    ``xy[row, col] = (x, y)``, bilinearly; outside the input is transparent black.
+
+    Parameters
+    ----------
+    picture : (H, W), (H, W, C) uint8 or float array
+        An ``(H, W, 4)`` picture is RGBA: its colour is premultiplied by alpha before
+        resampling and divided by it after (:func:`premultiply`, :func:`unpremultiply`), so
+        edges get no dark fringe.
+    xy : (H', W', 2) float array
+        The backward map (:func:`grid_map`, :attr:`DenseMap.xy`): ``(x, y)`` pixels of
+        ``picture`` for every output pixel; the output is ``H' x W'``.
+    premultiplied : bool, keyword-only
+        ``picture`` is already float32 RGBA in premultiplied colour (kept so, for blending
+        or compositing): it is resampled as it is and returned premultiplied.
+
+    Returns
+    -------
+    ndarray
+        The warped picture, same dtype and channels (``uint8`` is rounded and saturated;
+        float32 in premultiplied colour with ``premultiplied``).
+
+    Conventions: maps are ``(x, y)`` float pixels, origin at the centre of the top-left
+    pixel; pictures and maps are indexed ``[row, col]``.
+    """
+    if premultiplied:
+        return remap(picture, xy)
+    img = np.asarray(picture)
+    rgba = img.ndim == 3 and img.shape[2] == 4
+    out = remap(premultiply(img) if rgba else img.astype(np.float32), xy)
+    if out.ndim == 2 and img.ndim == 3:
+        out = out[..., None]
+    if rgba:
+        return unpremultiply(out, img.dtype if img.dtype == np.uint8 else np.float32).astype(img.dtype, copy=False)
+    if img.dtype == np.uint8:
+        return np.clip(np.round(out), 0, 255).astype(np.uint8)
+    return out.astype(img.dtype, copy=False)
+
+
 def warp_image(image: np.ndarray, backward: PointMap, *, out_shape: tuple[int, int] | None = None,
                step: int = 8, check: bool = True) -> tuple[np.ndarray, DenseMap]:
     """Warp ``image`` by a backward map: output pixel ``(x, y)`` takes the input at
     ``backward((x, y))``, bilinearly; outside the input is transparent black.
 
-    An ``(H, W, 4)`` image is RGBA: colours are premultiplied by alpha before resampling and
-    divided after, so edges get no dark fringe. Returns the warped image (same dtype; uint8
-    is rounded) and the :class:`DenseMap` used (with its measured deviation, NaN without
-    ``check``).
+    The map is evaluated by :func:`dense_map` (every ``step`` pixels, bilinear in between)
+    and applied by :func:`warp_picture` (an RGBA image is resampled in premultiplied
+    colour). Returns the warped image (same dtype; uint8 is rounded) and the
+    :class:`DenseMap` used (with its measured deviation, NaN without ``check``).
     """
     img = np.asarray(image)
     out_shape = img.shape[:2] if out_shape is None else tuple(int(v) for v in out_shape)
     dmap = dense_map(backward, out_shape, step=step, check=check)
-    rgba = img.ndim == 3 and img.shape[2] == 4
-    src = premultiply(img) if rgba else img.astype(np.float32)
-    out = remap(src, dmap.xy)
-    if out.ndim == 2 and img.ndim == 3:
-        out = out[..., None]
-    if rgba:
-        return unpremultiply(out, img.dtype if img.dtype == np.uint8 else np.float32).astype(img.dtype, copy=False), dmap
-    if img.dtype == np.uint8:
-        return np.clip(np.round(out), 0, 255).astype(np.uint8), dmap
-    return out.astype(img.dtype, copy=False), dmap
+    return warp_picture(img, dmap.xy), dmap

@@ -24,15 +24,8 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.shape import build_shape, correspondences, describe, mask_contour
-from zoopraxis.warp._grid import grid_map, premultiply, remap, unpremultiply
-from zoopraxis.warp._tps import ThinPlateSpline
-
-
-def frame_anchors(shape: tuple[int, int]) -> np.ndarray:
-    """The 4 corners and 4 edge midpoints of a ``(rows, cols)`` picture, ``(x, y)``."""
-    h, w = shape
-    xs, ys = (0.0, (w - 1) / 2, w - 1.0), (0.0, (h - 1) / 2, h - 1.0)
-    return np.array([(x, y) for y in ys for x in xs if not (x == xs[1] and y == ys[1])])
+from zoopraxis.warp._grid import premultiply, unpremultiply, warp_picture
+from zoopraxis.warp._point_warp import spline_maps
 
 
 def outline_pairs(src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, method: str = "ordered",
@@ -53,8 +46,9 @@ class Morph:
     ``t`` in (0, 1).
 
     The outline pairs, the frame anchors and both pictures in premultiplied colour are kept,
-    so an in-between costs one thin-plate-spline fit with both backward maps side by side,
-    one grid evaluation, two ``cv2.remap`` calls and the blend.
+    so an in-between costs one thin-plate-spline fit with both backward maps side by side
+    and one grid evaluation (:func:`zoopraxis.warp.spline_maps`), two resamplings
+    (:func:`zoopraxis.warp.warp_picture`) and the blend.
 
     Parameters
     ----------
@@ -110,9 +104,6 @@ class Morph:
         self.smoothing = float(smoothing)
         self.step = int(step)
         self.dtype = src.dtype
-        anchors = frame_anchors(self.shape)
-        self._anchors = anchors
-        self._sources = np.hstack([np.vstack([self.pairs[0], anchors]), np.vstack([self.pairs[1], anchors])])
         self._a, self._b = premultiply(src), premultiply(dst)
 
     def at(self, t: float, *, premultiplied: bool = False) -> np.ndarray:
@@ -129,11 +120,10 @@ class Morph:
         if not 0 < t < 1:
             raise ConfigError(f"morph: every t must lie in (0, 1), got {t}")
         pa, pb = self.pairs
-        target = np.vstack([(1 - t) * pa + t * pb, self._anchors])
-        both = ThinPlateSpline.fit(target, self._sources, smoothing=self.smoothing)
-        (map_a, map_b), _ = grid_map(both, self.shape, step=self.step, check=False)
-        wa = remap(self._a, map_a)
-        wb = remap(self._b, map_b)
+        map_a, map_b = spline_maps((1 - t) * pa + t * pb, (pa, pb), self.shape, smoothing=self.smoothing,
+                                   step=self.step)
+        wa = warp_picture(self._a, map_a, premultiplied=True)
+        wb = warp_picture(self._b, map_b, premultiplied=True)
         w = t
         if self.dissolve < 1:
             w = float(np.clip((t - 0.5) / self.dissolve + 0.5, 0.0, 1.0))
