@@ -21,6 +21,8 @@ import cv2
 import maxflow
 import numpy as np
 
+from zoopraxis.extract._kmeans import kmeans_labels
+
 #: A cost that no cut pays: hard labels.
 HARD = 1e9
 #: Neighbour offsets ``(d_row, d_col)`` of the 8-connected grid, each pair once.
@@ -30,7 +32,7 @@ OFFSETS = ((0, 1), (1, 0), (1, 1), (1, -1))
 class ColourModel:
     """A Gaussian mixture of colours with full covariances, fitted by hard EM as in GrabCut.
 
-    Built with :meth:`from_pixels` (k-means++ start, seeded so the same pixels give the same
+    Built with :meth:`from_pixels` (k-means++ start, :func:`kmeans_labels`, seeded so the same pixels give the same
     model); :meth:`refit` re-estimates it from pixels and their component labels.
     """
 
@@ -47,10 +49,7 @@ class ColourModel:
         pixels = np.asarray(pixels, np.float64).reshape(-1, 3)
         k = max(1, min(components, len(pixels) // 20))
         if len(pixels) >= 2 * k and k > 1:
-            crit = (cv2.TERM_CRITERIA_MAX_ITER + cv2.TERM_CRITERIA_EPS, 10, 0.5)
-            cv2.setRNGSeed(0)
-            _, labels, _ = cv2.kmeans(pixels.astype(np.float32), k, None, crit, 1, cv2.KMEANS_PP_CENTERS)
-            labels = labels.ravel()
+            labels = kmeans_labels(pixels, k, seed=0, iterations=10, tolerance=0.5)
         else:
             labels = np.zeros(len(pixels), np.int64)
         model.fit(pixels, labels, k)

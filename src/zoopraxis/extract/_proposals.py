@@ -34,6 +34,7 @@ from scipy.stats import chi2
 from skimage.filters import apply_hysteresis_threshold, threshold_otsu
 
 from zoopraxis.errors import ConfigError
+from zoopraxis.extract._kmeans import kmeans_labels
 from zoopraxis.io import mask_box
 
 log = logging.getLogger(__name__)
@@ -188,29 +189,6 @@ def _trend_terms(x: np.ndarray, y: np.ndarray, shape: tuple[int, int], degree: i
     return np.stack([u**i * v**j for i in range(degree + 1) for j in range(degree + 1 - i)], axis=-1)
 
 
-def _kmeans(points: np.ndarray, k: int, rng: np.random.Generator, iterations: int = 25) -> np.ndarray:
-    """Lloyd's k-means with k-means++ seeding; returns each point's cluster label.
-
-    Fewer clusters than ``k`` come out when the points have fewer distinct values (a flat
-    page), instead of empty clusters.
-    """
-    centres = [points[rng.integers(len(points))]]
-    d2 = ((points - centres[0]) ** 2).sum(axis=1)
-    while len(centres) < k and d2.sum() > 1e-9:
-        centres.append(points[rng.choice(len(points), p=d2 / d2.sum())])
-        d2 = np.minimum(d2, ((points - centres[-1]) ** 2).sum(axis=1))
-    c = np.array(centres)
-    labels = np.zeros(len(points), np.intp)
-    for it in range(iterations):
-        new = ((points[:, None, :] - c[None]) ** 2).sum(axis=2).argmin(axis=1)
-        if it > 0 and (new == labels).all():
-            break
-        labels = new
-        c = np.array([points[labels == j].mean(axis=0) if (labels == j).any() else c[j]
-                      for j in range(len(c))])
-    return labels
-
-
 @dataclass(frozen=True)
 class BackgroundModel:
     """A picture's background colour, fitted on its border strip, in CIE Lab.
@@ -270,7 +248,7 @@ class BackgroundModel:
         res = values - terms @ coef
         rng = np.random.default_rng(config.seed)
         sample = res if len(res) <= 20000 else res[rng.choice(len(res), 20000, replace=False)]
-        labels = _kmeans(sample, config.clusters, rng)
+        labels = kmeans_labels(sample, config.clusters, seed=config.seed, iterations=25, tolerance=0.0)
         cut = chi2.ppf(_TRIM, 3)
         consistency = _TRIM / chi2.cdf(cut, 5)
         floor = config.min_spread**2 * np.eye(3)
