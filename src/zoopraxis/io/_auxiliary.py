@@ -1,4 +1,8 @@
-"""Auxiliary contours from a JSON file: ``{snapshot id: [{"label": str, "xy": [[x, y], ...]}]}``.
+"""Auxiliary contours from a JSON file: ``{snapshot id: [{"label": str, "xy": [[x, y], ...]}]}``,
+the form of ``project.json``'s ``auxiliary`` too.
+
+The file is read and its form checked here; :func:`zoopraxis.shape.auxiliary_contours` makes
+the labelled contours of it (and checks the labels).
 
 Conventions: ``xy`` are ``(x, y)`` pixels in the snapshot's mask.
 """
@@ -7,14 +11,42 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Collection
 from pathlib import Path
 
-from zoopraxis.errors import InputFileError, ZoopraxisError
-from zoopraxis.shape import AuxiliaryContour
+from zoopraxis.errors import InputFileError
+from zoopraxis.io._json_reader import JsonReader
 
 
-def read_auxiliary(path: str | os.PathLike) -> dict[str, list[AuxiliaryContour]]:
+def check_auxiliary(r: JsonReader, value, where: str = "", *, ids: Collection[str] | None = None) -> dict:
+    """``value`` if it is of the form ``{snapshot id: [{"label": str, "xy": [[x, y], ...]}]}``
+    (at least 2 points a contour), else an :class:`InputFileError` naming the entry (under
+    ``where``, the key of the whole in its document; ``""`` for a document of its own).
+    With ``ids``, every snapshot id must be one of them."""
+    prefix = f"{where}." if where else ""
+    aux = r.typed(value, where or "(the document)", dict, "an object {snapshot id: [contours]}")
+    for sid, items in aux.items():
+        at = f"{prefix}{sid}"
+        if ids is not None and sid not in ids:
+            r.fail(at, "no snapshot has this id")
+        for i, item in enumerate(r.typed(items, at, list, "a list of contours")):
+            r.obj(item, f"{at}[{i}]", {"label", "xy"})
+            r.typed(item["label"], f"{at}[{i}].label", str, "a string")
+            if len(r.points(item["xy"], f"{at}[{i}].xy")) < 2:
+                r.fail(f"{at}[{i}].xy", "expected at least 2 points")
+    return aux
+
+
+def read_auxiliary(path: str | os.PathLike) -> dict[str, list[dict]]:
     """Read labelled auxiliary contours (paper Fig. 5) keyed by snapshot id.
+
+    Returns
+    -------
+    dict
+        ``{snapshot id: [{"label": str, "xy": [[x, y], ...]}, ...]}`` as the file has it,
+        its form checked; :func:`zoopraxis.shape.auxiliary_contours` (or
+        :func:`zoopraxis.shape.describe_silhouettes`, which takes this form too) makes the
+        contours of it.
 
     Raises
     ------
@@ -28,19 +60,4 @@ def read_auxiliary(path: str | os.PathLike) -> dict[str, list[AuxiliaryContour]]
         raise InputFileError(f"{path}: no such file") from None
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise InputFileError(f"{path}: not valid JSON ({exc})") from None
-    if not isinstance(doc, dict):
-        raise InputFileError(f"{path}: expected an object {{snapshot id: [contours]}}, got {type(doc).__name__}")
-    out: dict[str, list[AuxiliaryContour]] = {}
-    for sid, items in doc.items():
-        if not isinstance(items, list):
-            raise InputFileError(f"{path}: {sid}: expected a list of contours, got {type(items).__name__}")
-        contours = []
-        for k, item in enumerate(items):
-            if not isinstance(item, dict) or set(item) != {"label", "xy"}:
-                raise InputFileError(f"{path}: {sid}[{k}]: expected exactly the keys 'label' and 'xy'")
-            try:
-                contours.append(AuxiliaryContour(item["label"], item["xy"]))
-            except (ZoopraxisError, TypeError, ValueError) as exc:
-                raise InputFileError(f"{path}: {sid}[{k}]: {exc}") from None
-        out[str(sid)] = contours
-    return out
+    return {str(sid): items for sid, items in check_auxiliary(JsonReader(path), doc).items()}

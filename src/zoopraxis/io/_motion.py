@@ -24,7 +24,7 @@ from pathlib import Path
 
 from zoopraxis.errors import InputFileError
 from zoopraxis.io._atomic import atomic_write_json
-from zoopraxis.io._project import _Reader
+from zoopraxis.io._json_reader import JsonReader
 
 #: ``motion.json`` relative to a project folder.
 MOTION_FILE = Path("out") / "motion.json"
@@ -127,7 +127,7 @@ class MotionFile:
         return out
 
 
-class _MotionReader(_Reader):
+class _MotionReader(JsonReader):
     def __init__(self, name: str, remedy: str):
         super().__init__(name)
         self.remedy = remedy

@@ -18,6 +18,8 @@ from pathlib import Path
 
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.io._atomic import atomic_write_json
+from zoopraxis.io._auxiliary import check_auxiliary
+from zoopraxis.io._json_reader import JsonReader
 
 #: Version written by this release; older versions are upgraded on load.
 SCHEMA_VERSION = 1
@@ -277,48 +279,6 @@ def _snapshot_json(s: SnapshotEntry) -> dict:
     }
 
 
-class _Reader:
-    """Typed access to a JSON document with errors that name the key path."""
-
-    def __init__(self, file: Path):
-        self.file = file
-
-    def fail(self, where: str, why: str) -> None:
-        raise InputFileError(f"{self.file}: {where}: {why}")
-
-    def obj(self, value, where: str, required: set[str], optional: set[str] = frozenset()) -> dict:
-        if not isinstance(value, dict):
-            self.fail(where, f"expected an object, got {type(value).__name__}")
-        unknown = sorted(set(value) - required - set(optional))
-        if unknown:
-            self.fail(f"{where}.{unknown[0]}" if where else unknown[0],
-                      f"unknown key (expected {', '.join(sorted(required | set(optional)))})")
-        missing = sorted(required - set(value))
-        if missing:
-            self.fail(f"{where}.{missing[0]}" if where else missing[0], "missing")
-        return value
-
-    def typed(self, value, where: str, kind, name: str):
-        ok = isinstance(value, kind) and not (kind in (int, (int, float)) and isinstance(value, bool))
-        if not ok:
-            self.fail(where, f"expected {name}, got {json.dumps(value)[:40]}")
-        return value
-
-    def number(self, value, where: str) -> float:
-        return float(self.typed(value, where, (int, float), "a number"))
-
-    def points(self, value, where: str) -> tuple[tuple[float, float], ...]:
-        self.typed(value, where, list, "a list of [x, y] points")
-        out = []
-        for k, p in enumerate(value):
-            if not (isinstance(p, list) and len(p) == 2):
-                self.fail(f"{where}[{k}]", "expected an [x, y] point")
-            out.append((self.number(p[0], f"{where}[{k}][0]"), self.number(p[1], f"{where}[{k}][1]")))
-        if not out:
-            self.fail(where, "expected at least one point")
-        return tuple(out)
-
-
 def _upgrade(doc: dict, file: Path) -> dict:
     """Bring an older schema up to ``SCHEMA_VERSION`` (none exists yet), or say why not."""
     version = doc.get("schema_version")
@@ -337,7 +297,7 @@ def _upgrade(doc: dict, file: Path) -> dict:
 def parse_project(doc, root: Path) -> Project:
     """Validate a decoded ``project.json`` document and return the :class:`Project`."""
     file = Path(root) / PROJECT_FILE
-    r = _Reader(file)
+    r = JsonReader(file)
     r.obj(doc, "", {"schema_version", "images", "snapshots"},
           {"cycle", "seed", "auxiliary", "stable_region", "appearance_regions", "animation", "feet", "feet_pairs",
            "max_border"})
@@ -383,15 +343,7 @@ def parse_project(doc, root: Path) -> Project:
     if cycle not in CYCLES:
         r.fail("cycle", f"expected one of {', '.join(CYCLES)}, got {cycle!r}")
     seed = r.typed(doc.get("seed", 0), "seed", int, "an integer")
-    aux = r.typed(doc.get("auxiliary", {}), "auxiliary", dict, "an object")
-    for sid, items in aux.items():
-        if sid not in seen:
-            r.fail(f"auxiliary.{sid}", "no snapshot has this id")
-        for i, item in enumerate(r.typed(items, f"auxiliary.{sid}", list, "a list of contours")):
-            r.obj(item, f"auxiliary.{sid}[{i}]", {"label", "xy"})
-            r.typed(item["label"], f"auxiliary.{sid}[{i}].label", str, "a string")
-            if len(r.points(item["xy"], f"auxiliary.{sid}[{i}].xy")) < 2:
-                r.fail(f"auxiliary.{sid}[{i}].xy", "expected at least 2 points")
+    aux = check_auxiliary(r, doc.get("auxiliary", {}), "auxiliary", ids=seen)
     regions = {key: _region(r, doc.get(key), key, seen) for key in ("stable_region", "appearance_regions")}
     marked = {reg.snapshot for reg in regions.values() if reg is not None}
     if len(marked) > 1:
@@ -409,7 +361,7 @@ def parse_project(doc, root: Path) -> Project:
                    **regions)
 
 
-def _feet(r: _Reader, raw, raw_pairs, ids: set[str]) -> tuple[dict, tuple[tuple[int, int], ...]]:
+def _feet(r: JsonReader, raw, raw_pairs, ids: set[str]) -> tuple[dict, tuple[tuple[int, int], ...]]:
     feet = {}
     for sid, pts in r.typed(raw, "feet", dict, "an object {snapshot id: [[x, y], ...]}").items():
         if sid not in ids:
@@ -428,14 +380,14 @@ def _feet(r: _Reader, raw, raw_pairs, ids: set[str]) -> tuple[dict, tuple[tuple[
     return feet, tuple(pairs)
 
 
-def _positive(r: _Reader, value, where: str, *, zero: bool = False) -> float:
+def _positive(r: JsonReader, value, where: str, *, zero: bool = False) -> float:
     v = r.number(value, where)
     if not (v >= 0 if zero else v > 0) or v != v or v == float("inf"):
         r.fail(where, f"expected a number {'>=' if zero else '>'} 0, got {v}")
     return v
 
 
-def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
+def _animation(r: JsonReader, raw, ids: set[str]) -> Animation:
     w = "animation"
     r.obj(raw, w, set(), {"fps", "seconds", "rate", "blur", "shutter", "coat", "dissolve", "background", "loop",
                           "reverse", "individuals"})
@@ -494,7 +446,7 @@ def _animation(r: _Reader, raw, ids: set[str]) -> Animation:
                      individuals=individuals)
 
 
-def _region(r: _Reader, raw, where: str, ids: set[str]) -> Region | None:
+def _region(r: JsonReader, raw, where: str, ids: set[str]) -> Region | None:
     if raw is None:
         return None
     r.obj(raw, where, {"snapshot", "polygons"})

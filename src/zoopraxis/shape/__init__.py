@@ -16,7 +16,7 @@ from zoopraxis.shape._contour import (
 )
 from zoopraxis.shape._chain import carry, chain_outlines, outline_at, outline_map
 from zoopraxis.shape._context import ShapeContextConfig, shape_context
-from zoopraxis.shape._snapshots import describe_masks, describe_silhouettes
+from zoopraxis.shape._snapshots import auxiliary_contours, describe_masks, describe_silhouettes
 from zoopraxis.shape._matching import (
     DEFAULT_METRIC,
     DEFAULT_TRIM,
@@ -38,6 +38,7 @@ __all__ = [
     "Descriptor",
     "Shape",
     "ShapeContextConfig",
+    "auxiliary_contours",
     "build_shape",
     "carry",
     "chain_outlines",

@@ -16,6 +16,39 @@ from zoopraxis.shape._contour import AuxiliaryContour, Contour, build_shape, mas
 from zoopraxis.shape._matching import Descriptor, describe
 
 
+def auxiliary_contours(
+    auxiliary: Mapping[str, Sequence[AuxiliaryContour | Mapping]] | None,
+) -> dict[str, tuple[AuxiliaryContour, ...]]:
+    """The labelled contours of each snapshot, from the form of a file (``{snapshot id:
+    [{"label": str, "xy": [[x, y], ...]}]}``, :func:`zoopraxis.io.read_auxiliary` and
+    ``project.json``'s ``auxiliary``) or from :class:`AuxiliaryContour` objects as they are.
+
+    Conventions: ``xy`` are ``(x, y)`` pixels in the snapshot's mask.
+
+    Raises
+    ------
+    ConfigError
+        A contour whose label is empty or ``"outline"``, or whose points are not ``(k, 2)``
+        finite with ``k >= 2``, named by its snapshot id and index.
+    """
+    out = {}
+    for sid, items in (auxiliary or {}).items():
+        contours = []
+        for k, item in enumerate(items):
+            if isinstance(item, AuxiliaryContour):
+                contours.append(item)
+                continue
+            if not (isinstance(item, Mapping) and set(item) == {"label", "xy"}):
+                raise ConfigError(f"auxiliary contours: {sid}[{k}]: expected an AuxiliaryContour or "
+                                  f"{{'label': str, 'xy': [[x, y], ...]}}, got {item!r:.60}")
+            try:
+                contours.append(AuxiliaryContour(item["label"], item["xy"]))
+            except (ConfigError, TypeError, ValueError) as exc:
+                raise ConfigError(f"auxiliary contours: {sid}[{k}]: {exc}") from None
+        out[str(sid)] = tuple(contours)
+    return out
+
+
 def describe_silhouettes(
     masks: Mapping[str, np.ndarray],
     *,
@@ -39,7 +72,8 @@ def describe_silhouettes(
         Outline points per snapshot.
     config : ShapeContextConfig, keyword-only
     auxiliary : mapping of id to sequence of AuxiliaryContour, keyword-only
-        Labelled polylines of some snapshots (paper Fig. 5).
+        Labelled polylines of some snapshots (paper Fig. 5); the form of a file
+        (:func:`auxiliary_contours`) is taken too.
     border, max_border : keyword-only
         What to do where a silhouette runs along the picture's edge
         (:func:`zoopraxis.shape.mask_contour`): by default that run gets no points, and a
@@ -55,8 +89,10 @@ def describe_silhouettes(
     ------
     MaskError
         Naming the snapshot whose mask is unusable.
+    ConfigError
+        Auxiliary contours of an unknown snapshot, or unusable ones (:func:`auxiliary_contours`).
     """
-    auxiliary = auxiliary or {}
+    auxiliary = auxiliary_contours(auxiliary)
     unknown = sorted(set(auxiliary) - set(masks))
     if unknown:
         raise ConfigError(f"auxiliary contours: no snapshot named {', '.join(map(repr, unknown))}")
@@ -65,7 +101,7 @@ def describe_silhouettes(
         whole = one_animal if isinstance(one_animal, bool) else sid in one_animal
         contour = mask_contour(mask, n_points=n_points, border=border, max_border=max_border, one_animal=whole,
                                pieces=pieces, name=(names or {}).get(sid, str(sid)))
-        shape = build_shape(contour, tuple(auxiliary.get(sid, ())))
+        shape = build_shape(contour, auxiliary.get(sid, ()))
         descriptors[sid] = describe(shape, config=config)
         contours[sid] = contour
     return descriptors, contours
