@@ -2,7 +2,7 @@ import networkx as nx
 import numpy as np
 
 from zoopraxis.cycle import shortest_path_order, spectral_order, tour_order
-from zoopraxis.cycle._baselines import _tour_length, knn_graph
+from zoopraxis.cycle._baselines import tour_length, knn_graph
 
 
 def _circle(n, seed=0):
@@ -74,8 +74,8 @@ def test_two_opt_never_lengthens_the_tour_it_was_given_and_open_paths_keep_ends(
             assert sorted(order) == sorted(before) == list(range(15)) and order[0] == before[0] == 2
             if not closed:
                 assert order[-1] == before[-1] == 9
-            assert _tour_length(d, order, closed) <= _tour_length(d, before, closed) + 1e-12
-            shorter += _tour_length(d, order, closed) < _tour_length(d, before, closed) - 1e-9
+            assert tour_length(d, order, closed) <= tour_length(d, before, closed) + 1e-12
+            shorter += tour_length(d, order, closed) < tour_length(d, before, closed) - 1e-9
             assert _no_improving_move(d, order, closed)  # 2-opt ran to its end
     assert shorter >= 12  # and it does shorten most nearest-neighbour tours of random points
 

@@ -24,7 +24,7 @@ from zoopraxis.body._skeleton import (
     _to_full,
     _wrap,
 )
-from zoopraxis.body._skeleton_graph import _arc, _edge_xy, _farthest, _trace, rc_to_xy
+from zoopraxis.body._skeleton_graph import arc_lengths, path_xy, rc_to_xy, shortest_paths, trace_path
 from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.io import check_mask
 
@@ -103,7 +103,7 @@ class Articulation:
 
 def _cut(xy: np.ndarray, s0: float, s1: float) -> np.ndarray:
     """The piece of a polyline between arc positions s0 < s1 (interpolated ends)."""
-    s = _arc(xy)
+    s = arc_lengths(xy)
     inner = (s > s0) & (s < s1)
     a = np.array([np.interp(s0, s, xy[:, 0]), np.interp(s0, s, xy[:, 1])])
     b = np.array([np.interp(s1, s, xy[:, 0]), np.interp(s1, s, xy[:, 1])])
@@ -111,7 +111,7 @@ def _cut(xy: np.ndarray, s0: float, s1: float) -> np.ndarray:
 
 
 def _direction_at(xy: np.ndarray, s_at: float, span: float, forward: bool = True) -> float:
-    s = _arc(xy)
+    s = arc_lengths(xy)
     lo, hi = (s_at, min(s_at + span, s[-1])) if forward else (max(s_at - span, 0.0), s_at)
     if hi - lo <= 1e-9:
         lo, hi = max(s_at - span, 0.0), min(s_at + span, s[-1])
@@ -175,18 +175,18 @@ def articulate(
         for n, _ in seq:
             for e in sorted(g.adj[n] - blocked):
                 sub_blocked = blocked | (g.adj[n] - {e})
-                d, pred = _farthest(g, n, sub_blocked)
+                d, pred = shortest_paths(g, n, sub_blocked)
                 tip = max(d, key=d.get)
                 if d[tip] < limb_fraction * length:
                     continue
-                lseq = _trace(g, pred, n, tip)
+                lseq = trace_path(g, pred, n, tip)
                 blocked |= {ee for _, ee in lseq if ee >= 0}
-                xy, idx = _edge_xy(g, lseq)
+                xy, idx = path_xy(g, lseq)
                 xy = _to_full(np.vstack([rc_to_xy(np.array([g.node_rc[n]])), xy]), an.scale)
                 window = int(np.clip(round(np.median(_radius(an.dist, xy))), 3, 15))
                 sm = _smooth(xy, window)
                 sm = np.vstack([sm, _extend(an.mask, sm, max(3.0, float(_radius(an.dist, sm[-1:])[0])))])
-                s_l = _arc(sm)
+                s_l = arc_lengths(sm)
                 found.append((i, host_s[i].get(n, 0.0), sm, lseq))
                 hosts.append((sm, lseq))
                 host_s.append({m: float(s_l[min(j + 1, len(sm) - 1)]) for m, j in idx.items()})
@@ -203,9 +203,9 @@ def articulate(
     joints: list[Joint] = []
 
     def add(name_, xy_, parent, joint_dir):
-        if len(xy_) < 2 or _arc(xy_)[-1] <= 1e-9:
+        if len(xy_) < 2 or arc_lengths(xy_)[-1] <= 1e-9:
             return None
-        kk = max(2, int(round(_arc(xy_)[-1] / r)) + 1)
+        kk = max(2, int(round(arc_lengths(xy_)[-1] / r)) + 1)
         part = Part(name_, _resample(an, xy_, kk), parent)
         parts.append(part)
         if parent is not None:

@@ -26,16 +26,16 @@ from scipy import ndimage
 
 from zoopraxis.body._segment import clean_mask
 from zoopraxis.body._skeleton_graph import (
-    _arc,
-    _body_ends,
-    _edge_xy,
-    _farthest,
-    _Graph,
-    _prune,
-    _side_view,
-    _skeleton_graph,
-    _trace,
+    SkeletonGraph,
+    arc_lengths,
+    body_ends,
+    is_side_view,
+    path_xy,
+    prune_spurs,
     rc_to_xy,
+    shortest_paths,
+    skeleton_graph,
+    trace_path,
     xy_to_rc,
 )
 from zoopraxis.errors import ConfigError
@@ -202,7 +202,7 @@ def equidistant_points(
         raise ConfigError(f"xy: expected an (M, 2) polyline with M >= 2, got shape {xy.shape}")
     keep = np.concatenate([[True], np.any(np.diff(xy, axis=0) != 0, axis=1)])
     xy = xy[keep]
-    s = _arc(xy)
+    s = arc_lengths(xy)
     length = float(s[-1])
     if len(xy) < 2 or length <= 0:
         raise ConfigError("xy: the polyline has no length (all its vertices are equal)")
@@ -271,7 +271,7 @@ def _inside(mask: np.ndarray, xy: np.ndarray) -> np.ndarray:
 def _extend(mask: np.ndarray, xy: np.ndarray, back: float) -> np.ndarray:
     """Points from ``xy[-1]`` on along the end's direction (taken over ``back`` px of arc) up to
     the last one inside the silhouette."""
-    s = _arc(xy)
+    s = arc_lengths(xy)
     if s[-1] <= 0:
         return np.zeros((0, 2))
     j = int(np.searchsorted(s, s[-1] - min(back, s[-1])))
@@ -340,7 +340,7 @@ class _Analysis:
     offset: np.ndarray        # (x, y) of the crop's origin in the picture
     dist: np.ndarray          # distance transform of the crop
     scale: int                # crop pixels per pixel of the graph
-    graph: _Graph
+    graph: SkeletonGraph
     main: list                # (node, edge) sequence along the main path, head first
     main_xy: np.ndarray       # dense axis (crop x, y), head first
     node_s: dict              # node -> arc position on main_xy
@@ -372,9 +372,9 @@ def _analyse(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, a
     else:
         work, dist_w = crop, dist
     sk = skeletonize(work)
-    g = _skeleton_graph(sk)
+    g = skeleton_graph(sk)
 
-    n_spurs = _prune(g, dist_w, spur_ratio, min_spur)
+    n_spurs = prune_spurs(g, dist_w, spur_ratio, min_spur)
     live = [n for n in g.adj if g.adj[n]]
     if not live:
         xy = _principal_axis(work)
@@ -384,14 +384,14 @@ def _analyse(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, a
         weight = None
         if axis == "thickest":
             weight = {e: float(dist_w[p[:, 0], p[:, 1]].mean()) * ln for e, (_, _, p, ln) in g.edges.items()}
-        dist0, _ = _farthest(g, start, weight=weight)
+        dist0, _ = shortest_paths(g, start, weight=weight)
         a = max(dist0, key=dist0.get)
-        dist1, pred = _farthest(g, a, weight=weight)
+        dist1, pred = shortest_paths(g, a, weight=weight)
         b = max(dist1, key=dist1.get)
-        if axis == "body" or (axis == "auto" and _side_view(g, a, b, work.shape[0])):
-            a, b, pred = _body_ends(g, a, b, pred, work.shape[0])
-        seq = _trace(g, pred, a, b)
-        xy, idx = _edge_xy(g, seq)
+        if axis == "body" or (axis == "auto" and is_side_view(g, a, b, work.shape[0])):
+            a, b, pred = body_ends(g, a, b, pred, work.shape[0])
+        seq = trace_path(g, pred, a, b)
+        xy, idx = path_xy(g, seq)
         if len(xy) < 2:
             xy = _principal_axis(work)
             idx = {}
@@ -405,7 +405,7 @@ def _analyse(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, a
     tail = _extend(crop, sm, back)
     front = _extend(crop, sm[::-1], back)[::-1]
     axis = np.vstack([front, sm, tail])
-    s = _arc(axis)
+    s = arc_lengths(axis)
     node_s = {} if not seq else {n: float(s[len(front) + i]) for n, i in idx.items()}
     if _orient(axis + offset, head):
         axis = axis[::-1]

@@ -26,7 +26,9 @@ def xy_to_rc(xy: np.ndarray) -> np.ndarray:
     return np.column_stack([xy[:, 1], xy[:, 0]])
 
 
-def _arc(xy: np.ndarray) -> np.ndarray:
+def arc_lengths(xy: np.ndarray) -> np.ndarray:
+    """Length along a polyline of ``(N, 2)`` points (``(x, y)`` or ``(row, col)``) at each of
+    its points: ``(N,)`` float64, 0 at the first."""
     return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
 
 
@@ -44,7 +46,7 @@ _OFFSETS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)
 
 
 @dataclass
-class _Graph:
+class SkeletonGraph:
     """Nodes (leaf pixels and junction clusters) and edges (pixel chains) of a skeleton."""
 
     node_rc: list[np.ndarray]          # (2,) float row, col of each node
@@ -73,7 +75,9 @@ def _path_length(rc: np.ndarray) -> float:
     return float(np.linalg.norm(np.diff(rc.astype(np.float64), axis=0), axis=1).sum()) if len(rc) > 1 else 0.0
 
 
-def _skeleton_graph(sk: np.ndarray) -> _Graph:
+def skeleton_graph(sk: np.ndarray) -> SkeletonGraph:
+    """The graph of a one-pixel-wide ``bool`` skeleton ``[row, col]``: leaf pixels and
+    8-connected junction clusters are nodes, the pixel chains between them edges."""
     rows, cols = sk.shape
     u8 = sk.astype(np.uint8)
     deg = cv2.filter2D(u8, cv2.CV_16S, np.ones((3, 3), np.float32), borderType=cv2.BORDER_CONSTANT) - u8
@@ -158,21 +162,21 @@ def _skeleton_graph(sk: np.ndarray) -> _Graph:
         edges[e] = (a, b, path, _path_length(path))
         adj[a].add(e)
         adj[b].add(e)
-    return _Graph(node_rc, edges, adj)
+    return SkeletonGraph(node_rc, edges, adj)
 
 
-def _ends(g: _Graph) -> list[int]:
+def _ends(g: SkeletonGraph) -> list[int]:
     """The skeleton's end nodes (degree 1)."""
     return [n for n in g.adj if len(g.adj[n]) == 1]
 
 
-def _is_low(g: _Graph, n: int, height: int) -> bool:
+def _is_low(g: SkeletonGraph, n: int, height: int) -> bool:
     """Whether node ``n`` lies in the lowest :data:`FEET_BAND` of the silhouette (where a side
     view's legs end on the ground)."""
     return bool(g.node_rc[n][0] >= (1 - FEET_BAND) * height)
 
 
-def _body_ends(g: _Graph, a: int, b: int, pred: dict, height: int) -> tuple[int, int, dict]:
+def body_ends(g: SkeletonGraph, a: int, b: int, pred: dict, height: int) -> tuple[int, int, dict]:
     """The longest path between skeleton ends that are not feet (:func:`_is_low`), or the
     given ``a``, ``b`` when fewer than two such ends remain (a snake, a top view)."""
     body = [n for n in _ends(g) if not _is_low(g, n, height)]
@@ -180,24 +184,24 @@ def _body_ends(g: _Graph, a: int, b: int, pred: dict, height: int) -> tuple[int,
         return a, b, pred
     best = (-1.0, a, b, pred)
     for n in body:
-        dist, p = _farthest(g, n)
+        dist, p = shortest_paths(g, n)
         for m in body:
             if m != n and dist.get(m, -1.0) > best[0]:
                 best = (dist[m], n, m, p)
     return best[1], best[2], best[3]
 
 
-def _hangs(g: _Graph, n: int, height: int) -> bool:
+def _hangs(g: SkeletonGraph, n: int, height: int) -> bool:
     """Whether the skeleton end ``n`` is a hanging foot: in the lowest :data:`FEET_BAND`, and
     its path toward the far end of the graph rises nearly straight up for
     :data:`HANG_SPAN` of the silhouette's height (a leg seen from the side)."""
     if not _is_low(g, n, height):
         return False
-    dist, pred = _farthest(g, n)
+    dist, pred = shortest_paths(g, n)
     far = max(dist, key=dist.get)
-    rc, _ = _edge_xy(g, _trace(g, pred, n, far))
+    rc, _ = path_xy(g, trace_path(g, pred, n, far))
     rc = xy_to_rc(rc)
-    s = _arc(rc)
+    s = arc_lengths(rc)
     span = HANG_SPAN * height
     if s[-1] < span:
         return False
@@ -205,7 +209,7 @@ def _hangs(g: _Graph, n: int, height: int) -> bool:
     return bool(up[0] >= np.cos(np.radians(HANG_ANGLE)) * np.hypot(*up))
 
 
-def _side_view(g: _Graph, a: int, b: int, height: int) -> bool:
+def is_side_view(g: SkeletonGraph, a: int, b: int, height: int) -> bool:
     """``axis="auto"``: a side view of an animal on legs, whose longest path runs into a leg:
     two or more skeleton ends hang (:func:`_hangs`) and the longest path ends in the lowest
     :data:`FEET_BAND`."""
@@ -214,7 +218,8 @@ def _side_view(g: _Graph, a: int, b: int, height: int) -> bool:
     return sum(_hangs(g, n, height) for n in _ends(g)) >= 2
 
 
-def _farthest(g: _Graph, start: int, blocked: set[int] = frozenset(), weight: dict | None = None) -> tuple[dict, dict]:
+def shortest_paths(g: SkeletonGraph, start: int, blocked: set[int] = frozenset(),
+                   weight: dict | None = None) -> tuple[dict, dict]:
     """Dijkstra from ``start`` over edges not in ``blocked``: distances (edge lengths, or
     ``weight[e]``) and predecessor edges."""
     dist = {start: 0.0}
@@ -236,7 +241,7 @@ def _farthest(g: _Graph, start: int, blocked: set[int] = frozenset(), weight: di
     return dist, pred
 
 
-def _trace(g: _Graph, pred: dict, start: int, end: int) -> list[tuple[int, int]]:
+def trace_path(g: SkeletonGraph, pred: dict, start: int, end: int) -> list[tuple[int, int]]:
     """(node, edge-into-next) pairs from ``start`` to ``end``; the last edge is -1."""
     out = []
     n = end
@@ -254,7 +259,7 @@ def _trace(g: _Graph, pred: dict, start: int, end: int) -> list[tuple[int, int]]
     return seq
 
 
-def _prune(g: _Graph, dist: np.ndarray, spur_ratio: float, min_spur: float) -> int:
+def prune_spurs(g: SkeletonGraph, dist: np.ndarray, spur_ratio: float, min_spur: float) -> int:
     """Remove end branches that barely leave the body (spurs), shortest first, until none is
     left; returns how many.
 
@@ -301,7 +306,7 @@ def _prune(g: _Graph, dist: np.ndarray, spur_ratio: float, min_spur: float) -> i
         removed += 1
 
 
-def _edge_xy(g: _Graph, seq) -> tuple[np.ndarray, dict]:
+def path_xy(g: SkeletonGraph, seq) -> tuple[np.ndarray, dict]:
     """Concatenated (x, y) pixels of a node/edge sequence, and each node's index in them
     (where its outgoing edge's pixels begin; the last node's is the last pixel)."""
     parts, idx, count = [], {}, 0

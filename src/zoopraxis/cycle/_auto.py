@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from zoopraxis.cycle._baselines import _tour_length, tour_order
+from zoopraxis.cycle._baselines import tour_length, tour_order
 
 #: T/P above this reads as a half cycle.
 THRESHOLD = 1.15
@@ -53,8 +53,8 @@ class CycleDecision:
 def decide_cycle(distances: np.ndarray, nodes, a: int, b: int) -> CycleDecision:
     """Half or full cycle, from the tour-over-path ratio of the inlier snapshots."""
     d = np.asarray(distances, dtype=np.float64)
-    closed = _tour_length(d, tour_order(d, nodes, a, b, closed=True), True)
-    open_ = _tour_length(d, tour_order(d, nodes, a, b, closed=False), False)
+    closed = tour_length(d, tour_order(d, nodes, a, b, closed=True), True)
+    open_ = tour_length(d, tour_order(d, nodes, a, b, closed=False), False)
     ratio = closed / open_
     z = (np.log(ratio) - np.log(THRESHOLD)) / SPREAD
     confidence = float(1.0 / (1.0 + np.exp(-abs(z))))

@@ -77,7 +77,7 @@ def shortest_path_order(distances: np.ndarray, nodes, a: int, b: int, *, closed:
     return there + back[1:-1]
 
 
-def _tour_length(d: np.ndarray, order: list[int], closed: bool) -> float:
+def tour_length(d: np.ndarray, order: list[int], closed: bool) -> float:
     o = np.asarray(order)
     nxt = np.roll(o, -1) if closed else o[1:]
     return float(d[o[: len(nxt)], nxt].sum())
