@@ -32,8 +32,9 @@ OFFSETS = ((0, 1), (1, 0), (1, 1), (1, -1))
 class ColourModel:
     """A Gaussian mixture of colours with full covariances, fitted by hard EM as in GrabCut.
 
-    Built with :meth:`from_pixels` (k-means++ start, :func:`kmeans_labels`, seeded so the same pixels give the same
-    model); :meth:`refit` re-estimates it from pixels and their component labels.
+    Built with :meth:`from_pixels` (a k-means++ start, :func:`kmeans_labels`, seeded so the
+    same pixels give the same model); :meth:`refit` re-estimates it from pixels and their
+    component labels.
     """
 
     def __init__(self) -> None:

@@ -45,7 +45,7 @@ class Morph:
     """A morph between two RGBA pictures, prepared once: :meth:`at` gives the in-between at
     ``t`` in (0, 1).
 
-    The outline pairs, the frame anchors and both pictures in premultiplied colour are kept,
+    The outline pairs and both pictures in premultiplied colour are kept,
     so an in-between costs one thin-plate-spline fit with both backward maps side by side
     and one grid evaluation (:func:`zoopraxis.warp.spline_maps`), two resamplings
     (:func:`zoopraxis.warp.warp_picture`) and the blend.
