@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from zoopraxis.cycle._baselines import _tour, _tour_length
+from zoopraxis.cycle._baselines import nearest_tour, tour_length
 
 #: T/P above this reads as a half cycle.
 THRESHOLD = 1.15
@@ -69,8 +69,8 @@ def decide_cycle(distances: np.ndarray, a: int, b: int, *, nodes=None) -> CycleD
     """
     d = np.asarray(distances, dtype=np.float64)
     nodes = np.arange(len(d)) if nodes is None else nodes
-    closed = _tour_length(d, _tour(d, nodes, a, b, True), True)
-    open_ = _tour_length(d, _tour(d, nodes, a, b, False), False)
+    closed = tour_length(d, nearest_tour(d, nodes, a, b, True), True)
+    open_ = tour_length(d, nearest_tour(d, nodes, a, b, False), False)
     ratio = closed / open_
     z = (np.log(ratio) - np.log(THRESHOLD)) / SPREAD
     confidence = float(1.0 / (1.0 + np.exp(-abs(z))))

@@ -149,7 +149,7 @@ def shortest_path_order(distances: np.ndarray, a: int, b: int, *, closed: bool,
     return _result(d, there, np.asarray(nodes), closed, "shortest_path_order")
 
 
-def _tour_length(d: np.ndarray, order: list[int], closed: bool) -> float:
+def tour_length(d: np.ndarray, order: list[int], closed: bool) -> float:
     o = np.asarray(order)
     nxt = np.roll(o, -1) if closed else o[1:]
     return float(d[o[: len(nxt)], nxt].sum())
@@ -176,7 +176,8 @@ def two_opt(d: np.ndarray, order: list[int], *, closed: bool) -> list[int]:
     return order
 
 
-def _tour(d: np.ndarray, nodes, a: int, b: int, closed: bool) -> list[int]:
+def nearest_tour(d: np.ndarray, nodes, a: int, b: int, closed: bool) -> list[int]:
+    """Greedy nearest-neighbour order from ``a`` over ``nodes`` (ending at ``b`` when open), then 2-opt."""
     todo = [int(v) for v in nodes if v != a and (closed or v != b)]
     order = [a]
     while todo:
@@ -213,7 +214,7 @@ def tour_order(distances: np.ndarray, a: int, b: int, *, closed: bool,
     """
     d = np.asarray(distances, dtype=np.float64)
     nodes = _nodes(distances, nodes)
-    return _result(d, _tour(d, nodes, a, b, closed), nodes, closed, "tour_order")
+    return _result(d, nearest_tour(d, nodes, a, b, closed), nodes, closed, "tour_order")
 
 
 def random_order(distances: np.ndarray, a: int, b: int, *, closed: bool,

@@ -10,7 +10,7 @@ from zoopraxis.io._animation import (
 from zoopraxis.io._animation_read import read_animation
 from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
 from zoopraxis.io._auxiliary import read_auxiliary
-from zoopraxis.io._json import read_json
+from zoopraxis.io._json_reader import read_json
 from zoopraxis.io._project import (
     SCHEMA_VERSION,
     Animation,

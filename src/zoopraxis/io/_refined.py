@@ -24,9 +24,8 @@ import numpy as np
 
 from zoopraxis.errors import InputFileError
 from zoopraxis.io._atomic import atomic_write_json
-from zoopraxis.io._json import read_json
+from zoopraxis.io._json_reader import JsonReader, read_json
 from zoopraxis.io._motion import MOTION_CYCLES
-from zoopraxis.io._project import _Reader
 
 #: The refined folder and ``refined.json``, relative to a project folder.
 REFINED_DIR = Path("out") / "refined"
@@ -115,7 +114,7 @@ class RefinedFile:
         return _parse(doc, name)
 
 
-class _RefinedReader(_Reader):
+class _RefinedReader(JsonReader):
     def fail(self, where: str, why: str) -> None:
         raise InputFileError(f"{self.file}: {where}: {why}{_REMEDY}")
 

@@ -40,7 +40,7 @@ def order_masks(
     seed: int | None = 0,
     n_points: int = 100,
     rotation_invariant: bool = False,
-    auxiliary: Mapping[str, Sequence[AuxiliaryContour]] | None = None,
+    auxiliary: Mapping[str, Sequence[AuxiliaryContour | Mapping]] | None = None,
     paper_schedule: bool = False,
     metric: str = DEFAULT_METRIC,
     fill: bool = True,
@@ -70,8 +70,10 @@ def order_masks(
         Outline points sampled per silhouette (over all its pieces, by outline length).
     rotation_invariant : bool, keyword-only
         Shape-context angles relative to the outline's tangent instead of the picture's x axis.
-    auxiliary : mapping of str to sequence of AuxiliaryContour, optional, keyword-only
-        Labelled inner contours per snapshot (paper Fig. 5), matched label to label.
+    auxiliary : mapping, optional, keyword-only
+        Labelled inner contours per snapshot (paper Fig. 5), matched label to label: lists
+        of :class:`~zoopraxis.shape.AuxiliaryContour`, or of ``{"label", "xy"}`` as
+        ``project.json`` and :func:`zoopraxis.io.read_auxiliary` have them.
     paper_schedule : bool, keyword-only
         The annealing schedule of the paper's Appendix A instead of ours.
     metric : {"hellinger", "chi2", "euclidean"}, keyword-only
@@ -174,8 +176,7 @@ def order_folder(
         folder = ProjectFolder.of(source)
         project = folder.project
         masks, names = project_masks(folder)
-        aux = {sid: [AuxiliaryContour(c["label"], c["xy"]) for c in items]
-               for sid, items in project.auxiliary.items() if sid in masks}
+        aux = {sid: items for sid, items in project.auxiliary.items() if sid in masks}
         options.setdefault("auxiliary", aux or None)
         if options.get("one_animal") is not True:  # the snapshots flagged in project.json
             options["one_animal"] = {s.id for s in project.snapshots if s.one_animal}
