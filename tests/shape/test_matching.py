@@ -13,7 +13,7 @@ from zoopraxis.shape import (
     mask_contour,
     snapshot_distance,
 )
-from zoopraxis.shape._matching import _chi2
+from zoopraxis.shape._matching import chi2_costs
 
 
 def _blob(seed, n=60):
@@ -84,7 +84,7 @@ def test_assignment_is_optimal_by_brute_force():
     rng = np.random.default_rng(0)
     a = describe(build_shape(_blob(0, n=7)))
     b = describe(build_shape(_blob(1, n=7)))
-    cost = _chi2(a.histograms, b.histograms)
+    cost = chi2_costs(a.histograms, b.histograms)
     best = min(sum(cost[i, p[i]] for i in range(7)) for p in itertools.permutations(range(7)))
     c = correspondences(a, b)
     assert c.cost.sum() == pytest.approx(best, abs=1e-12)

@@ -14,15 +14,15 @@ import numpy as np
 from zoopraxis.body._skeleton import (
     Head,
     Skeleton,
-    _analyse,
-    _check_common,
-    _check_head,
-    _extend,
-    _radius,
-    _resample,
-    _smooth,
-    _to_full,
-    _wrap,
+    analyse_silhouette,
+    check_head,
+    check_settings,
+    extend_to_outline,
+    graph_to_crop,
+    radii_along,
+    skeleton_from_axis,
+    smooth_polyline,
+    wrap_angle,
 )
 from zoopraxis.body._skeleton_graph import arc_lengths, path_xy, rc_to_xy, shortest_paths, trace_path
 from zoopraxis.errors import ConfigError, MaskError
@@ -165,12 +165,12 @@ def articulate(
     ConfigError
         A setting out of range.
     """
-    k = _check_common(n_points, spur_ratio, min_spur, axis)
-    head = _check_head(head)
+    k = check_settings(n_points, spur_ratio, min_spur, axis)
+    head = check_head(head)
     if not (np.isfinite(limb_fraction) and 0 < limb_fraction < 1):
         raise ConfigError(f"limb_fraction: expected a fraction in (0, 1), got {limb_fraction!r}")
-    an = _analyse(mask, head, spur_ratio, min_spur, axis, name)
-    axis = _resample(an, an.main_xy, k)
+    an = analyse_silhouette(mask, head, spur_ratio, min_spur, axis, name)
+    axis = skeleton_from_axis(an, an.main_xy, k)
     r = axis.spacing
     length = axis.length
     g = an.graph
@@ -192,10 +192,10 @@ def articulate(
                 lseq = trace_path(g, pred, n, tip)
                 blocked |= {ee for _, ee in lseq if ee >= 0}
                 xy, idx = path_xy(g, lseq)
-                xy = _to_full(np.vstack([rc_to_xy(np.array([g.node_rc[n]])), xy]), an.scale)
-                window = int(np.clip(round(np.median(_radius(an.dist, xy))), 3, 15))
-                sm = _smooth(xy, window)
-                sm = np.vstack([sm, _extend(an.mask, sm, max(3.0, float(_radius(an.dist, sm[-1:])[0])))])
+                xy = graph_to_crop(np.vstack([rc_to_xy(np.array([g.node_rc[n]])), xy]), an.scale)
+                window = int(np.clip(round(np.median(radii_along(an.dist, xy))), 3, 15))
+                sm = smooth_polyline(xy, window)
+                sm = np.vstack([sm, extend_to_outline(an.mask, sm, max(3.0, float(radii_along(an.dist, sm[-1:])[0])))])
                 s_l = arc_lengths(sm)
                 found.append((i, host_s[i].get(n, 0.0), sm, lseq))
                 hosts.append((sm, lseq))
@@ -216,12 +216,12 @@ def articulate(
         if len(xy_) < 2 or arc_lengths(xy_)[-1] <= 1e-9:
             return None
         kk = max(2, int(round(arc_lengths(xy_)[-1] / r)) + 1)
-        part = Part(name_, _resample(an, xy_, kk), parent)
+        part = Part(name_, skeleton_from_axis(an, xy_, kk), parent)
         parts.append(part)
         if parent is not None:
             pts = part.skeleton.points
             child_dir = float(np.arctan2(*(pts[1] - pts[0])[::-1]))
-            joints.append(Joint(parent, len(parts) - 1, pts[0].copy(), float(_wrap(child_dir - joint_dir))))
+            joints.append(Joint(parent, len(parts) - 1, pts[0].copy(), float(wrap_angle(child_dir - joint_dir))))
         return len(parts) - 1
 
     main_xy = an.main_xy

@@ -97,7 +97,7 @@ class Skeleton:
     @property
     def bends(self) -> np.ndarray:
         """``(K - 2,)`` turn from each segment to the next, wrapped to (-pi, pi]."""
-        return _wrap(np.diff(self.directions))
+        return wrap_angle(np.diff(self.directions))
 
     def to_json(self) -> dict:
         """``{"points": [[x, y], ...], "radii": [...], "spacing": r}`` (pixels, head first)."""
@@ -108,7 +108,7 @@ class Skeleton:
         }
 
 
-def _wrap(a: np.ndarray | float) -> np.ndarray | float:
+def wrap_angle(a: np.ndarray | float) -> np.ndarray | float:
     return np.pi - np.mod(np.pi - np.asarray(a), 2 * np.pi)
 
 
@@ -250,7 +250,7 @@ def _as_silhouette(mask, name: str) -> np.ndarray:
     return clean_mask(mask, name=name)
 
 
-def _smooth(xy: np.ndarray, window: int) -> np.ndarray:
+def smooth_polyline(xy: np.ndarray, window: int) -> np.ndarray:
     """Moving average along a polyline, the ends kept, the window shrinking near them."""
     n = len(xy)
     if n < 3 or window < 2:
@@ -270,7 +270,7 @@ def _inside(mask: np.ndarray, xy: np.ndarray) -> np.ndarray:
     return out
 
 
-def _extend(mask: np.ndarray, xy: np.ndarray, back: float) -> np.ndarray:
+def extend_to_outline(mask: np.ndarray, xy: np.ndarray, back: float) -> np.ndarray:
     """Points from ``xy[-1]`` on along the end's direction (taken over ``back`` px of arc) up to
     the last one inside the silhouette."""
     s = arc_lengths(xy)
@@ -317,7 +317,7 @@ def _orient(xy: np.ndarray, head: Head) -> bool:
     return float(np.linalg.norm(b - p)) < float(np.linalg.norm(a - p))
 
 
-def _check_head(head) -> Head:
+def check_head(head) -> Head:
     if isinstance(head, str):
         if head not in HEAD_SIDES:
             raise ConfigError(f"head: expected one of {', '.join(HEAD_SIDES)} or an (x, y) point, got {head!r}")
@@ -348,13 +348,13 @@ class _Analysis:
     node_s: dict              # node -> arc position on main_xy
 
 
-def _radius(dist: np.ndarray, xy: np.ndarray) -> np.ndarray:
+def radii_along(dist: np.ndarray, xy: np.ndarray) -> np.ndarray:
     rc = xy_to_rc(xy)
     v = ndimage.map_coordinates(dist, rc.T, order=1, mode="constant", cval=0.0)
     return np.maximum(v - 0.5, 0.0)
 
 
-def _analyse(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, axis: str, name: str) -> _Analysis:
+def analyse_silhouette(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, axis: str, name: str) -> _Analysis:
     sil = _as_silhouette(mask, name)
     c0, r0, c1, r1 = mask_box(sil)
     crop = np.pad(sil[r0 : r1 + 1, c0 : c1 + 1], 1)
@@ -397,15 +397,15 @@ def _analyse(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, a
         if len(xy) < 2:
             xy = _principal_axis(work)
             idx = {}
-    xy = _to_full(xy, f)
+    xy = graph_to_crop(xy, f)
     log.debug("%s: skeleton graph of %d nodes, %d edges after pruning %d spurs",
               name, len(g.node_rc), len(g.edges), n_spurs)
     # smooth the pixel staircase; carry both ends on to the border
-    window = int(np.clip(round(np.median(_radius(dist, xy))), 3, 15)) if len(xy) > 2 else 1
-    sm = _smooth(xy, window)
-    back = max(3.0, float(np.max(_radius(dist, sm[[0, -1]]))))
-    tail = _extend(crop, sm, back)
-    front = _extend(crop, sm[::-1], back)[::-1]
+    window = int(np.clip(round(np.median(radii_along(dist, xy))), 3, 15)) if len(xy) > 2 else 1
+    sm = smooth_polyline(xy, window)
+    back = max(3.0, float(np.max(radii_along(dist, sm[[0, -1]]))))
+    tail = extend_to_outline(crop, sm, back)
+    front = extend_to_outline(crop, sm[::-1], back)[::-1]
     axis = np.vstack([front, sm, tail])
     s = arc_lengths(axis)
     node_s = {} if not seq else {n: float(s[len(front) + i]) for n, i in idx.items()}
@@ -416,18 +416,18 @@ def _analyse(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, a
     return _Analysis(crop, offset, dist, f, g, seq, axis, node_s)
 
 
-def _to_full(xy: np.ndarray, f: int) -> np.ndarray:
+def graph_to_crop(xy: np.ndarray, f: int) -> np.ndarray:
     """Graph pixels to crop pixels (pixel centres: graph pixel i covers crop pixels i f ... i f + f - 1)."""
     return xy if f == 1 else (xy + 0.5) * f - 0.5
 
 
-def _resample(an: _Analysis, xy: np.ndarray, k: int) -> Skeleton:
+def skeleton_from_axis(an: _Analysis, xy: np.ndarray, k: int) -> Skeleton:
     pts, r, ok = equidistant_points(xy, k)
-    return Skeleton(points=pts + an.offset, radii=_radius(an.dist, pts), spacing=r,
+    return Skeleton(points=pts + an.offset, radii=radii_along(an.dist, pts), spacing=r,
                     axis=xy + an.offset, converged=ok)
 
 
-def _check_common(n_points, spur_ratio, min_spur, axis) -> int:
+def check_settings(n_points, spur_ratio, min_spur, axis) -> int:
     if axis not in AXES:
         raise ConfigError(f"axis: expected one of {', '.join(AXES)}, got {axis!r}")
     if isinstance(n_points, bool) or int(n_points) != n_points or n_points < 2:
@@ -502,7 +502,7 @@ def skeleton(
     ----------
     Paper section 2.2 (skeleton points, d(p), equal spacing).
     """
-    k = _check_common(n_points, spur_ratio, min_spur, axis)
-    head = _check_head(head)
-    an = _analyse(mask, head, spur_ratio, min_spur, axis, name)
-    return _resample(an, an.main_xy, k)
+    k = check_settings(n_points, spur_ratio, min_spur, axis)
+    head = check_head(head)
+    an = analyse_silhouette(mask, head, spur_ratio, min_spur, axis, name)
+    return skeleton_from_axis(an, an.main_xy, k)

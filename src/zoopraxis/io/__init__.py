@@ -11,19 +11,15 @@ from zoopraxis.io._animation_read import read_animation
 from zoopraxis.io._atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
 from zoopraxis.io._auxiliary import read_auxiliary
 from zoopraxis.io._json_reader import read_json
-from zoopraxis.io._project import (
+from zoopraxis.io._project import create_project, is_project, load_project, parse_project, save_project
+from zoopraxis.io._project_schema import (
     SCHEMA_VERSION,
     Animation,
     Motion,
     Project,
     Region,
     SnapshotEntry,
-    create_project,
-    is_project,
     is_snapshot_id,
-    load_project,
-    parse_project,
-    save_project,
 )
 from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, encode_png, read_picture, to_uint8
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder

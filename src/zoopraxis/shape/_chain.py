@@ -20,7 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from zoopraxis.errors import ConfigError
-from zoopraxis.shape._matching import Descriptor, _chi2, correspondences
+from zoopraxis.shape._matching import Descriptor, chi2_costs, correspondences
 
 
 def outline_map(a: Descriptor, b: Descriptor) -> tuple[np.ndarray, np.ndarray]:
@@ -53,7 +53,7 @@ def outline_map(a: Descriptor, b: Descriptor) -> tuple[np.ndarray, np.ndarray]:
     ia, ib = pairs.index_a[outline], pairs.index_b[outline]
     if len(ia) != n or not np.array_equal(ia, np.arange(n)):
         raise ConfigError("outline map: every outline point of the first shape needs a partner")
-    cost = _chi2(a.histograms[:n], b.histograms[:n])
+    cost = chi2_costs(a.histograms[:n], b.histograms[:n])
     c0 = cost[ia, ib]
     cm, cp = cost[ia, (ib - 1) % n], cost[ia, (ib + 1) % n]
     curve = cm - 2 * c0 + cp

@@ -85,7 +85,9 @@ def _euclidean(fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
     return np.sqrt(np.maximum(d2, 0.0))
 
 
-def _chi2(fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+def chi2_costs(fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    """Belongie's chi-squared cost of every pair of histograms: ``(n, m)`` from ``(n, bins)``
+    and ``(m, bins)`` (0 where both bins are empty)."""
     diff = fa[:, None, :] - fb[None, :, :]
     tot = fa[:, None, :] + fb[None, :, :]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -97,7 +99,7 @@ def _hellinger(fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
     return _euclidean(np.sqrt(fa), np.sqrt(fb))
 
 
-_METRICS = {"hellinger": _hellinger, "euclidean": _euclidean, "chi2": _chi2}
+_METRICS = {"hellinger": _hellinger, "euclidean": _euclidean, "chi2": chi2_costs}
 
 #: Histogram distance used by default: Euclidean distance of square-root histograms.
 DEFAULT_METRIC = "hellinger"
@@ -466,7 +468,7 @@ def correspondences(
     ----------
     Belongie et al. 2002, section 3.2 (bipartite matching of shape contexts).
     """
-    cost = _chi2(a.histograms, b.histograms)
+    cost = chi2_costs(a.histograms, b.histograms)
     allowed = _allowed(a, b)
     if allowed is not None:
         cost = np.where(allowed[0] | allowed[1], cost, _FORBIDDEN)
