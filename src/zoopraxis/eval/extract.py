@@ -244,7 +244,7 @@ def evaluate_extract(
 def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> str:
     """Per-sequence table: IoU from the box (each method's side by side), after 1/3/5 strokes,
     NoC@85, seconds per box-only snapshot; the mean over all sequences and, when some of them
-    are in ``tuned_on`` (default: :data:`zoopraxis.extract._extract.TUNED_ON`, the sequences the
+    are in ``tuned_on`` (default: :data:`zoopraxis.extract.TUNED_ON`, the sequences the
     extraction's settings were chosen on), the means over those and over the held-out rest.
 
     Parameters
@@ -258,7 +258,7 @@ def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> st
     -------
     str
     """
-    from zoopraxis.extract._extract import TUNED_ON
+    from zoopraxis.extract import TUNED_ON
 
     tuned_on = TUNED_ON if tuned_on is None else tuple(tuned_on)
     methods = list(report["mean"])
@@ -288,7 +288,7 @@ def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> st
         for label, part in (("mean tuned *", tuned), ("mean held out", [n for n in names if n not in tuned_on])):
             if part:
                 lines.append(row(label, mean_summary(report, part)))
-        lines.append("* the extraction's settings were chosen on these sequences (zoopraxis.extract._extract.TUNED_ON)")
+        lines.append("* the extraction's settings were chosen on these sequences (zoopraxis.extract.TUNED_ON)")
     return "\n".join(lines)
 
 

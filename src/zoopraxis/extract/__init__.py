@@ -7,6 +7,8 @@ are ``(x, y)`` pixels.
 """
 
 from zoopraxis.extract._extract import (
+    EXTRACT_VERSION,
+    TUNED_ON,
     ExtractConfig,
     Extraction,
     check_box,
@@ -18,6 +20,6 @@ from zoopraxis.extract._matte import Matte, edge_matte, trimap
 from zoopraxis.extract._proposals import BackgroundModel, Proposal, ProposalConfig, propose_boxes
 from zoopraxis.extract._strokes import assign_strokes
 
-__all__ = ["BackgroundModel", "ExtractConfig", "Extraction", "Matte", "Proposal", "ProposalConfig",
+__all__ = ["EXTRACT_VERSION", "TUNED_ON", "BackgroundModel", "ExtractConfig", "Extraction", "Matte", "Proposal", "ProposalConfig",
            "assign_strokes", "check_box", "edge_matte", "extract", "extract_many",
            "propose_boxes", "soft_alpha", "trimap"]

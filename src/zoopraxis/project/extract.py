@@ -17,8 +17,7 @@ import re
 from pathlib import Path
 
 from zoopraxis.errors import MaskError
-from zoopraxis.extract import ExtractConfig, ProposalConfig, extract, propose_boxes
-from zoopraxis.extract._extract import EXTRACT_VERSION
+from zoopraxis.extract import EXTRACT_VERSION, ExtractConfig, ProposalConfig, extract, propose_boxes
 from zoopraxis.io import Project, SnapshotEntry
 from zoopraxis.project.files import extraction_files
 from zoopraxis.project.fingerprints import extract_key, up_to_date
