@@ -9,8 +9,10 @@ The few functions a user looks for first are here, each the same object as in it
 - on arrays: :func:`order_masks` (the motion cycle of a set of masks), :func:`read_mask`,
   :func:`read_masks_folder`, :func:`read_picture`, :func:`write_animation`;
 - on a project folder, one per command: :func:`extract_project`, :func:`import_masks`,
-  :func:`order_folder`, :func:`refine_project`, :func:`render_project`,
-  :func:`animate_project`, :func:`run_demo`.
+  :func:`order_folder`, :func:`refine_project`, :func:`render_project` (with a
+  :class:`RenderConfig`), :func:`animate_project`, :func:`run_demo`; and the folder itself,
+  opened once and shared by them: :class:`ProjectFolder`;
+- from one picture: :func:`model_from_picture` (a 3D model, ``zoopraxis model3d``).
 
 Everything else lives in the package of its paper stage (``extract``, ``shape``, ``cycle``,
 ``refine``, ``warp``, ``render``, ``body``, ``export``; ``project`` for the commands).
@@ -40,7 +42,10 @@ _EXPORTS = {
     "refine_project": "zoopraxis.project.refine",
     "render_project": "zoopraxis.project.render",
     "animate_project": "zoopraxis.project.animate",
+    "model_from_picture": "zoopraxis.project.model3d",
     "run_demo": "zoopraxis.project.demo",
+    "ProjectFolder": "zoopraxis.project.folder",
+    "RenderConfig": "zoopraxis.project.render",
 }
 
 __all__ = ["__version__", *_EXPORTS]
