@@ -26,6 +26,18 @@ def is_snapshot_id(text: str) -> bool:
     """Whether ``text`` can be a snapshot id (and so a mask's file stem): letters, digits,
     ``_``, ``.``, ``-``, at most 64, starting with a letter or digit.
 
+    Parameters
+    ----------
+    text : str
+        The candidate id.
+
+    Returns
+    -------
+    bool
+        True when ``text`` matches the pattern above.
+
+    Examples
+    --------
     >>> is_snapshot_id("horse-01"), is_snapshot_id("-x"), is_snapshot_id("a b")
     (True, False, False)
     """
@@ -245,12 +257,41 @@ class Project:
         return self.root / PROJECT_FILE
 
     def snapshot(self, sid: str) -> SnapshotEntry:
+        """The snapshot whose id is ``sid``.
+
+        Parameters
+        ----------
+        sid : str
+            A snapshot id.
+
+        Returns
+        -------
+        SnapshotEntry
+            The first entry of :attr:`snapshots` with that id.
+
+        Raises
+        ------
+        ConfigError
+            No snapshot has that id.
+        """
         for s in self.snapshots:
             if s.id == sid:
                 return s
         raise ConfigError(f"{self.file}: no snapshot {sid!r}")
 
     def with_snapshots(self, snapshots) -> "Project":
+        """A copy of this project with other snapshots (this one is left as it is).
+
+        Parameters
+        ----------
+        snapshots : iterable of SnapshotEntry
+            The new snapshots, in order; they replace all of the old ones.
+
+        Returns
+        -------
+        Project
+            The same settings with ``snapshots`` as a tuple.
+        """
         return replace(self, snapshots=tuple(snapshots))
 
     def to_json(self) -> dict:
