@@ -222,6 +222,25 @@ def check_box(box, shape: tuple[int, int], *, name: str = "box") -> tuple[int, i
 
     Returns it as integers. Raises :class:`ConfigError` for a box outside the picture or of
     zero area.
+
+    Parameters
+    ----------
+    box : sequence of 4 numbers
+        ``(x0, y0, x1, y1)``, inclusive ``(x, y)`` pixel corners (y down), rounded to integers.
+    shape : (int, int)
+        The picture's ``(rows, cols)``, as ``image.shape[:2]`` (images are indexed ``[row, col]``).
+    name : str, keyword-only
+        How errors name the box.
+
+    Returns
+    -------
+    tuple of 4 int
+        ``(x0, y0, x1, y1)`` clipped to ``0 <= x <= cols - 1``, ``0 <= y <= rows - 1``.
+
+    Raises
+    ------
+    ConfigError
+        Not four numbers, ``x0 >= x1`` or ``y0 >= y1``, or no pixel of the box in the picture.
     """
     try:
         x0, y0, x1, y1 = (int(round(float(v))) for v in box)
@@ -561,6 +580,20 @@ def soft_alpha(rgb8: np.ndarray, mask: np.ndarray, radius: int) -> np.ndarray:
     A guided filter (``cv2.ximgproc.guidedFilter``) of the mask, guided by the picture,
     clipped to [0, 1]; pixels farther than ``2 * radius`` from the boundary keep their hard
     value. ``radius == 0`` returns the hard mask.
+
+    Parameters
+    ----------
+    rgb8 : (H, W, 3) uint8
+        The guide picture, indexed ``[row, col]``.
+    mask : (H, W) bool
+        The hard mask, on the grid of ``rgb8``.
+    radius : int
+        The guided filter's radius in pixels; ``<= 0``: no feathering.
+
+    Returns
+    -------
+    (H, W) float32
+        The alpha matte in [0, 1]; the input mask is left as it is.
     """
     hard = mask.astype(np.float32)
     if radius <= 0:
@@ -574,7 +607,33 @@ def soft_alpha(rgb8: np.ndarray, mask: np.ndarray, radius: int) -> np.ndarray:
 
 def extract_many(rgb, boxes, strokes=None, *, brush=None, names=None,
                  config: ExtractConfig = ExtractConfig()) -> list[Extraction]:
-    """:func:`extract` for every box (``strokes`` as from :func:`assign_strokes`)."""
+    """:func:`extract` for every box (``strokes`` as from :func:`assign_strokes`).
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) float32 or uint8
+        The picture (RGB), indexed ``[row, col]``.
+    boxes : sequence of (x0, y0, x1, y1)
+        One box per animal, ``(x, y)`` pixels as in :func:`check_box`.
+    strokes : sequence of (fg, bg), optional
+        One pair of stroke lists per box (polylines of ``(x, y)`` points); None: no strokes.
+    brush : float, keyword-only
+        Stroke radius in pixels (default ``config.brush``).
+    names : sequence of str, keyword-only
+        How errors name each box; None: ``"box 0"``, ``"box 1"``, ...
+    config : ExtractConfig, keyword-only
+        The settings, the same for every box.
+
+    Returns
+    -------
+    list of Extraction
+        One per box, in order, each in the frame of the whole picture.
+
+    Raises
+    ------
+    ConfigError, MaskError
+        As :func:`extract`, for the first box that fails.
+    """
     strokes = strokes or [([], [])] * len(boxes)
     names = names or [f"box {k}" for k in range(len(boxes))]
     return [extract(rgb, b, fg=f, bg=g, brush=brush, config=config, name=n)

@@ -68,7 +68,24 @@ def trimap(mask: np.ndarray, *, inside: int = 4, outside: int = 3) -> tuple[np.n
     """``(known_fg, known_bg)`` bool ``[row, col]`` of a mask: the mask eroded by ``inside``
     pixels (a disc), plus the middle line of parts too thin to keep an eroded core (so a
     thin leg stays anchored to opaque); and the outside of the mask dilated by ``outside``
-    pixels."""
+    pixels.
+
+    Parameters
+    ----------
+    mask : (H, W) array_like of bool
+        The hard mask, indexed ``[row, col]``.
+    inside : int, keyword-only
+        Depth in pixels (Euclidean distance to the outside) a pixel must exceed to be known
+        foreground; ``0``: the whole mask, without the middle lines.
+    outside : int, keyword-only
+        Distance in pixels from the mask a pixel must exceed to be known background.
+
+    Returns
+    -------
+    known_fg, known_bg : (H, W) bool
+        Disjoint; ``known_fg`` lies inside the mask, ``known_bg`` outside it (the whole
+        picture for an empty mask). The unknown band is the rest. The input is not changed.
+    """
     m = np.asarray(mask, bool)
     u8 = m.astype(np.uint8)
     inner = cv2.distanceTransform(np.pad(u8, 1), cv2.DIST_L2, 5)[1:-1, 1:-1]

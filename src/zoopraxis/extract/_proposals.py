@@ -228,6 +228,22 @@ class BackgroundModel:
         the residual, each with a robust covariance (the ``_TRIM`` share of its points
         closest to its mean, rescaled for consistency, Croux and Haesbroeck 1999) plus
         ``min_spread**2`` on the diagonal.
+
+        Parameters
+        ----------
+        lab : (H, W, 3) float64
+            The picture in CIE Lab (L in [0, 100]), indexed ``[row, col]``; the trend's
+            coordinates are pixel centres ``(x, y) = (col, row)`` scaled to [-1, 1].
+        config : ProposalConfig
+            Uses ``border`` (the strip's width as a share of the shorter side, at least 2
+            pixels), ``degree``, ``clusters``, ``min_share``, ``min_spread`` and ``seed``.
+
+        Returns
+        -------
+        BackgroundModel
+            Clusters holding less than ``min_share`` of the border (or under 4 of its
+            pixels) are left out. At most 20000 border pixels, drawn with ``seed``, are
+            clustered.
         """
         rows, cols = lab.shape[:2]
         b = max(2, int(round(config.border * min(rows, cols))))
@@ -273,7 +289,19 @@ class BackgroundModel:
 
     def distance(self, lab: np.ndarray) -> np.ndarray:
         """``(H, W)`` float64 Mahalanobis distance of each pixel's trend-free colour to the
-        nearest cluster (about 1.6 on average for background pixels, far more on an animal)."""
+        nearest cluster (about 1.6 on average for background pixels, far more on an animal).
+
+        Parameters
+        ----------
+        lab : (H, W, 3) float64
+            A picture in CIE Lab, indexed ``[row, col]``, normally the one the model was fitted
+            on; the trend is evaluated over its own ``(rows, cols)``.
+
+        Returns
+        -------
+        (H, W) float64
+            The distance of each pixel; ``inf`` everywhere when the model kept no cluster.
+        """
         rows, cols = lab.shape[:2]
         yy, xx = np.mgrid[:rows, :cols]
         terms = _trend_terms(xx.ravel().astype(np.float64), yy.ravel().astype(np.float64),

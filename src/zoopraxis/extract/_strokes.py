@@ -112,6 +112,21 @@ def assign_strokes(boxes, fg=(), bg=()) -> list[tuple[list, list]]:
 
     Returns ``[(fg_strokes, bg_strokes)]`` per box. Conventions: ``(x, y)`` pixels.
 
+    Parameters
+    ----------
+    boxes : sequence of (x0, y0, x1, y1)
+        Boxes in ``(x, y)`` pixels (origin at the centre of the top-left pixel, y down),
+        inclusive on every side.
+    fg, bg : sequence of polylines
+        Foreground / background strokes, each a sequence of ``(x, y)`` points (one point is
+        a dot). A stroke belongs to a box when all of its points lie in it.
+
+    Returns
+    -------
+    list of (list, list)
+        One ``(fg_strokes, bg_strokes)`` pair per box, in the order of ``boxes``; each stroke
+        a list of ``(x, y)`` float tuples, in the order given. Ties in area go to the first box.
+
     Raises
     ------
     ConfigError
