@@ -113,7 +113,25 @@ class MotionCycle:
         return self.cycle == "full"
 
     def sequence(self, snapshot: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
-        """``(lead_in, loop)`` of one individual: see :class:`MotionSequence`."""
+        """``(lead_in, loop)`` of one individual: see :class:`MotionSequence`.
+
+        Parameters
+        ----------
+        snapshot : str
+            The id of the individual's own snapshot, one of :attr:`ids` (on the path, an
+            outlier, or off the path on the spanning tree).
+
+        Returns
+        -------
+        lead_in, loop : tuple of str
+            Snapshot ids: ``lead_in`` played once from the individual's snapshot to the path
+            (empty when it is on the path), then ``loop`` over and over.
+
+        Raises
+        ------
+        ConfigError
+            ``snapshot`` is not one of :attr:`ids`.
+        """
         index = {s: i for i, s in enumerate(self.ids)}
         if snapshot not in index:
             raise ConfigError(f"snapshot: {snapshot!r} is not one of the ordered snapshots")

@@ -71,7 +71,23 @@ class AnnealSchedule:
             raise ConfigError(f"schedule.k: expected at least 1 proposal per level, got {self.k}")
 
     def proposals_per_level(self, n: int) -> int:
-        """Proposals at each temperature for a graph of ``n`` nodes."""
+        """Proposals at each temperature for a graph of ``n`` nodes.
+
+        Parameters
+        ----------
+        n : int
+            The number of nodes on the path being annealed.
+
+        Returns
+        -------
+        int
+            ``k`` when it is set, else ``max(200, 20 * n)``.
+
+        Examples
+        --------
+        >>> AnnealSchedule().proposals_per_level(30), AnnealSchedule(k=50).proposals_per_level(30)
+        (600, 50)
+        """
         return self.k if self.k is not None else max(200, 20 * n)
 
 

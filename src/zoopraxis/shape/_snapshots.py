@@ -25,11 +25,23 @@ def auxiliary_contours(
 
     Conventions: ``xy`` are ``(x, y)`` pixels in the snapshot's mask.
 
+    Parameters
+    ----------
+    auxiliary : mapping of str to sequence, or None
+        ``{snapshot id: [contour, ...]}``, each contour an :class:`AuxiliaryContour` (kept as
+        it is) or a mapping with exactly the keys ``"label"`` and ``"xy"``; None: no contours.
+
+    Returns
+    -------
+    dict of str to tuple of AuxiliaryContour
+        The same snapshot ids (as ``str``), each with its contours in the order given.
+
     Raises
     ------
     ConfigError
-        A contour whose label is empty or ``"outline"``, or whose points are not ``(k, 2)``
-        finite with ``k >= 2``, named by its snapshot id and index.
+        A contour that is neither an :class:`AuxiliaryContour` nor such a mapping, whose label
+        is empty or ``"outline"``, or whose points are not ``(k, 2)`` finite with ``k >= 2``,
+        named by its snapshot id and index.
     """
     out = {}
     for sid, items in (auxiliary or {}).items():
