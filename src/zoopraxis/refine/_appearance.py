@@ -22,7 +22,23 @@ from zoopraxis.warp import spline_maps, warp_picture
 
 
 def region_mask(shape: tuple[int, int], polygons: Sequence[np.ndarray]) -> np.ndarray:
-    """``float32`` mask ``(rows, cols)``: 1 inside any polygon, antialiased at the edges."""
+    """``float32`` mask ``(rows, cols)``: 1 inside any polygon, antialiased at the edges.
+
+    Conventions: the mask is indexed ``[row, col]``; polygon vertices are ``(x, y)`` float64
+    pixels (origin at the centre of the top-left pixel), filled at 1/16-pixel precision.
+
+    Parameters
+    ----------
+    shape : (int, int)
+        ``(rows, cols)`` of the mask.
+    polygons : sequence of (k, 2) array_like
+        Vertices ``(x, y)`` of each polygon; they may overlap or lie partly outside.
+
+    Returns
+    -------
+    (rows, cols) float32
+        In [0, 1]; 0 everywhere for no polygons.
+    """
     scale = 16  # cv2.fillPoly's sub-pixel precision: 4 fractional bits
     out = np.zeros(shape, np.uint8)
     for poly in polygons:

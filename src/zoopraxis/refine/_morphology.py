@@ -54,7 +54,28 @@ class Regression:
 
 def sequence_params(steps: np.ndarray) -> np.ndarray:
     """``t_i`` in [0, 1] from the ``n - 1`` neighbour distances: increasing, spaced in
-    proportion (a zero or missing distance counts as the smallest positive one)."""
+    proportion (a zero or missing distance counts as the smallest positive one).
+
+    Parameters
+    ----------
+    steps : (n - 1,) array_like
+        Shape distance of each snapshot to the next, in motion order; finite, ``>= 0``.
+
+    Returns
+    -------
+    (n,) float64
+        From 0 to 1, increasing (``[0.]`` for no steps; evenly spaced when all are 0).
+
+    Raises
+    ------
+    ConfigError
+        ``steps`` not one-dimensional, not finite, or negative.
+
+    Examples
+    --------
+    >>> sequence_params([1.0, 0.0, 3.0])
+    array([0. , 0.2, 0.4, 1. ])
+    """
     steps = np.asarray(steps, dtype=np.float64)
     if steps.ndim != 1 or not np.isfinite(steps).all() or (steps < 0).any():
         raise ConfigError(f"morphology: neighbour distances must be finite and >= 0, got {steps}")
@@ -86,10 +107,32 @@ def regress(tracks: np.ndarray, steps: np.ndarray, *, iterations: int = 10, cont
     :func:`sequence_params` (``steps``: the ``n - 1`` neighbour distances) and return
     ``P(t_i)``.
 
+    Conventions: trajectories are ``(x, y)`` float64 pixels.
+
+    Parameters
+    ----------
+    tracks : (n, k, 2) array_like
+        Position ``(x, y)`` of each of ``k`` points on each of ``n`` snapshots, in motion order
+        (pose-normalised).
+    steps : (n - 1,) array_like
+        The neighbour distances, as for :func:`sequence_params`.
+    iterations : int, keyword-only
+        Most IRLS rounds (at least 1); the loop stops early when the weights settle.
+    control_points : int, keyword-only
+        ``m``, from 4 to ``n``, or 0 for no smoothing; None: ``min(15, n // 2)``, at least 4, and
+        no smoothing when ``n <= 4``.
+
+    Returns
+    -------
+    Regression
+        The smoothed trajectories, the ``t_i``, ``m``, the final weights and the rounds run.
+        The input is not changed.
+
     Raises
     ------
     ConfigError
-        ``tracks`` not ``(n, k, 2)``, or ``steps`` not of length ``n - 1``.
+        ``tracks`` not ``(n, k, 2)``, ``steps`` not of length ``n - 1`` or not valid for
+        :func:`sequence_params`, or ``control_points`` out of range.
     """
     tracks = np.asarray(tracks, dtype=np.float64)
     if tracks.ndim != 3 or tracks.shape[2] != 2:

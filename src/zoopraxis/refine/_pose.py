@@ -26,13 +26,59 @@ POSE_CHOICES = ("auto",) + POSE_MODELS
 
 
 def apply_affine(a: np.ndarray, xy: np.ndarray) -> np.ndarray:
-    """``a`` (2, 3) applied to ``(..., 2)`` points ``(x, y)``."""
+    """``a`` (2, 3) applied to ``(..., 2)`` points ``(x, y)``.
+
+    Conventions: points are ``(x, y)`` float64 pixels; ``a`` acts on ``[x, y, 1]``.
+
+    Parameters
+    ----------
+    a : (2, 3) array_like
+        The affine map ``[[a, b, tx], [c, d, ty]]``.
+    xy : (..., 2) array_like
+        Points ``(x, y)``; any leading shape.
+
+    Returns
+    -------
+    (..., 2) float64
+        ``a @ [x, y, 1]`` for every point, in the shape of ``xy``.
+
+    Examples
+    --------
+    >>> a = np.array([[2.0, 0.0, 1.0], [0.0, 2.0, -1.0]])
+    >>> apply_affine(a, [[0.0, 0.0], [1.0, 2.0]])
+    array([[ 1., -1.],
+           [ 3.,  3.]])
+    """
     xy = np.asarray(xy, dtype=np.float64)
     return xy @ a[:, :2].T + a[:, 2]
 
 
 def invert_affine(a: np.ndarray) -> np.ndarray:
-    """The inverse of an invertible ``(2, 3)`` affine map."""
+    """The inverse of an invertible ``(2, 3)`` affine map.
+
+    Conventions: an affine map is ``(2, 3)`` acting on ``[x, y, 1]`` (``(x, y)`` pixels).
+
+    Parameters
+    ----------
+    a : (2, 3) array_like
+        The map; its linear part ``a[:, :2]`` must be invertible.
+
+    Returns
+    -------
+    (2, 3) float64
+        The map ``b`` with ``apply_affine(b, apply_affine(a, xy)) == xy``.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        The linear part is singular.
+
+    Examples
+    --------
+    >>> invert_affine(np.array([[2.0, 0.0, 1.0], [0.0, 2.0, -1.0]]))
+    array([[ 0.5,  0. , -0.5],
+           [ 0. ,  0.5,  0.5]])
+    """
     lin = np.linalg.inv(a[:, :2])
     return np.hstack([lin, -(lin @ a[:, 2])[:, None]])
 
@@ -46,10 +92,37 @@ def fit_affine(src: np.ndarray, dst: np.ndarray, *, model: str = "affine", weigh
     and shift, no turn), ``"shift"`` (the centroids brought together) or ``"none"``
     (identity).
 
+    Conventions: points are ``(x, y)`` float64 pixels; the result is ``(2, 3)`` acting on
+    ``[x, y, 1]``.
+
+    Parameters
+    ----------
+    src, dst : (k, 2) array_like
+        Corresponding points ``(x, y)``, row ``i`` of ``src`` onto row ``i`` of ``dst``.
+    model : {"affine", "similarity", "scale", "shift", "none"}, keyword-only
+        The family of maps fitted.
+    weights : (k,) array_like, keyword-only
+        Non-negative weight of each pair, not all zero (normalised to sum 1); None: equal.
+    name : str, keyword-only
+        How errors name the fit.
+
+    Returns
+    -------
+    (2, 3) float64
+        The map ``a`` minimising ``sum w_i |apply_affine(a, src_i) - dst_i|**2`` within the model.
+
     Raises
     ------
     ConfigError
-        Fewer than 3 points, points on one line (for ``"affine"``), or a degenerate fit.
+        An unknown model, fewer than 3 points (but for ``"none"``), points on one line (for
+        ``"affine"``), or coinciding points (for ``"scale"`` and ``"similarity"``).
+
+    Examples
+    --------
+    >>> src = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    >>> fit_affine(src, src * 2, model="scale")
+    array([[2., 0., 0.],
+           [0., 2., 0.]])
     """
     src = np.asarray(src, dtype=np.float64)
     dst = np.asarray(dst, dtype=np.float64)
@@ -102,6 +175,27 @@ def auto_stable(tracks: np.ndarray, reference: int, *, fraction: float = 0.4, mo
     ``tracks`` is ``(snapshots, points, 2)``: each point's position on each snapshot. Every
     snapshot is fitted to the reference on all points, then the points are ranked by their
     mean distance from the reference position after the fit, and the best ``fraction`` kept.
+
+    Parameters
+    ----------
+    tracks : (S, P, 2) float64
+        Position ``(x, y)`` in pixels of each of ``P`` points on each of ``S`` snapshots.
+    reference : int
+        Index of the reference snapshot in ``tracks``.
+    fraction : float, keyword-only
+        Share of the points kept (at least 3 are).
+    model : {"affine", "similarity", "scale", "shift", "none"}, keyword-only
+        The model of the fits (as :func:`fit_affine`).
+
+    Returns
+    -------
+    (m,) int
+        Indices along the points' axis of ``tracks``, ascending; ``m = max(3, round(fraction * P))``.
+
+    Raises
+    ------
+    ConfigError
+        A fit fails (as :func:`fit_affine`).
     """
     ref = tracks[reference]
     residual = np.zeros(tracks.shape[1])
@@ -122,13 +216,45 @@ MAX_SIZE = 3.0
 
 
 def anisotropy(a: np.ndarray) -> float:
-    """Ratio of the largest to the smallest singular value of an affine map's linear part."""
+    """Ratio of the largest to the smallest singular value of an affine map's linear part.
+
+    Parameters
+    ----------
+    a : (2, 3) array_like
+        An affine map acting on ``[x, y, 1]``.
+
+    Returns
+    -------
+    float
+        At least 1 (1 for a similarity); a singular map gives a very large value, not inf.
+
+    Examples
+    --------
+    >>> anisotropy(np.array([[2.0, 0.0, 5.0], [0.0, 1.0, 0.0]]))
+    2.0
+    """
     sv = np.linalg.svd(a[:, :2], compute_uv=False)
     return float(sv[0] / max(sv[1], 1e-12))
 
 
 def turn_deg(a: np.ndarray) -> float:
-    """The rotation of an affine map's linear part, degrees (its polar decomposition's)."""
+    """The rotation of an affine map's linear part, degrees (its polar decomposition's).
+
+    Parameters
+    ----------
+    a : (2, 3) array_like
+        An affine map acting on ``[x, y, 1]`` (``(x, y)`` pixels, y down).
+
+    Returns
+    -------
+    float
+        In [-180, 180]; positive turns +x toward +y (clockwise on the screen, y being down).
+
+    Examples
+    --------
+    >>> turn_deg(np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0]]))
+    90.0
+    """
     u, _, vt = np.linalg.svd(a[:, :2])
     r = u @ vt
     return float(np.degrees(np.arctan2(r[1, 0], r[0, 0])))
@@ -148,6 +274,35 @@ def pose_affines(tracks: np.ndarray, reference: int, stable: np.ndarray, *, mode
     7 times more in one direction than the other and the similarities turned the last ones
     by 30 degrees, though every bird in the picture flies level: correspondences between
     very different poses are poor, and a rich model fits their errors.
+
+    Conventions: points are ``(x, y)`` float64 pixels; each map is ``(2, 3)`` acting on
+    ``[x, y, 1]``.
+
+    Parameters
+    ----------
+    tracks : (S, P, 2) float64
+        Position ``(x, y)`` of each tracked point on each snapshot.
+    reference : int
+        Index of the reference snapshot.
+    stable : (m,) int or (P,) bool
+        The stable points (as from :func:`auto_stable`), indexing ``tracks[k]``; at least 3.
+    model : {"auto", "affine", "similarity", "scale", "shift", "none"}, keyword-only
+        The model of the fits; ``"auto"`` as above.
+    names : sequence of str, keyword-only
+        The snapshots' ids, for error messages; None: their indices.
+
+    Returns
+    -------
+    affines : (S, 2, 3) float64
+        Each snapshot's map onto the reference.
+    models : tuple of str
+        The model each map used (``"identity"`` for the reference).
+
+    Raises
+    ------
+    ConfigError
+        A fit fails (as :func:`fit_affine`); with ``"auto"``, a model that cannot be fitted
+        raises rather than falling back to the next.
     """
     out = np.empty((len(tracks), 2, 3))
     used = []

@@ -199,7 +199,25 @@ class Refined:
 
     def rest(self, k: int) -> np.ndarray:
         """Canvas to snapshot ``k``'s own picture: where that individual stands, at its own
-        scale and orientation (the inverse of its pose map, after the canvas shift)."""
+        scale and orientation (the inverse of its pose map, after the canvas shift).
+
+        Conventions: the map is ``(2, 3)`` acting on ``[x, y, 1]``, ``(x, y)`` float64 pixels.
+
+        Parameters
+        ----------
+        k : int
+            Index of the snapshot in :attr:`ids`.
+
+        Returns
+        -------
+        (2, 3) float64
+            Takes canvas ``(x, y)`` to ``(x, y)`` in snapshot ``k``'s source picture.
+
+        Raises
+        ------
+        numpy.linalg.LinAlgError
+            Its pose map is singular.
+        """
         inv = invert_affine(self.affines[k])
         out = inv.copy()
         out[:, :2] = inv[:, :2] / self.scale
