@@ -310,7 +310,23 @@ class AnchorTrack:
 
     def distance(self, u) -> np.ndarray | float:
         """Distance advanced along the heading at loop position ``u`` (steps, scalar or
-        array), canvas pixels; 0 at ``u = 0``, non-decreasing, ``stride`` per cycle."""
+        array), canvas pixels; 0 at ``u = 0``, non-decreasing, ``stride`` per cycle.
+
+        Parameters
+        ----------
+        u : float or array_like
+            Loop position(s) in steps (finite; any sign, the track is periodic).
+
+        Returns
+        -------
+        float or ndarray of float64
+            A float for a scalar ``u``, else an array of the shape of ``u``.
+
+        Raises
+        ------
+        ConfigError
+            A ``u`` that is not finite.
+        """
         cycles, r = self._split(u)
         d = np.interp(r, np.arange(len(self.knots)), self.knots) + cycles * self.stride
         return float(d) if d.ndim == 0 else d
@@ -318,14 +334,48 @@ class AnchorTrack:
     def lift(self, u) -> np.ndarray | float:
         """Vertical offset (canvas pixels, y down) at loop position ``u`` that keeps the
         lowest foot on the ground line; periodic. Optional: add it to the body's y to stop
-        feet sinking below or floating above the ground between the snapshots' poses."""
+        feet sinking below or floating above the ground between the snapshots' poses.
+
+        Parameters
+        ----------
+        u : float or array_like
+            Loop position(s) in steps (finite; any sign, the track is periodic).
+
+        Returns
+        -------
+        float or ndarray of float64
+            A float for a scalar ``u``, else an array of the shape of ``u``.
+
+        Raises
+        ------
+        ConfigError
+            A ``u`` that is not finite.
+        """
         _, r = self._split(u)
         v = np.interp(r, np.arange(len(self.lifts)), self.lifts)
         return float(v) if v.ndim == 0 else v
 
     def offset(self, u, *, lift: bool = True) -> np.ndarray:
         """``(..., 2)`` canvas displacement ``(x, y)`` of the body at ``u``: the distance
-        along the heading, plus the lift in y when ``lift``."""
+        along the heading, plus the lift in y when ``lift``.
+
+        Parameters
+        ----------
+        u : float or array_like
+            Loop position(s) in steps (finite; any sign, the track is periodic).
+        lift : bool, keyword-only
+            Add :meth:`lift` to y.
+
+        Returns
+        -------
+        (..., 2) float64
+            ``(x, y)`` canvas pixels (y down), one row per ``u``; ``(2,)`` for a scalar ``u``.
+
+        Raises
+        ------
+        ConfigError
+            A ``u`` that is not finite.
+        """
         d = np.asarray(self.distance(u))[..., None] * self.heading
         if lift:
             d = d + np.stack([np.zeros_like(np.asarray(self.lift(u))), np.asarray(self.lift(u))], -1)
@@ -333,7 +383,23 @@ class AnchorTrack:
 
     def scale(self, placement: np.ndarray | None = None) -> float:
         """Picture pixels per canvas pixel along the heading under ``placement`` ((2, 3),
-        canvas to picture); 1 without one."""
+        canvas to picture); 1 without one.
+
+        Parameters
+        ----------
+        placement : (2, 3) array_like, optional
+            Canvas ``(x, y)`` to picture ``(x, y)``, acting on ``[x, y, 1]``.
+
+        Returns
+        -------
+        float
+            ``|placement[:, :2] @ heading|``; 1.0 for None.
+
+        Raises
+        ------
+        ConfigError
+            A placement that is not a finite ``(2, 3)`` map.
+        """
         if placement is None:
             return 1.0
         m = np.asarray(placement, dtype=np.float64)
@@ -344,7 +410,25 @@ class AnchorTrack:
     def rate_for_speed(self, speed: float, *, placement: np.ndarray | None = None) -> float:
         """The loop rate (cycles per second) at which a ground speed ``speed`` (pixels per
         second in the picture when ``placement`` is given, else canvas pixels) matches the
-        stride: ``speed / stride``."""
+        stride: ``speed / stride``.
+
+        Parameters
+        ----------
+        speed : float
+            Ground speed, ``>= 0``, pixels per second.
+        placement : (2, 3) array_like, optional, keyword-only
+            Canvas to picture (see :meth:`scale`).
+
+        Returns
+        -------
+        float
+            Cycles per second.
+
+        Raises
+        ------
+        ConfigError
+            A negative or non-finite speed, or a bad placement.
+        """
         speed = float(speed)
         if not np.isfinite(speed) or speed < 0:
             raise ConfigError(f"anchor track: speed must be >= 0 pixels a second, got {speed}")
@@ -352,7 +436,25 @@ class AnchorTrack:
 
     def speed_for_rate(self, rate: float, *, placement: np.ndarray | None = None) -> float:
         """The ground speed (pixels per second, in the picture when ``placement`` is given)
-        that matches a loop rate of ``rate`` cycles per second: ``rate * stride``."""
+        that matches a loop rate of ``rate`` cycles per second: ``rate * stride``.
+
+        Parameters
+        ----------
+        rate : float
+            Cycles per second, ``>= 0``.
+        placement : (2, 3) array_like, optional, keyword-only
+            Canvas to picture (see :meth:`scale`).
+
+        Returns
+        -------
+        float
+            Pixels per second (picture pixels with ``placement``, else canvas pixels).
+
+        Raises
+        ------
+        ConfigError
+            A negative or non-finite rate, or a bad placement.
+        """
         rate = float(rate)
         if not np.isfinite(rate) or rate < 0:
             raise ConfigError(f"anchor track: rate must be >= 0 cycles a second, got {rate}")
@@ -360,7 +462,27 @@ class AnchorTrack:
 
     def rate_for_time(self, seconds: float, length: float, *, placement: np.ndarray | None = None) -> float:
         """The loop rate that covers ``length`` pixels (in the picture when ``placement`` is
-        given) in ``seconds``."""
+        given) in ``seconds``.
+
+        Parameters
+        ----------
+        seconds : float
+            The time, ``> 0``.
+        length : float
+            The distance, ``>= 0``, pixels (picture pixels with ``placement``, else canvas).
+        placement : (2, 3) array_like, optional, keyword-only
+            Canvas to picture (see :meth:`scale`).
+
+        Returns
+        -------
+        float
+            Cycles per second: :meth:`rate_for_speed` of ``length / seconds``.
+
+        Raises
+        ------
+        ConfigError
+            ``seconds`` not positive and finite, a negative length, or a bad placement.
+        """
         seconds = float(seconds)
         if not np.isfinite(seconds) or seconds <= 0:
             raise ConfigError(f"anchor track: seconds must be > 0, got {seconds}")

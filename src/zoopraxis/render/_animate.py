@@ -42,16 +42,26 @@ COATS = ("morph", "own")
 class PoseLibrary:
     """Refined snapshots and their corresponding points; in-betweens on demand.
 
+    Conventions: pictures are indexed ``[row, col]``; points are ``(x, y)`` float64 pixels of
+    the canvas.
+
     Parameters
     ----------
     pictures : mapping of id to (H, W, 4) uint8
         The refined snapshots, all on one canvas.
     points : mapping of id to (k, 2) float
         Corresponding points of every snapshot on that canvas (the same k everywhere).
-    smoothing : float
+    smoothing : float, keyword-only
         Thin-plate-spline smoothing of the in-between warps.
-    dissolve : float
+    step : int, keyword-only
+        Grid step in pixels of the warps (:func:`zoopraxis.warp.spline_maps`; 1: every pixel exact).
+    dissolve : float, keyword-only
         Width of the cross-dissolve (:class:`zoopraxis.warp.Morph`; 1 is the paper's).
+
+    Raises
+    ------
+    ConfigError
+        Pictures of different sizes, or a picture without corresponding points.
     """
 
     def __init__(self, pictures: Mapping[str, np.ndarray], points: Mapping[str, np.ndarray], *,
@@ -72,6 +82,20 @@ class PoseLibrary:
 
     @classmethod
     def from_refined(cls, refined: Refined, **options) -> "PoseLibrary":
+        """The library of a refinement's pictures and carried points (``refined.points``).
+
+        Parameters
+        ----------
+        refined : Refined
+            The refined snapshots, on one canvas.
+        **options
+            ``smoothing``, ``step``, ``dissolve``, as for :class:`PoseLibrary`.
+
+        Returns
+        -------
+        PoseLibrary
+            Keyed by ``refined.ids``.
+        """
         return cls(dict(zip(refined.ids, refined.pictures)), dict(zip(refined.ids, refined.points)), **options)
 
     @property
@@ -81,7 +105,29 @@ class PoseLibrary:
     def pose(self, a: str, b: str, t: float, *, premultiplied: bool = False) -> np.ndarray:
         """The in-between of snapshots ``a`` and ``b`` at ``t`` in [0, 1): RGBA ``uint8``,
         or with ``premultiplied`` float32 in premultiplied colour (for compositing; the
-        snapshots themselves are converted once and kept)."""
+        snapshots themselves are converted once and kept).
+
+        Parameters
+        ----------
+        a, b : str
+            Snapshot ids of the library.
+        t : float
+            Where between ``a`` (0) and ``b`` (1); within 1e-6 of either end, or with
+            ``a == b``, the nearer snapshot itself is returned.
+        premultiplied : bool, keyword-only
+            Return float32 premultiplied colour (alpha in 0-255, :func:`zoopraxis.warp.premultiply`).
+
+        Returns
+        -------
+        (H, W, 4) uint8 or float32
+            RGBA on the canvas, indexed ``[row, col]``. At the ends it is the stored array
+            itself: do not modify it.
+
+        Raises
+        ------
+        ConfigError
+            ``a`` or ``b`` not in the library.
+        """
         for sid in (a, b):
             if sid not in self.pictures:
                 raise ConfigError(f"pose library: no refined snapshot {sid!r}")
@@ -103,7 +149,27 @@ class PoseLibrary:
     def shaped(self, own: str, a: str, b: str, t: float) -> np.ndarray:
         """Snapshot ``own``'s picture warped into the shape of the in-between of ``a`` and
         ``b`` at ``t`` (their corresponding points interpolated): the pose of the motion
-        with the individual's own coat, no cross-dissolve. Premultiplied float32."""
+        with the individual's own coat, no cross-dissolve. Premultiplied float32.
+
+        Parameters
+        ----------
+        own : str
+            The snapshot whose picture is warped.
+        a, b : str
+            The snapshots whose points are interpolated.
+        t : float
+            Where between ``a`` (0) and ``b`` (1).
+
+        Returns
+        -------
+        (H, W, 4) float32
+            Premultiplied RGBA on the canvas (alpha in 0-255), indexed ``[row, col]``.
+
+        Raises
+        ------
+        ConfigError
+            ``own``, ``a`` or ``b`` not in the library.
+        """
         for sid in (own, a, b):
             if sid not in self.pictures:
                 raise ConfigError(f"pose library: no refined snapshot {sid!r}")
@@ -180,7 +246,21 @@ class Individual:
             raise ConfigError(f"individual {self.id}: coat must be one of {', '.join(COATS)}, got {self.coat!r}")
 
     def pose_at(self, t: float) -> tuple[str, str, float]:
-        """``(a, b, s)``: the individual shows the in-between of ``a`` and ``b`` at ``s``."""
+        """``(a, b, s)``: the individual shows the in-between of ``a`` and ``b`` at ``s``.
+
+        Parameters
+        ----------
+        t : float
+            Time in seconds (``start`` is added; a negative total counts as 0).
+
+        Returns
+        -------
+        a, b : str
+            Consecutive snapshot ids of ``lead_in + loop`` (the loop wraps from its last to
+            its first).
+        s : float
+            In [0, 1): how far from ``a`` toward ``b``.
+        """
         steps = (t + self.start) * self.rate * len(self.loop)
         seq = list(self.lead_in) + list(self.loop)
         if steps < len(self.lead_in):
@@ -192,7 +272,21 @@ class Individual:
 
     def transform_at(self, t: float) -> np.ndarray:
         """Canvas to picture at time ``t``: the rest placement, moved along the trajectory by
-        the distance travelled (turned with it when ``follow``, grown toward ``scale_end``)."""
+        the distance travelled (turned with it when ``follow``, grown toward ``scale_end``).
+
+        Conventions: the map is ``(2, 3)`` acting on ``[x, y, 1]``, ``(x, y)`` float64 pixels.
+
+        Parameters
+        ----------
+        t : float
+            Time in seconds (``start`` is added).
+
+        Returns
+        -------
+        (2, 3) float64
+            Canvas ``(x, y)`` to picture ``(x, y)``; a copy of ``placement`` when the individual
+            does not move.
+        """
         m = np.asarray(self.placement, dtype=np.float64).copy()
         if self.trajectory is None or (self.speed == 0 and self.anchor is None):
             return m
@@ -231,7 +325,21 @@ def _sprite_box(rgba: np.ndarray) -> np.ndarray:
 
 
 def feet_y(rgba: np.ndarray, transform: np.ndarray) -> float:
-    """The lowest picture row the placed sprite reaches: its depth key (lower is nearer)."""
+    """The lowest picture row the placed sprite reaches: its depth key (lower is nearer).
+
+    Parameters
+    ----------
+    rgba : (H, W, 4) array
+        The sprite on the canvas, indexed ``[row, col]``; pixels with alpha > 0 are visible.
+    transform : (2, 3) array_like
+        Canvas to picture, acting on ``[x, y, 1]`` (``(x, y)`` pixels).
+
+    Returns
+    -------
+    float
+        The largest picture ``y`` of the placed corners of the visible pixels' box (their
+        far edge, not centre); ``-inf`` when no pixel is visible.
+    """
     box = _sprite_box(rgba)
     return float(apply_affine(transform, box)[:, 1].max()) if len(box) else -np.inf
 

@@ -53,10 +53,36 @@ class Trajectory:
                     name: str = "trajectory") -> "Trajectory":
         """A trajectory through ``points`` (``(k, 2)`` ``(x, y)``, at least 2 distinct).
 
+        Conventions: points are ``(x, y)`` float64 pixels of the picture, y down.
+
+        Parameters
+        ----------
+        points : (k, 2) array_like
+            The drawn polyline's vertices ``(x, y)``; repeated neighbours are dropped.
+        smooth : bool, keyword-only
+            Pass a cubic spline through the points (chord-length parameters, resampled every
+            :data:`RESOLUTION` pixels) instead of the polyline; periodic when ``closed``.
+        closed : bool, keyword-only
+            A loop: the last point joins the first (a repeated first point is dropped).
+        end : {"stop", "return", "wrap"}, keyword-only
+            What an open trajectory does past its end.
+        name : str, keyword-only
+            How errors name the trajectory.
+
+        Returns
+        -------
+        Trajectory
+
         Raises
         ------
         ConfigError
             Fewer than 2 distinct points, non-finite points, or an unknown ``end``.
+
+        Examples
+        --------
+        >>> walk = Trajectory.from_points([[0, 0], [10, 0], [10, 10]])
+        >>> walk.length, walk.position(15.0)
+        (20.0, array([10.,  5.]))
         """
         pts = np.asarray(points, dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] != 2 or not np.isfinite(pts).all():
@@ -93,18 +119,59 @@ class Trajectory:
 
     def fraction(self, distance) -> np.ndarray:
         """Where ``distance`` pixels of travel put the walker along the path, as a fraction
-        of its length (0 at the start, 1 at the end; ends and wraps as :meth:`position`)."""
+        of its length (0 at the start, 1 at the end; ends and wraps as :meth:`position`).
+
+        Parameters
+        ----------
+        distance : float or array_like
+            Pixels travelled from the start (any value: past the ends as ``end`` says).
+
+        Returns
+        -------
+        float64 or ndarray of float64
+            In [0, 1], the shape of ``distance``.
+        """
         return self._wrap(distance) / self.length
 
     def position(self, distance) -> np.ndarray:
-        """``(x, y)`` after travelling ``distance`` pixels (scalar or array)."""
+        """``(x, y)`` after travelling ``distance`` pixels (scalar or array).
+
+        Parameters
+        ----------
+        distance : float or array_like
+            Pixels travelled from the start (any value: past the ends as ``end`` says).
+
+        Returns
+        -------
+        (..., 2) float64
+            ``(x, y)`` pixels of the picture, one row per distance; ``(2,)`` for a scalar.
+        """
         d = self._wrap(distance)
         return np.stack([np.interp(d, self.arc, self.xy[:, 0]), np.interp(d, self.arc, self.xy[:, 1])], axis=-1)
 
     def heading(self, distance, *, window: float = 6.0) -> np.ndarray:
         """Direction of travel (radians) after ``distance`` pixels: the chord over
         ``window`` pixels around it (on the way back of a returning trajectory it points
-        back; at a stop, the last direction)."""
+        back; at a stop, the last direction).
+
+        Parameters
+        ----------
+        distance : float or array_like
+            Pixels travelled from the start (any value: past the ends as ``end`` says).
+        window : float, keyword-only
+            Length in pixels of the chord the direction is taken over.
+
+        Returns
+        -------
+        float64 or ndarray of float64
+            Radians in [-pi, pi], from +x toward +y (clockwise on screen, y down), the shape
+            of ``distance``.
+
+        Examples
+        --------
+        >>> float(Trajectory.from_points([[0, 0], [0, 10]]).heading(5.0))  # straight down the picture
+        1.5707963267948966
+        """
         d = np.asarray(distance, dtype=np.float64)
         if not self.closed and self.end == "stop":
             d = np.clip(d, window / 2, max(window / 2, self.length - window / 2))
