@@ -90,7 +90,23 @@ class Articulation:
     joints: tuple[Joint, ...]
 
     def part(self, name: str) -> Part:
-        """The part called ``name``."""
+        """The part called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A part name: ``"body"``, ``"head"``, ``"limb1"``, ...
+
+        Returns
+        -------
+        Part
+            The first part of :attr:`parts` with that name.
+
+        Raises
+        ------
+        KeyError
+            No part has that name (the message lists the parts).
+        """
         for p in self.parts:
             if p.name == name:
                 return p

@@ -77,7 +77,26 @@ class Mesh:
         return self.vertex_part[self.faces[:, 0]]
 
     def part_arrays(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Vertices, normals and faces (indices local to the part) of part ``i``."""
+        """Vertices, normals and faces (indices local to the part) of part ``i``.
+
+        Conventions: 3D, right-handed, Y up, metres (as glTF).
+
+        Parameters
+        ----------
+        i : int
+            Index into :attr:`parts`.
+
+        Returns
+        -------
+        vertices : (v, 3) float64
+            The part's vertices, metres.
+        normals : (v, 3) float64
+            Their unit outward normals.
+        faces : (f, 3) int64
+            Its triangles, indexing the part's own ``vertices`` (0 is its first vertex),
+            counter-clockwise seen from outside. All three are empty for a part without
+            vertices (or an ``i`` out of range).
+        """
         v = np.flatnonzero(self.vertex_part == i)
         f = self.faces[self.face_part == i]
         if v.size == 0:
