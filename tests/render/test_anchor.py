@@ -12,7 +12,8 @@ from zoopraxis.errors import ConfigError
 from zoopraxis.io import read_mask, read_picture
 from zoopraxis.refine import RefineConfig, apply_affine, invert_affine, refine_sequence
 from zoopraxis.render import PoseLibrary
-from zoopraxis.render._anchor import AnchorTrack, find_feet, foot_tip
+from zoopraxis.render._anchor import AnchorTrack
+from zoopraxis.render._feet import find_feet, foot_tip
 
 
 @pytest.fixture(scope="module")

@@ -6,8 +6,9 @@ Conventions: pictures RGBA ``uint8`` indexed ``[row, col]``, backgrounds RGB flo
 [0, 1]; points ``(x, y)`` float64 pixels; times in seconds.
 """
 
-from zoopraxis.render._anchor import AnchorTrack, Feet, find_feet
+from zoopraxis.render._anchor import AnchorTrack
 from zoopraxis.render._animate import Individual, PoseLibrary, feet_y, render_frame
+from zoopraxis.render._feet import Feet, find_feet
 from zoopraxis.render._inpaint import exemplar_offsets, inpaint
 from zoopraxis.render._trajectory import Trajectory
 
