@@ -190,3 +190,35 @@ def test_animate_refuses_bad_input_before_any_stage(gallop, deep, capsys):
     # not a project, at a long path
     assert main(["animate", str(deep / "nothing"), "--format", "apng"]) == 2
     one_line_error(capsys, str(deep / "nothing"), "not a zoopraxis project")
+
+
+def test_animate_reads_each_picture_and_mask_once(gallop, monkeypatch):
+    """One ProjectFolder goes through extract, order, refine and render: every mask file and
+    every picture of images/ is decoded at most once a run (they were read up to three times)."""
+    import zoopraxis.io._images as images
+    import zoopraxis.io._pictures as pictures
+    from zoopraxis.project.animate import animate_project
+
+    save_project(replace(load_project(gallop), animation=Animation(fps=5, seconds=0.2, blur=1)))
+    decoded: list[str] = []
+    real = images.load_image
+
+    def counting(path, *args, **kwargs):
+        decoded.append(str(path))
+        return real(path, *args, **kwargs)
+
+    monkeypatch.setattr(images, "load_image", counting)
+    monkeypatch.setattr(pictures, "load_image", counting)
+    n = len(load_project(gallop).images)
+    for stages in ({"extract", "order", "refine", "render"}, {"render"}):
+        decoded.clear()
+        done = animate_project(gallop, ("apng",))
+        assert set(done.ran) == stages
+        ours = [p for p in decoded if p.startswith((f"{gallop}/masks/", f"{gallop}/images/"))]
+        assert len(ours) == len(set(ours)), sorted(ours)  # none twice
+        pictures_read = sum(f"{gallop}/images/" in p for p in ours)
+        masks_read = sum("/masks/" in p for p in ours)
+        if "extract" in stages:  # every picture, once; the masks are extraction's own, never read back
+            assert (pictures_read, masks_read) == (n, 0)
+        else:  # the render alone: the reference's picture and the masks of its animals (one here)
+            assert (pictures_read, masks_read) == (1, 1)
