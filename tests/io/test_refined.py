@@ -38,6 +38,7 @@ def test_read_back_what_was_written(tmp_path):
     (lambda d: d["snapshots"]["b"].update(points=[[0, 0]]), "snapshots.b.points: expected 3 points"),
     (lambda d: d["snapshots"]["a"].update(rest=[[1, 0, "x"], [0, 1, 0]]), "snapshots.a.rest: expected an array"),
     (lambda d: d["snapshots"]["a"].pop("file"), "snapshots.a.file: missing"),
+    (lambda d: d["snapshots"]["a"].update(file="../a.png"), "snapshots.a.file: expected a file name in the refined"),
 ])
 def test_every_read_names_the_file_and_the_key(tmp_path, change, needle):
     doc = _doc()

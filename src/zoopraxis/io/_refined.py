@@ -146,8 +146,11 @@ def _parse(doc, name: str) -> RefinedFile:
         if count is not None and len(points) != count:
             r.fail(f"{where}.points", f"expected {count} points like the others, got {len(points)}")
         count = len(points)
+        file = r.typed(e["file"], f"{where}.file", str, "a file name")
+        if Path(file).name != file or file in ("", ".", ".."):
+            r.fail(f"{where}.file", f"expected a file name in the refined folder, got {file!r}")
         snapshots[sid] = RefinedSnapshot(
-            file=r.typed(e["file"], f"{where}.file", str, "a file name"),
+            file=file,
             pose=r.array(e["pose"], f"{where}.pose", (2, 3)),
             placement=r.array(e["placement"], f"{where}.placement", (2, 3)),
             rest=r.array(e["rest"], f"{where}.rest", (2, 3)), points=points)
