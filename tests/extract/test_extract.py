@@ -167,35 +167,36 @@ def test_every_substantial_piece_stays():
     """A post in front of the animal cuts off its legs: the pieces with at least
     ``min_piece`` of the largest piece's area stay, specks go, a foreground stroke keeps its
     piece whatever its size."""
-    from zoopraxis.extract._extract import _keep_animal
+    from zoopraxis.extract._cuts import keep_animal
 
     fg = np.zeros((60, 80), bool)
     fg[5:35, 5:75] = True      # the body: 2100 px
     fg[40:58, 10:25] = True    # legs below a rope: 270 px, 13% of the body
     fg[50:52, 60:62] = True    # a speck: 4 px
     none = np.zeros_like(fg)
-    kept = _keep_animal(fg, none, none, least=0.1)
+    kept = keep_animal(fg, none, none, least=0.1)
     assert kept[40:58, 10:25].all() and not kept[50:52, 60:62].any()
-    assert not _keep_animal(fg, none, none, least=1.0)[40:58, 10:25].any()
+    assert not keep_animal(fg, none, none, least=1.0)[40:58, 10:25].any()
     stroke = none.copy()
     stroke[51, 61] = True
-    assert _keep_animal(fg, stroke, none, least=0.1)[50:52, 60:62].all()
+    assert keep_animal(fg, stroke, none, least=0.1)[50:52, 60:62].all()
 
 
 def test_grabcut_start_is_among_the_starts(monkeypatch):
     """GrabCut's own start (OpenCV's weight per full-resolution pixel, scaled to the coarse
     grid) is one of the cuts the chooser sees, and only when asked for; the best
     ``refine_top`` of them are then compared again at full resolution."""
+    import zoopraxis.extract._cuts as cuts
     import zoopraxis.extract._extract as ex
 
     seen = []
-    real = ex.cut_scores
+    real = cuts.cut_scores
 
     def spy(img, inside, runs, min_fill=0.1):
         seen.append(len(runs))
         return real(img, inside, runs, min_fill)
 
-    monkeypatch.setattr(ex, "cut_scores", spy)
+    monkeypatch.setattr(cuts, "cut_scores", spy)
     rgb, disc = _scene()
     config = ex.ExtractConfig()
     assert _iou(extract(rgb, (62, 32, 158, 128), config=config).mask, disc) > 0.95

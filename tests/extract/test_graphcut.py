@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.stats import multivariate_normal
 
-from zoopraxis.extract._extract import choose_cut
+from zoopraxis.extract._cuts import choose_cut
 from zoopraxis.extract._graphcut import (HARD, OFFSETS, ColourModel, Cut, Palette, colour_cut, colour_cuts,
                                         edge_weights, min_cut)
 

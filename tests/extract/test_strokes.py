@@ -1,6 +1,6 @@
 import numpy as np
 
-from zoopraxis.extract._extract import _keep_animal
+from zoopraxis.extract._cuts import keep_animal
 from zoopraxis.extract._strokes import claim_clicks, edge_cost, stroke_mask
 
 
@@ -39,7 +39,7 @@ def test_holes_with_a_background_stroke_stay_open():
     fg[25:28, 25:28] = False                 # a hole nobody marked
     bg = np.zeros_like(fg)
     bg[12, 12] = True
-    out = _keep_animal(fg, np.zeros_like(fg), bg)
+    out = keep_animal(fg, np.zeros_like(fg), bg)
     assert not out[10:15, 10:15].any() and out[25:28, 25:28].all()
 
 

@@ -9,10 +9,10 @@ then at full resolution. Beyond GrabCut:
   GrabCut does, or from the part of the box the background explains least; two smoothness
   weights; and GrabCut's own start with OpenCV's settings, its weight per full-resolution
   pixel); the two whose outlines follow the picture's edges best (the highest boundary
-  contrast, :func:`cut_scores`) are each refined along their boundary at full resolution and
+  contrast, :func:`~zoopraxis.extract._cuts.cut_scores`) are each refined along their boundary at full resolution and
   then cut again by GrabCut over the whole box at full resolution, its colour models started
   from them, and of those two the one of the higher contrast at full resolution wins
-  (:func:`_box_only`): the coarse starts give robustness against the background GrabCut
+  (:func:`box_only_cut`): the coarse starts give robustness against the background GrabCut
   takes from a loose box, the full-resolution cut the detail (legs, ears) the coarse copy
   has no pixels for;
 - strokes edit the box-only result instead of restarting: the models start from it, and a
@@ -56,8 +56,8 @@ import numpy as np
 from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
-from zoopraxis.extract._graphcut import (ColourModel, Cut, Palette, colour_cut, colour_cuts, edge_weights,
-                                          gradient_magnitude, iterate_colour_cut)
+from zoopraxis.extract._cuts import band_refine, box_only_cut, keep_animal, to_grid
+from zoopraxis.extract._graphcut import ColourModel, Palette, colour_cut, colour_cuts, edge_weights, iterate_colour_cut
 from zoopraxis.extract._strokes import Polyline, claim_clicks, edge_cost, stroke_mask
 from zoopraxis.io import to_uint8
 
@@ -110,7 +110,7 @@ class ExtractConfig:
         Starts whose result fills less of the box than this are not chosen (unless all do).
     min_piece : float
         Pieces of the result (8-connected) with at least this fraction of the largest piece's
-        area are kept, with every piece a foreground stroke touches (:func:`_keep_animal`).
+        area are kept, with every piece a foreground stroke touches (:func:`keep_animal`).
         On :data:`TUNED_ON` (every 10th frame from frame 5, box only) 0.1 and 1 (the largest
         piece only, the rule before) both give 0.743, 0.02 gives 0.737.
     click_shrink : float
@@ -138,7 +138,7 @@ class ExtractConfig:
         Half-width, in full-resolution pixels, of the band refined around the boundary.
     refine_top : int
         Box-only coarse cuts (those of the highest contrast) brought to full resolution and
-        chosen between there (:func:`_box_only`).
+        chosen between there (:func:`box_only_cut`).
     full_iterations : int
         GrabCut's fits and cuts (OpenCV's, in the colour space of the models) over the whole
         box at full resolution, from each of those (0: the band refinement only). On
@@ -254,85 +254,6 @@ def check_box(box, shape: tuple[int, int], *, name: str = "box") -> tuple[int, i
     return max(0, x0), max(0, y0), min(w - 1, x1), min(h - 1, y1)
 
 
-def cut_scores(img: np.ndarray, inside: np.ndarray, runs: Sequence, min_fill: float = 0.1) -> np.ndarray:
-    """Boundary contrast of each of several cuts of one picture: the mean colour gradient
-    (after a 1-pixel Gaussian) on the mask's boundary over the median gradient of the picture.
-
-    ``runs`` are :class:`Cut` results or ``(H, W)`` bool masks in the grid of ``img``. The
-    score takes no weight and compares cuts of any smoothness and any colour models alike
-    (energies do not: they depend on the smoothness weight). Cuts filling less than
-    ``min_fill`` of ``inside`` (collapses) score ``-inf``.
-    """
-    mag = gradient_magnitude(img)
-    scale = np.median(mag) + 1e-9
-    area = max(int(inside.sum()), 1)
-    scores = []
-    for run in runs:
-        m = getattr(run, "mask", run)
-        if m.sum() < min_fill * area:
-            scores.append(-np.inf)
-            continue
-        edge = m & ~ndimage.binary_erosion(m, np.ones((3, 3), bool), border_value=0)
-        scores.append(mag[edge].mean() / scale)
-    return np.asarray(scores, np.float64)
-
-
-def choose_cut(img: np.ndarray, inside: np.ndarray, runs: Sequence, min_fill: float = 0.1) -> int:
-    """Index of the cut, among several of one picture, whose outline follows the picture's
-    edges best: the highest :func:`cut_scores`.
-
-    Chosen on DAVIS bear, camel, elephant and goat (:data:`TUNED_ON`), every 10th frame from
-    frame 5, box-only IoU of the cut chosen among ``ExtractConfig.starts`` and GrabCut's own
-    start on the coarse grid: contrast 0.743, contrast times colour margin (the rule before)
-    0.709, the lowest GrabCut energy with OpenCV's weight 0.734 (even with one weight the
-    lower energy picked the worse start on 4 of 8 DAVIS elephant frames). Cuts filling less
-    than ``min_fill`` of the box are passed over unless all do; then the largest wins.
-    """
-    scores = cut_scores(img, inside, runs, min_fill)
-    if np.all(scores == -np.inf):
-        return int(np.argmax([getattr(r, "mask", r).sum() for r in runs]))
-    return int(np.argmax(scores))
-
-
-def _grabcut(img8: np.ndarray, labels: np.ndarray, iterations: int) -> np.ndarray:
-    bgd = np.zeros((1, 65), np.float64)
-    fgd = np.zeros((1, 65), np.float64)
-    lab = labels.copy()
-    if not ((lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)).any():
-        return lab
-    if not ((lab == cv2.GC_BGD) | (lab == cv2.GC_PR_BGD)).any():
-        return lab
-    cv2.setRNGSeed(0)  # GrabCut seeds its colour models by k-means: same input, same mask
-    cv2.grabCut(img8, lab, None, bgd, fgd, iterations, cv2.GC_INIT_WITH_MASK)
-    return lab
-
-
-def _keep_animal(fg: np.ndarray, fg_seeds: np.ndarray, bg_seeds: np.ndarray, *, least: float = 1.0) -> np.ndarray:
-    """The pieces of the animal: every 8-connected piece of ``fg`` with at least ``least``
-    times the area of the largest, and every piece a foreground stroke touches, with their
-    holes filled except the holes a background stroke is in.
-
-    A post, a rope or a trunk in front of an animal cuts it into pieces (DAVIS rhino from
-    frame 36: a tree trunk); they all stay. ``least = 1`` keeps the largest piece only."""
-    lab, n = ndimage.label(fg, structure=np.ones((3, 3), bool))
-    if n == 0:
-        return fg
-    sizes = np.bincount(lab.ravel())
-    sizes[0] = 0
-    keep = sizes >= least * sizes.max()
-    keep[sizes.argmax()] = True
-    keep[np.unique(lab[fg_seeds & fg])] = True
-    keep[0] = False
-    out = keep[lab]
-    holes, nh = ndimage.label(ndimage.binary_fill_holes(out) & ~out)
-    if nh:
-        marked = np.zeros(nh + 1, bool)
-        marked[np.unique(holes[bg_seeds])] = True
-        marked[0] = True
-        out = out | ~marked[holes]
-    return out
-
-
 def click_cuts(img: np.ndarray, mask: np.ndarray, box_only: np.ndarray,
                clicks: Sequence[tuple[tuple[float, float], bool]], fixed_fg: np.ndarray, fixed_bg: np.ndarray,
                *, smoothness: float, components: tuple[int, int], reach: float = 3.0, least: int = 15,
@@ -378,66 +299,6 @@ def click_cuts(img: np.ndarray, mask: np.ndarray, box_only: np.ndarray,
                                  fg_model, bg_model, iterations, 0.0, 0.0).mask
         out[r0:r1, c0:c1] = (cut | lab) if want else (cut & lab)
     return out
-
-
-def _to_grid(mask: np.ndarray, shape: tuple[int, int], *, nearest: bool = False) -> np.ndarray:
-    """``mask`` resized to ``shape = (rows, cols)`` (bilinear, then above one half; or nearest)."""
-    if mask.shape == tuple(shape):
-        return mask.copy()
-    interp = cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR
-    if nearest or shape[0] > mask.shape[0]:
-        return cv2.resize(mask.astype(np.uint8), (shape[1], shape[0]), interpolation=interp) > 0
-    return cv2.resize(mask.astype(np.float32), (shape[1], shape[0]), interpolation=cv2.INTER_AREA) > 0.5
-
-
-def _band_refine(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray, band: int,
-                 iterations: int) -> np.ndarray:
-    """GrabCut at full resolution in a band of half-width ``band`` around the boundary of ``fg``
-    (inside it foreground, outside it background, the fixed labels kept)."""
-    k = np.ones((2 * band + 1, 2 * band + 1), np.uint8)
-    inner = cv2.erode(fg.astype(np.uint8), k).astype(bool) & ~fixed_bg
-    outer = ~cv2.dilate(fg.astype(np.uint8), k).astype(bool)
-    return _full_cut(crop, fg, fixed_fg | inner, fixed_bg | outer, iterations)
-
-
-def _full_cut(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray,
-              iterations: int) -> np.ndarray:
-    """GrabCut over the whole of ``crop`` from the labels ``fg`` (its colour models from them),
-    the fixed labels kept."""
-    lab = np.where(fg, cv2.GC_PR_FGD, cv2.GC_PR_BGD).astype(np.uint8)
-    lab[fixed_bg] = cv2.GC_BGD
-    lab[fixed_fg] = cv2.GC_FGD
-    lab = _grabcut(crop, lab, iterations)
-    return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
-
-
-def _box_only(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outside: np.ndarray, runs: Sequence[Cut],
-              config: ExtractConfig) -> tuple[int, np.ndarray]:
-    """The box-only result: the start it came from and its full-resolution mask.
-
-    The ``config.refine_top`` coarse cuts of the highest boundary contrast (:func:`cut_scores`
-    on the coarse grid ``small``) are each brought to the full-resolution ``crop``: refined in
-    a band around their boundary, then cut again by GrabCut over the whole box
-    (``config.full_iterations`` fits and cuts, its colour models from that result) and rid of
-    specks (:func:`_keep_animal`). The one of the highest contrast at full resolution wins.
-    ``inside`` is the box on the coarse grid, ``outside`` its complement on the full one.
-    """
-    none = np.zeros(outside.shape, bool)
-    coarse = cut_scores(small, inside, runs, config.min_fill)
-    if np.all(coarse == -np.inf):
-        top = [int(np.argmax([r.mask.sum() for r in runs]))]
-    else:
-        top = [int(k) for k in np.argsort(-coarse, kind="stable")[: config.refine_top] if coarse[k] > -np.inf]
-    full = []
-    for k in top:
-        fg = _to_grid(runs[k].mask, outside.shape) & ~outside
-        if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
-            fg = _band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
-        if config.full_iterations and fg.any():
-            fg = _full_cut(crop, fg, none, outside, config.full_iterations)
-        full.append(_keep_animal(fg, none, none, least=config.min_piece))
-    best = choose_cut(crop, ~outside, full, config.min_fill) if len(full) > 1 else 0
-    return top[best], full[best]
 
 
 def extract(
@@ -522,7 +383,7 @@ def extract(
                                components=GRABCUT_COMPONENTS))
     outside = np.ones((ch, cw), bool)  # everything outside the box is background
     outside[y0 - cy0 : y1 - cy0 + 1, x0 - cx0 : x1 - cx0 + 1] = False
-    pick, box_only = _box_only(crop, small, inside, outside, runs, config)
+    pick, box_only = box_only_cut(crop, small, inside, outside, runs, config)
     smoothness = weights[pick]
     coarse_fg = stroke_mask((sh, sw), fg, brush, offset, scale)
     coarse_bg = stroke_mask((sh, sw), bg, brush, offset, scale) & ~coarse_fg
@@ -531,7 +392,7 @@ def extract(
     if not (fg or bg):
         fg_full = box_only
     else:  # the strokes edit the box-only result, on the coarse grid first
-        base = _to_grid(box_only, (sh, sw)) & inside
+        base = to_grid(box_only, (sh, sw)) & inside
         cost = edge_cost(small, config.click_edges)
 
         def clicks(strokes):
@@ -550,13 +411,13 @@ def extract(
         # starts' are: the strokes and claims then edit the box-only result directly
         fill = min(config.min_fill * inside.sum(), 0.5 * base.sum())
         base = recut if recut.sum() >= fill else (base | coarse_fg) & ~coarse_bg
-        fixed_fg |= _to_grid(coarse_fg, (ch, cw), nearest=True)
-        fixed_bg |= _to_grid(coarse_bg, (ch, cw), nearest=True)
+        fixed_fg |= to_grid(coarse_fg, (ch, cw), nearest=True)
+        fixed_bg |= to_grid(coarse_bg, (ch, cw), nearest=True)
         fixed_bg &= ~fixed_fg
         fixed_bg |= outside & ~fixed_fg
-        fg_full = _to_grid(base, (ch, cw))
+        fg_full = to_grid(base, (ch, cw))
         if config.refine_iterations and scale != 1.0 and fg_full.any():
-            fg_full = _band_refine(crop, fg_full, fixed_fg, fixed_bg, config.band, config.refine_iterations)
+            fg_full = band_refine(crop, fg_full, fixed_fg, fixed_bg, config.band, config.refine_iterations)
         fg_full = (fg_full | fixed_fg) & ~fixed_bg
         dots = [(tuple(np.asarray(line[0], np.float64) - offset), want)
                 for strokes, want in ((fg, True), (bg, False)) for line in strokes if len(line) == 1]
@@ -564,7 +425,7 @@ def extract(
             fg_full = click_cuts(crop, fg_full, box_only, dots, fixed_fg, fixed_bg,
                                  smoothness=config.local_smoothness * smoothness, components=config.components,
                                  reach=config.local_reach, least=config.local_min, iterations=config.local_iterations)
-    fg_full = _keep_animal(fg_full, fixed_fg, fixed_bg, least=config.min_piece)
+    fg_full = keep_animal(fg_full, fixed_fg, fixed_bg, least=config.min_piece)
     if not fg_full.any():
         raise MaskError(f"{name}: the extraction is empty; add a foreground stroke on the animal")
     mask = np.zeros((h, w), bool)

@@ -1,0 +1,163 @@
+"""The cuts of one box and the choice among them (Xu et al. section 3, GrabCut): the
+boundary contrast that scores a cut (:func:`cut_scores`, :func:`choose_cut`), GrabCut at full
+resolution over the whole box or in a band along a boundary (:func:`full_cut`,
+:func:`band_refine`), the pieces of the animal kept (:func:`keep_animal`), and the box-only
+result they make together (:func:`box_only_cut`). :func:`zoopraxis.extract.extract` runs them.
+
+Conventions: pictures are ``[row, col]``; masks ``bool`` of their grid.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import cv2
+import numpy as np
+from scipy import ndimage
+
+from zoopraxis.extract._graphcut import Cut, gradient_magnitude
+
+if TYPE_CHECKING:
+    from zoopraxis.extract._extract import ExtractConfig
+
+
+def cut_scores(img: np.ndarray, inside: np.ndarray, runs: Sequence, min_fill: float = 0.1) -> np.ndarray:
+    """Boundary contrast of each of several cuts of one picture: the mean colour gradient
+    (after a 1-pixel Gaussian) on the mask's boundary over the median gradient of the picture.
+
+    ``runs`` are :class:`Cut` results or ``(H, W)`` bool masks in the grid of ``img``. The
+    score takes no weight and compares cuts of any smoothness and any colour models alike
+    (energies do not: they depend on the smoothness weight). Cuts filling less than
+    ``min_fill`` of ``inside`` (collapses) score ``-inf``.
+    """
+    mag = gradient_magnitude(img)
+    scale = np.median(mag) + 1e-9
+    area = max(int(inside.sum()), 1)
+    scores = []
+    for run in runs:
+        m = getattr(run, "mask", run)
+        if m.sum() < min_fill * area:
+            scores.append(-np.inf)
+            continue
+        edge = m & ~ndimage.binary_erosion(m, np.ones((3, 3), bool), border_value=0)
+        scores.append(mag[edge].mean() / scale)
+    return np.asarray(scores, np.float64)
+
+
+def choose_cut(img: np.ndarray, inside: np.ndarray, runs: Sequence, min_fill: float = 0.1) -> int:
+    """Index of the cut, among several of one picture, whose outline follows the picture's
+    edges best: the highest :func:`cut_scores`.
+
+    Chosen on DAVIS bear, camel, elephant and goat (:data:`zoopraxis.extract.TUNED_ON`), every 10th frame from
+    frame 5, box-only IoU of the cut chosen among ``ExtractConfig.starts`` and GrabCut's own
+    start on the coarse grid: contrast 0.743, contrast times colour margin (the rule before)
+    0.709, the lowest GrabCut energy with OpenCV's weight 0.734 (even with one weight the
+    lower energy picked the worse start on 4 of 8 DAVIS elephant frames). Cuts filling less
+    than ``min_fill`` of the box are passed over unless all do; then the largest wins.
+    """
+    scores = cut_scores(img, inside, runs, min_fill)
+    if np.all(scores == -np.inf):
+        return int(np.argmax([getattr(r, "mask", r).sum() for r in runs]))
+    return int(np.argmax(scores))
+
+
+def grabcut_labels(img8: np.ndarray, labels: np.ndarray, iterations: int) -> np.ndarray:
+    """``cv2.grabCut`` from the labels (``cv2.GC_*``, a copy), seeded so that the same input
+    gives the same labels; the labels unchanged when one side is empty."""
+    bgd = np.zeros((1, 65), np.float64)
+    fgd = np.zeros((1, 65), np.float64)
+    lab = labels.copy()
+    if not ((lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)).any():
+        return lab
+    if not ((lab == cv2.GC_BGD) | (lab == cv2.GC_PR_BGD)).any():
+        return lab
+    cv2.setRNGSeed(0)  # GrabCut seeds its colour models by k-means: same input, same mask
+    cv2.grabCut(img8, lab, None, bgd, fgd, iterations, cv2.GC_INIT_WITH_MASK)
+    return lab
+
+
+def keep_animal(fg: np.ndarray, fg_seeds: np.ndarray, bg_seeds: np.ndarray, *, least: float = 1.0) -> np.ndarray:
+    """The pieces of the animal: every 8-connected piece of ``fg`` with at least ``least``
+    times the area of the largest, and every piece a foreground stroke touches, with their
+    holes filled except the holes a background stroke is in.
+
+    A post, a rope or a trunk in front of an animal cuts it into pieces (DAVIS rhino from
+    frame 36: a tree trunk); they all stay. ``least = 1`` keeps the largest piece only."""
+    lab, n = ndimage.label(fg, structure=np.ones((3, 3), bool))
+    if n == 0:
+        return fg
+    sizes = np.bincount(lab.ravel())
+    sizes[0] = 0
+    keep = sizes >= least * sizes.max()
+    keep[sizes.argmax()] = True
+    keep[np.unique(lab[fg_seeds & fg])] = True
+    keep[0] = False
+    out = keep[lab]
+    holes, nh = ndimage.label(ndimage.binary_fill_holes(out) & ~out)
+    if nh:
+        marked = np.zeros(nh + 1, bool)
+        marked[np.unique(holes[bg_seeds])] = True
+        marked[0] = True
+        out = out | ~marked[holes]
+    return out
+
+
+def to_grid(mask: np.ndarray, shape: tuple[int, int], *, nearest: bool = False) -> np.ndarray:
+    """``mask`` resized to ``shape = (rows, cols)`` (bilinear, then above one half; or nearest)."""
+    if mask.shape == tuple(shape):
+        return mask.copy()
+    interp = cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR
+    if nearest or shape[0] > mask.shape[0]:
+        return cv2.resize(mask.astype(np.uint8), (shape[1], shape[0]), interpolation=interp) > 0
+    return cv2.resize(mask.astype(np.float32), (shape[1], shape[0]), interpolation=cv2.INTER_AREA) > 0.5
+
+
+def band_refine(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray, band: int,
+                 iterations: int) -> np.ndarray:
+    """GrabCut at full resolution in a band of half-width ``band`` around the boundary of ``fg``
+    (inside it foreground, outside it background, the fixed labels kept)."""
+    k = np.ones((2 * band + 1, 2 * band + 1), np.uint8)
+    inner = cv2.erode(fg.astype(np.uint8), k).astype(bool) & ~fixed_bg
+    outer = ~cv2.dilate(fg.astype(np.uint8), k).astype(bool)
+    return full_cut(crop, fg, fixed_fg | inner, fixed_bg | outer, iterations)
+
+
+def full_cut(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: np.ndarray,
+              iterations: int) -> np.ndarray:
+    """GrabCut over the whole of ``crop`` from the labels ``fg`` (its colour models from them),
+    the fixed labels kept."""
+    lab = np.where(fg, cv2.GC_PR_FGD, cv2.GC_PR_BGD).astype(np.uint8)
+    lab[fixed_bg] = cv2.GC_BGD
+    lab[fixed_fg] = cv2.GC_FGD
+    lab = grabcut_labels(crop, lab, iterations)
+    return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+
+
+def box_only_cut(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outside: np.ndarray, runs: Sequence[Cut],
+              config: "ExtractConfig") -> tuple[int, np.ndarray]:
+    """The box-only result: the start it came from and its full-resolution mask.
+
+    The ``config.refine_top`` coarse cuts of the highest boundary contrast (:func:`cut_scores`
+    on the coarse grid ``small``) are each brought to the full-resolution ``crop``: refined in
+    a band around their boundary, then cut again by GrabCut over the whole box
+    (``config.full_iterations`` fits and cuts, its colour models from that result) and rid of
+    specks (:func:`keep_animal`). The one of the highest contrast at full resolution wins.
+    ``inside`` is the box on the coarse grid, ``outside`` its complement on the full one.
+    """
+    none = np.zeros(outside.shape, bool)
+    coarse = cut_scores(small, inside, runs, config.min_fill)
+    if np.all(coarse == -np.inf):
+        top = [int(np.argmax([r.mask.sum() for r in runs]))]
+    else:
+        top = [int(k) for k in np.argsort(-coarse, kind="stable")[: config.refine_top] if coarse[k] > -np.inf]
+    full = []
+    for k in top:
+        fg = to_grid(runs[k].mask, outside.shape) & ~outside
+        if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
+            fg = band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
+        if config.full_iterations and fg.any():
+            fg = full_cut(crop, fg, none, outside, config.full_iterations)
+        full.append(keep_animal(fg, none, none, least=config.min_piece))
+    best = choose_cut(crop, ~outside, full, config.min_fill) if len(full) > 1 else 0
+    return top[best], full[best]
