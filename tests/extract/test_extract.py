@@ -182,6 +182,43 @@ def test_every_substantial_piece_stays():
     assert _keep_animal(fg, stroke, none, least=0.1)[50:52, 60:62].all()
 
 
+def test_holes_of_the_strokes_result_in_the_box_only_background_stay_open():
+    """A hole is filled only where the box-only result had it as foreground: a foreground
+    click on a hoof closes the legs and the ground into a loop, and the ground stays out."""
+    from zoopraxis.extract._extract import _keep_animal
+
+    fg = np.zeros((60, 80), bool)
+    fg[5:55, 5:75] = True
+    fg[20:40, 15:30] = False   # a hole the box-only result had as foreground (a dark patch)
+    fg[20:50, 45:65] = False   # the ground between the legs, closed by a click at the bottom
+    box_only = np.zeros_like(fg)
+    box_only[5:55, 5:40] = True
+    box_only[5:20, 40:75] = True
+    none = np.zeros_like(fg)
+    out = _keep_animal(fg, none, none, least=0.1, fill_within=box_only)
+    assert out[20:40, 15:30].all() and not out[20:50, 45:65].any()
+    assert _keep_animal(fg, none, none, least=0.1)[20:50, 45:65].all()  # without it, both filled
+
+
+def test_a_click_does_not_undo_the_clicks_before(data_dir):
+    """DAVIS camel 00045, the protocol's first eight clicks: the eighth, a foreground click
+    on a hoof, closed the legs and the ground between them into a loop whose hole was
+    filled; IoU after 7 / 8 clicks measured 0.886 / 0.629 (extraction version 2), 0.886 /
+    0.856 now (0.893 / 0.869 with ``click_local``)."""
+    from zoopraxis.eval.extract import padded_box
+
+    gt = read_mask(data_dir / "davis" / "camel" / "masks" / "00045.png")
+    rgb = read_picture(data_dir / "davis" / "camel" / "frames" / "00045.jpg").rgb
+    clicks = [((172.0, 90.0), False), ((282.0, 71.0), False), ((189.0, 78.0), False), ((166.0, 128.0), False),
+              ((305.0, 181.0), True), ((151.0, 242.0), True), ((309.0, 70.0), True), ((230.0, 236.0), True)]
+    ious = []
+    for n in (7, 8):
+        fg = [[p] for p, want in clicks[:n] if want]
+        bg = [[p] for p, want in clicks[:n] if not want]
+        ious.append(_iou(extract(rgb, padded_box(gt), fg=fg, bg=bg).mask, gt))
+    assert ious[0] > 0.88 and ious[1] > max(0.85, ious[0] - 0.04), ious
+
+
 def test_grabcut_start_is_among_the_starts(monkeypatch):
     """GrabCut's own start (OpenCV's weight per full-resolution pixel, scaled to the coarse
     grid) is one of the cuts the chooser sees, and only when asked for; the best

@@ -1,7 +1,7 @@
 import numpy as np
 
 from zoopraxis.extract._extract import _keep_animal
-from zoopraxis.extract._strokes import claim_clicks, edge_cost, stroke_mask
+from zoopraxis.extract._strokes import claim_clicks, edge_cost, stroke_mask, touching
 
 
 def _two_regions():
@@ -79,3 +79,20 @@ def test_click_cuts_move_the_boundary_only_the_clicks_way():
     out = click_cuts(img, wrong, box_only, [((75.0, 70.0), False)], none, clicked,
                      smoothness=10.0, components=(2, 2))
     assert not (out & ~wrong).any() and not out[65:75, 72:78].any()
+
+
+def test_only_the_changes_a_stroke_touches_are_kept():
+    """The strokes' re-cut changed the box-only result in three places: the piece the click
+    is in stays, the piece beside a claim stays, the far piece goes."""
+    change = np.zeros((60, 90), bool)
+    change[10:30, 10:30] = True   # around the click
+    change[40:50, 12:20] = True   # beside the claim
+    change[20:40, 60:80] = True   # far from every stroke: the colour models drifting
+    seeds = np.zeros_like(change)
+    seeds[18:22, 18:22] = True    # the click's brush
+    seeds[50:54, 14:18] = True    # another click's claim, beside its piece (touching, not in it)
+    kept = touching(change, seeds)
+    assert kept[10:30, 10:30].all() and kept[40:50, 12:20].all()
+    assert not kept[20:40, 60:80].any()
+    assert not kept[~change].any()
+    assert not touching(np.zeros_like(change), seeds).any()

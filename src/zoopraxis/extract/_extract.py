@@ -21,7 +21,8 @@ then at full resolution. Beyond GrabCut:
   (:func:`zoopraxis.extract._strokes.claim_clicks`), so one click fixes a blob; a re-cut
   that collapses (less than ``min_fill`` of the box, or half the box-only result) is passed
   over as the box-only starts' collapses are, and the strokes and claims then edit the
-  box-only result directly;
+  box-only result directly; with ``click_local`` (off: mixed results) the re-cut changes
+  the box-only result only in the pieces of its change that touch a stroke or a claim;
 - after that cut, each click gets a cut of its own at full resolution in a window around it
   (half-size ``local_reach`` times the click's distance to the box-only boundary, at least
   ``local_min`` = 60 pixels: a click near that boundary still sees the whole limb), with
@@ -33,13 +34,18 @@ then at full resolution. Beyond GrabCut:
 - the result keeps every substantial piece (at least ``min_piece`` of the largest piece's
   area: a post, a rope or a trunk in front of the animal cuts it into pieces), fills their
   holes (except those a background stroke marks) and gets a soft alpha edge from a guided
-  filter (He, Sun and Tang 2013) steered by the picture.
+  filter (He, Sun and Tang 2013) steered by the picture; with strokes, a hole is filled
+  only where the box-only result had it as foreground (a click that closes a loop of legs
+  otherwise takes the ground between them).
 
 The box-only settings (the starts, GrabCut's start, the chooser, ``min_piece``,
 ``refine_top``, ``full_iterations``) were chosen on four of the eight shared DAVIS sequences
 (:data:`TUNED_ON`), every 10th frame from frame 5; ``zoopraxis eval extract`` (every 10th
-frame from frame 0) reports the other four apart. The click settings (``click_*``,
-``local_*``) were chosen earlier on all eight and are not held out.
+frame from frame 0) reports the other four apart. The click settings (``click_shrink``,
+``click_edges``, ``click_colour``, ``local_*``) were chosen earlier on all eight and are not
+held out; the holes rule (:func:`_keep_animal`) and ``click_local`` were chosen on
+:data:`TUNED_ON`, every 10th frame from frame 5, 10 simulated clicks
+(``zoopraxis.eval.extract.run_clicks``).
 
 Conventions: pictures are RGB float32 in [0, 1], indexed ``[row, col]``; boxes and strokes
 are ``(x, y)`` pixels (origin at the centre of the top-left pixel); a box is
@@ -58,7 +64,7 @@ from scipy import ndimage
 from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.extract._graphcut import (ColourModel, Cut, Palette, colour_cut, colour_cuts, edge_weights,
                                           gradient_magnitude, iterate_colour_cut)
-from zoopraxis.extract._strokes import Polyline, claim_clicks, edge_cost, stroke_mask
+from zoopraxis.extract._strokes import Polyline, claim_clicks, edge_cost, stroke_mask, touching
 from zoopraxis.io import to_uint8
 
 
@@ -68,8 +74,9 @@ from zoopraxis.io import to_uint8
 TUNED_ON = ("bear", "camel", "elephant", "goat")
 #: The version of the extraction algorithm, part of the key of ``out/extract.json`` with the
 #: settings: raised when the same :class:`ExtractConfig` makes other masks than before
-#: (2: the box-only result cut again at full resolution).
-EXTRACT_VERSION = 2
+#: (2: the box-only result cut again at full resolution; 3: holes the strokes' result
+#: encloses in the box-only background are left open).
+EXTRACT_VERSION = 3
 #: GrabCut's own settings (``cv2.grabCut``): pairwise weight gamma per full-resolution pixel,
 #: colour-model fits and cuts, Gaussians of the foreground and the background models.
 GRABCUT_SMOOTHNESS = 50.0
@@ -132,6 +139,17 @@ class ExtractConfig:
         Fits and cuts of a click's own cut (0: no local cuts).
     local_smoothness : float
         Its smoothness weight, as a fraction of the chosen start's.
+    click_local : bool
+        The strokes' re-cut of the whole box changes the box-only result only in the pieces
+        of its change that touch a stroke or a claim (grown by ``band`` at full resolution);
+        elsewhere the box-only result stays (:func:`zoopraxis.extract._strokes.touching`).
+        IoU after 1 / 3 / 5 clicks and NoC@85, off / on: on :data:`TUNED_ON` (every 10th
+        frame from frame 5) 0.807 / 0.856 / 0.871 / 3.88 and 0.810 / 0.855 / 0.869 / 3.62
+        (frames where a click lowers the IoU by more than 0.05: 11 and 8 of 32); in
+        ``zoopraxis eval extract`` (all eight) 0.798 / 0.853 / 0.885 / 3.47 and 0.801 / 0.858
+        / 0.879 / 3.48 (23 and 20 of 60), held out 0.811 / 0.867 / 0.894 / 3.06 and 0.805 /
+        0.869 / 0.895 / 3.00. Mixed (better after 3 clicks, worse after 5: DAVIS elephant
+        and goat), so off.
     refine_iterations : int
         Iterations at full resolution in the boundary band (0: upsample the coarse result).
     band : int
@@ -174,6 +192,7 @@ class ExtractConfig:
     local_min: int = 60
     local_iterations: int = 2
     local_smoothness: float = 0.5
+    click_local: bool = False
     refine_iterations: int = 1
     band: int = 4
     refine_top: int = 2
@@ -288,10 +307,18 @@ def _grabcut(img8: np.ndarray, labels: np.ndarray, iterations: int) -> np.ndarra
     return lab
 
 
-def _keep_animal(fg: np.ndarray, fg_seeds: np.ndarray, bg_seeds: np.ndarray, *, least: float = 1.0) -> np.ndarray:
+def _keep_animal(fg: np.ndarray, fg_seeds: np.ndarray, bg_seeds: np.ndarray, *, least: float = 1.0,
+                 fill_within: np.ndarray | None = None) -> np.ndarray:
     """The pieces of the animal: every 8-connected piece of ``fg`` with at least ``least``
     times the area of the largest, and every piece a foreground stroke touches, with their
-    holes filled except the holes a background stroke is in.
+    holes filled except the holes a background stroke is in and, given ``fill_within``, the
+    holes less than half inside it (the strokes' result keeps the background it encloses
+    that the box-only result did not take: a foreground click on a camel's hoof closed the
+    ground between its legs into a hole, DAVIS camel 00045, IoU 0.89 -> 0.63). On
+    :data:`TUNED_ON` (every 10th frame from frame 5, 10 clicks), IoU after 1 / 3 / 5 clicks
+    and NoC@85 without / with the rule: 0.806 / 0.854 / 0.870 / 3.97 and 0.807 / 0.856 /
+    0.871 / 3.88; in ``zoopraxis eval extract`` 0.798 / 0.853 / 0.885 / 3.48 and 0.798 /
+    0.853 / 0.885 / 3.47 (held out unchanged); box only unchanged.
 
     A post, a rope or a trunk in front of an animal cuts it into pieces (DAVIS rhino from
     frame 36: a tree trunk); they all stay. ``least = 1`` keeps the largest piece only."""
@@ -309,6 +336,9 @@ def _keep_animal(fg: np.ndarray, fg_seeds: np.ndarray, bg_seeds: np.ndarray, *, 
     if nh:
         marked = np.zeros(nh + 1, bool)
         marked[np.unique(holes[bg_seeds])] = True
+        if fill_within is not None:
+            inside = np.bincount(holes.ravel(), weights=fill_within.ravel(), minlength=nh + 1)
+            marked |= inside < 0.5 * np.bincount(holes.ravel(), minlength=nh + 1)
         marked[0] = True
         out = out | ~marked[holes]
     return out
@@ -530,7 +560,11 @@ def extract(
         # DAVIS rhino 00010 after three background clicks) is passed over, as the box-only
         # starts' are: the strokes and claims then edit the box-only result directly
         fill = min(config.min_fill * inside.sum(), 0.5 * base.sum())
-        base = recut if recut.sum() >= fill else (base | coarse_fg) & ~coarse_bg
+        recut = recut if recut.sum() >= fill else (base | coarse_fg) & ~coarse_bg
+        # the re-cut's changes far from every stroke and claim are its colour models drifting:
+        # there the box-only result stays (at full resolution, below)
+        kept = touching(recut ^ base, coarse_fg | coarse_bg) if config.click_local else None
+        base = recut if kept is None else np.where(kept, recut, base)
         fixed_fg |= _to_grid(coarse_fg, (ch, cw), nearest=True)
         fixed_bg |= _to_grid(coarse_bg, (ch, cw), nearest=True)
         fixed_bg &= ~fixed_fg
@@ -538,6 +572,10 @@ def extract(
         fg_full = _to_grid(base, (ch, cw))
         if config.refine_iterations and scale != 1.0 and fg_full.any():
             fg_full = _band_refine(crop, fg_full, fixed_fg, fixed_bg, config.band, config.refine_iterations)
+        if kept is not None:
+            grown = cv2.dilate(_to_grid(kept, (ch, cw), nearest=True).astype(np.uint8),
+                               np.ones((2 * config.band + 1,) * 2, np.uint8)).astype(bool)
+            fg_full = np.where(grown, fg_full, box_only)
         fg_full = (fg_full | fixed_fg) & ~fixed_bg
         dots = [(tuple(np.asarray(line[0], np.float64) - offset), want)
                 for strokes, want in ((fg, True), (bg, False)) for line in strokes if len(line) == 1]
@@ -545,7 +583,8 @@ def extract(
             fg_full = click_cuts(crop, fg_full, box_only, dots, fixed_fg, fixed_bg,
                                  smoothness=config.local_smoothness * smoothness, components=config.components,
                                  reach=config.local_reach, least=config.local_min, iterations=config.local_iterations)
-    fg_full = _keep_animal(fg_full, fixed_fg, fixed_bg, least=config.min_piece)
+    fg_full = _keep_animal(fg_full, fixed_fg, fixed_bg, least=config.min_piece,
+                           fill_within=box_only if (fg or bg) else None)
     if not fg_full.any():
         raise MaskError(f"{name}: the extraction is empty; add a foreground stroke on the animal")
     mask = np.zeros((h, w), bool)

@@ -133,3 +133,20 @@ def assign_strokes(boxes, fg=(), bg=()) -> list[tuple[list, list]]:
             k = min(holders, key=lambda i: (boxes[i][2] - boxes[i][0]) * (boxes[i][3] - boxes[i][1]))
             out[k][kind].append([tuple(p) for p in pts])
     return out
+
+
+def touching(change: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+    """The 8-connected pieces of ``change`` that hold or touch a pixel of ``seeds``, as a
+    ``bool`` mask of the same shape.
+
+    The strokes' re-cut of the whole box (``zoopraxis.extract.extract``) changes the box-only
+    result here and there; only the pieces of the change that touch a stroke or a click's
+    claim are the strokes' doing, the others are the re-cut's colour models drifting
+    (``change`` is ``recut ^ box_only``, ``seeds`` the strokes and claims)."""
+    lab, n = ndimage.label(change, structure=np.ones((3, 3), bool))
+    if n == 0:
+        return np.zeros(change.shape, bool)
+    keep = np.zeros(n + 1, bool)
+    keep[np.unique(lab[ndimage.binary_dilation(seeds, np.ones((3, 3), bool))])] = True
+    keep[0] = False
+    return keep[lab]
