@@ -146,10 +146,11 @@ class ExtractConfig:
         IoU after 1 / 3 / 5 clicks and NoC@85, off / on: on :data:`TUNED_ON` (every 10th
         frame from frame 5) 0.807 / 0.856 / 0.871 / 3.88 and 0.810 / 0.855 / 0.869 / 3.62
         (frames where a click lowers the IoU by more than 0.05: 11 and 8 of 32); in
-        ``zoopraxis eval extract`` (all eight) 0.798 / 0.853 / 0.885 / 3.47 and 0.801 / 0.858
-        / 0.879 / 3.48 (23 and 20 of 60), held out 0.811 / 0.867 / 0.894 / 3.06 and 0.805 /
-        0.869 / 0.895 / 3.00. Mixed (better after 3 clicks, worse after 5: DAVIS elephant
-        and goat), so off.
+        ``zoopraxis eval extract``'s frames (all eight; box-only cuts memoised by a script,
+        which changed 3 of 60 frames from the first click) 0.798 / 0.853 / 0.885 / 3.47 and
+        0.801 / 0.858 / 0.879 / 3.48 (23 and 20 of 60), held out 0.811 / 0.867 / 0.894 /
+        3.06 and 0.805 / 0.869 / 0.895 / 3.00. Mixed (better after 3 clicks, worse after 5:
+        DAVIS elephant and goat), so off.
     refine_iterations : int
         Iterations at full resolution in the boundary band (0: upsample the coarse result).
     band : int
@@ -317,8 +318,9 @@ def _keep_animal(fg: np.ndarray, fg_seeds: np.ndarray, bg_seeds: np.ndarray, *, 
     ground between its legs into a hole, DAVIS camel 00045, IoU 0.89 -> 0.63). On
     :data:`TUNED_ON` (every 10th frame from frame 5, 10 clicks), IoU after 1 / 3 / 5 clicks
     and NoC@85 without / with the rule: 0.806 / 0.854 / 0.870 / 3.97 and 0.807 / 0.856 /
-    0.871 / 3.88; in ``zoopraxis eval extract`` 0.798 / 0.853 / 0.885 / 3.48 and 0.798 /
-    0.853 / 0.885 / 3.47 (held out unchanged); box only unchanged.
+    0.871 / 3.88; in ``zoopraxis eval extract`` 0.801 / 0.853 / 0.884 / 3.56 and 0.801 /
+    0.853 / 0.885 / 3.55 (late clicks mend: camel 00040 after 6 clicks 0.64 -> 0.85); box
+    only unchanged.
 
     A post, a rope or a trunk in front of an animal cuts it into pieces (DAVIS rhino from
     frame 36: a tree trunk); they all stay. ``least = 1`` keeps the largest piece only."""
