@@ -25,7 +25,8 @@ from zoopraxis.io._pictures import PICTURE_FORMATS, Picture, decode_picture, enc
 from zoopraxis.io._images import DEFAULT_MAX_PIXELS, list_mask_files, read_mask, read_masks_folder
 from zoopraxis.io._masks import check_mask, fill_holes, largest_piece, mask_box
 from zoopraxis.io._motion import MOTION_FILE, MotionFile, SnapshotSequence, read_motion, write_motion
-from zoopraxis.io._refined import REFINED_DIR, REFINED_FILE, RefinedFile, RefinedSnapshot, read_refined, write_refined
+from zoopraxis.io._refined import (REFINED_DIR, REFINED_FILE, RefinedFile, RefinedSnapshot, encode_refined, read_refined,
+                                 write_refined)
 
 __all__ = [
     "ANIMATION_FORMATS",
@@ -54,6 +55,7 @@ __all__ = [
     "create_project",
     "decode_picture",
     "encode_png",
+    "encode_refined",
     "fill_holes",
     "is_project",
     "is_snapshot_id",

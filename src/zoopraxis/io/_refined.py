@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from zoopraxis.errors import InputFileError
-from zoopraxis.io._atomic import atomic_write_json
+from zoopraxis.io._atomic import atomic_write_bytes, encode_json
 from zoopraxis.io._json_reader import JsonReader, read_json
 from zoopraxis.io._motion import MOTION_CYCLES
 
@@ -208,6 +208,27 @@ def read_refined(path: str | os.PathLike) -> RefinedFile:
     return _parse(doc, str(path))
 
 
+def encode_refined(doc: Mapping, *, name: str = "refined.json") -> bytes:
+    """A ``refined.json`` document as the bytes :func:`write_refined` writes, validated as
+    :func:`read_refined` validates (so a caller can encode it with its other files before
+    writing any).
+
+    Parameters
+    ----------
+    doc : mapping
+        The document.
+    name : str, keyword-only
+        How errors name it.
+
+    Raises
+    ------
+    InputFileError
+        A document that :func:`read_refined` would refuse.
+    """
+    _parse(doc, name)
+    return encode_json(dict(doc))
+
+
 def write_refined(path: str | os.PathLike, doc: Mapping) -> Path:
     """Write a ``refined.json`` atomically, validated as :func:`read_refined` validates
     before anything is written.
@@ -228,5 +249,4 @@ def write_refined(path: str | os.PathLike, doc: Mapping) -> Path:
     InputFileError
         A document that :func:`read_refined` would refuse.
     """
-    _parse(doc, str(path))
-    return atomic_write_json(path, dict(doc))
+    return atomic_write_bytes(path, encode_refined(doc, name=str(path)))

@@ -24,6 +24,7 @@ from __future__ import annotations
 import hashlib
 import json
 
+from zoopraxis.errors import InputFileError
 from zoopraxis.io import MotionFile, SnapshotEntry
 from zoopraxis.project.folder import ProjectFolder
 
@@ -63,8 +64,6 @@ def extract_key(folder: ProjectFolder, snapshot: SnapshotEntry, settings=None) -
         The snapshot's picture is missing from ``images/``.
     """
     if folder.picture_digest(snapshot.image) == "missing":
-        from zoopraxis.errors import InputFileError
-
         raise InputFileError(f"{folder.file}: snapshot {snapshot.id!r}: its picture "
                              f"{folder.image_file(snapshot.image)} is missing")
     parts = ["extract", snapshot.image, folder.picture_digest(snapshot.image), snapshot.box, snapshot.fg, snapshot.bg,

@@ -23,7 +23,7 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.extract import edge_matte
-from zoopraxis.io import MotionFile, Project, RefinedFile, encode_png, mask_box, to_uint8, write_refined
+from zoopraxis.io import MotionFile, Project, encode_png, encode_refined, mask_box, to_uint8
 from zoopraxis.project.fingerprints import refine_inputs
 from zoopraxis.project.folder import ProjectFolder
 from zoopraxis.project.order import current_motion
@@ -201,10 +201,9 @@ def refine_project(root: str | os.PathLike | ProjectFolder, *,
     files[out / "sheet.png"] = encode_png(sheet)
     files[out / "trajectories.png"] = trajectory_png(posed, refined)
     doc = {**refinement_json(refined, motion, config), "inputs": refine_inputs(folder, motion)}
-    RefinedFile.from_json(doc, name=str(folder.refined_file))  # never write what cannot be read
+    files[folder.refined_file] = encode_refined(doc, name=str(folder.refined_file))  # never what cannot be read
     folder.write_files(files)
-    write_refined(folder.refined_file, doc)
-    keep = set(files) | {folder.refined_file}
+    keep = set(files)
     for old in out.glob("*.png"):
         if old not in keep:
             old.unlink()
