@@ -1,0 +1,11 @@
+"""Motion learned from image sequences and synthesised for as long as wanted (Panagiotakis
+and Tziritas, section 2.3): body waves of skeleton angles for bodies without legs (snakes,
+lizards' bodies), leg gaits for animals with legs, and their 3D animation.
+
+Conventions: see :mod:`zoopraxis.motion._body` (points ``(x, y, z)`` pixels in the source
+picture's frame; 3D models in metres, +Y up).
+"""
+
+from zoopraxis.motion._body import VIEWS, BodyMotion, as_points3, still_motion
+
+__all__ = ["VIEWS", "BodyMotion", "as_points3", "still_motion"]
