@@ -7,6 +7,7 @@ indices unsigned short when the part has fewer than 65,536 vertices, else unsign
 mesh (one TRIANGLES primitive) per part and one node per part named after it, nested as the
 parts are (each child under its parent) and translated to its joint, so a later rotation of a
 node turns the part about its joint; the scene's single root node carries the model's name.
+Each part has a material of its own, in the preview's colour (:mod:`zoopraxis.export._colours`).
 Units metres, Y up (glTF's own). ``.gltf`` embeds the buffer as a base64 data URI, so the file
 stands alone.
 
@@ -22,72 +23,102 @@ import base64
 import numpy as np
 
 from zoopraxis.body._mesh import Mesh
+from zoopraxis.export._colours import linear, part_colour
 
 #: glTF enums.
-FLOAT, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5123, 5125
+FLOAT, UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5121, 5123, 5125
 ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
 TRIANGLES = 4
 
 GENERATOR = "zoopraxis"
 
-#: Base colour (linear RGBA) of the default material.
-COLOUR = (0.62, 0.52, 0.38, 1.0)
 
 
 def _pad4(n: int) -> int:
     return -n % 4
 
 
-def build_gltf(mesh: Mesh, *, colour: tuple[float, float, float, float] = COLOUR):
+class BufferBuilder:
+    """One glTF buffer being filled: buffer views on 4-byte boundaries and their accessors.
+
+    Parameters
+    ----------
+    g : module
+        :mod:`pygltflib`.
+    """
+
+    def __init__(self, g) -> None:
+        self.g = g
+        self.blob = bytearray()
+        self.views: list = []
+        self.accessors: list = []
+
+    def view(self, data: bytes, target: int | None = None) -> int:
+        """Append ``data`` as a buffer view (``target`` None for animation and skin data)."""
+        self.blob.extend(b"\0" * _pad4(len(self.blob)))
+        self.views.append(self.g.BufferView(buffer=0, byteOffset=len(self.blob), byteLength=len(data), target=target))
+        self.blob.extend(data)
+        return len(self.views) - 1
+
+    def floats(self, a: np.ndarray, kind: str, *, bounds: bool = False, target: int | None = None) -> int:
+        """Append little-endian float32 values of accessor type ``kind`` (``"SCALAR"``,
+        ``"VEC3"``, ``"VEC4"``, ``"MAT4"``); ``bounds``: with the exact min/max of the values
+        written."""
+        a32 = np.ascontiguousarray(a, dtype="<f4")
+        width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4, "MAT4": 16}[kind]
+        flat = a32.reshape(-1, width)
+        acc = self.g.Accessor(bufferView=self.view(a32.tobytes(), target), byteOffset=0, componentType=FLOAT,
+                              count=len(flat), type=kind)
+        if bounds:  # the bounds of the float32 values written, not of the float64 ones
+            acc.min = [float(v) for v in flat.min(axis=0)]
+            acc.max = [float(v) for v in flat.max(axis=0)]
+        self.accessors.append(acc)
+        return len(self.accessors) - 1
+
+    def integers(self, a: np.ndarray, kind: str, n_values: int, *, target: int | None = None) -> int:
+        """Append unsigned integers (bytes, shorts or ints, the narrowest that holds
+        ``n_values`` distinct values; indices never use bytes) of accessor type ``kind``."""
+        width = {"SCALAR": 1, "VEC4": 4}[kind]
+        if kind == "VEC4" and n_values <= 256:
+            dtype, ctype = "<u1", UNSIGNED_BYTE
+        elif n_values < 65536:
+            dtype, ctype = "<u2", UNSIGNED_SHORT
+        else:
+            dtype, ctype = "<u4", UNSIGNED_INT
+        flat = np.ascontiguousarray(np.asarray(a).ravel(), dtype=dtype)
+        self.accessors.append(self.g.Accessor(bufferView=self.view(flat.tobytes(), target), byteOffset=0,
+                                              componentType=ctype, count=len(flat) // width, type=kind))
+        return len(self.accessors) - 1
+
+    def finish(self) -> bytes:
+        """The buffer, padded to 4 bytes."""
+        self.blob.extend(b"\0" * _pad4(len(self.blob)))
+        return bytes(self.blob)
+
+
+def part_material(g, name: str, i: int):
+    """The glTF material of part ``i``: the preview's colour (linear), not metallic."""
+    return g.Material(name=name, pbrMetallicRoughness=g.PbrMetallicRoughness(
+        baseColorFactor=[*linear(part_colour(i)), 1.0], metallicFactor=0.0, roughnessFactor=0.8), doubleSided=False)
+
+
+def build_gltf(mesh: Mesh):
     """The :class:`pygltflib.GLTF2` document of ``mesh`` with its binary blob set."""
     try:
         import pygltflib as g
     except ImportError as exc:  # pragma: no cover - a declared dependency
         raise ImportError("glTF export needs pygltflib: pip install pygltflib") from exc
 
-    blob = bytearray()
-    views: list = []
-    accessors: list = []
-
-    def add_view(data: bytes, target: int) -> int:
-        blob.extend(b"\0" * _pad4(len(blob)))
-        views.append(g.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data), target=target))
-        blob.extend(data)
-        return len(views) - 1
-
-    def add_vec3(a: np.ndarray, with_bounds: bool) -> int:
-        a32 = np.ascontiguousarray(a, dtype="<f4")
-        view = add_view(a32.tobytes(), ARRAY_BUFFER)
-        acc = g.Accessor(bufferView=view, byteOffset=0, componentType=FLOAT, count=len(a32), type=g.VEC3)
-        if with_bounds:  # the bounds of the float32 values written, not of the float64 ones
-            acc.min = [float(v) for v in a32.min(axis=0)]
-            acc.max = [float(v) for v in a32.max(axis=0)]
-        accessors.append(acc)
-        return len(accessors) - 1
-
-    def add_indices(f: np.ndarray, n_vertices: int) -> int:
-        dtype, ctype = ("<u2", UNSIGNED_SHORT) if n_vertices < 65536 else ("<u4", UNSIGNED_INT)
-        flat = np.ascontiguousarray(f.ravel(), dtype=dtype)
-        view = add_view(flat.tobytes(), ELEMENT_ARRAY_BUFFER)
-        accessors.append(g.Accessor(bufferView=view, byteOffset=0, componentType=ctype, count=len(flat),
-                                    type=g.SCALAR))
-        return len(accessors) - 1
-
-    material = g.Material(
-        name="skin",
-        pbrMetallicRoughness=g.PbrMetallicRoughness(baseColorFactor=list(colour), metallicFactor=0.0,
-                                                    roughnessFactor=0.8),
-        doubleSided=False,
-    )
+    buf = BufferBuilder(g)
     meshes, nodes = [], []
     for i, part in enumerate(mesh.parts):
         v, n, f = mesh.part_arrays(i)
         local = v - mesh.origins[i]
-        pos = add_vec3(local, True)
-        nor = add_vec3(n, False)
-        idx = add_indices(f, len(v))
+        pos = buf.floats(local, "VEC3", bounds=True, target=ARRAY_BUFFER)
+        nor = buf.floats(n, "VEC3", target=ARRAY_BUFFER)
+        idx = buf.integers(f, "SCALAR", len(v), target=ELEMENT_ARRAY_BUFFER)
         meshes.append(g.Mesh(name=part, primitives=[g.Primitive(attributes=g.Attributes(POSITION=pos, NORMAL=nor),
-                                                                 indices=idx, material=0, mode=TRIANGLES)]))
+                                                                 indices=idx, material=i, mode=TRIANGLES)]))
     for i, part in enumerate(mesh.parts):
         parent = mesh.parents[i]
         base = np.zeros(3) if parent is None else mesh.origins[parent]
@@ -99,19 +130,19 @@ def build_gltf(mesh: Mesh, *, colour: tuple[float, float, float, float] = COLOUR
     roots = [i for i, p in enumerate(mesh.parents) if p is None]
     nodes.append(g.Node(name=mesh.name, children=roots,
                         extras={"metres_per_pixel": float(mesh.scale), "parts": list(mesh.parts)}))
-    blob.extend(b"\0" * _pad4(len(blob)))
+    blob = buf.finish()
     doc = g.GLTF2(
         asset=g.Asset(version="2.0", generator=GENERATOR),
         scene=0,
         scenes=[g.Scene(name=mesh.name, nodes=[len(nodes) - 1])],
         nodes=nodes,
         meshes=meshes,
-        materials=[material],
-        accessors=accessors,
-        bufferViews=views,
+        materials=[part_material(g, part, i) for i, part in enumerate(mesh.parts)],
+        accessors=buf.accessors,
+        bufferViews=buf.views,
         buffers=[g.Buffer(byteLength=len(blob))],
     )
-    doc.set_binary_blob(bytes(blob))
+    doc.set_binary_blob(blob)
     return doc
 
 

@@ -22,11 +22,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from zoopraxis.body._mesh import Mesh
+from zoopraxis.export._colours import part_colour
 
 HEADER = "#VRML V2.0 utf8"
 
-#: Diffuse colour of the default material (sRGB-ish, as VRML viewers light it).
-COLOUR = (0.62, 0.52, 0.38)
 
 
 @dataclass(frozen=True)
@@ -152,7 +151,13 @@ def _coord_index(f: np.ndarray) -> np.ndarray:
     return np.c_[f, np.full(len(f), -1)].ravel().astype(np.int64)
 
 
-def mesh_nodes(mesh: Mesh, *, colour: tuple[float, float, float] = COLOUR) -> list[Node]:
+def appearance(i: int) -> Node:
+    """The ``Appearance`` of part ``i``: the preview's colour (sRGB, as VRML viewers light it)."""
+    return Node.of("Appearance", material=Node.of("Material", diffuseColor=part_colour(i),
+                                                  specularColor=(0.1, 0.1, 0.1), shininess=0.2))
+
+
+def mesh_nodes(mesh: Mesh) -> list[Node]:
     """The top-level nodes of ``mesh``: a ``Transform DEF <name>`` holding the part tree.
 
     Each part is a ``Transform DEF <part>`` at its joint (relative to its parent's), whose
@@ -160,14 +165,11 @@ def mesh_nodes(mesh: Mesh, *, colour: tuple[float, float, float] = COLOUR) -> li
     the part's joint, so a later ``OrientationInterpolator`` routed to ``<part>.set_rotation``
     turns the part about its joint.
     """
-    appearance = Node.of("Appearance", material=Node.of("Material", diffuseColor=tuple(colour),
-                                                        specularColor=(0.1, 0.1, 0.1), shininess=0.2))
-
     def part(i: int) -> Node:
         v, n, f = mesh.part_arrays(i)
         shape = Node.of(
             "Shape",
-            appearance=appearance,
+            appearance=appearance(i),
             geometry=Node.of(
                 "IndexedFaceSet",
                 solid=True,

@@ -7,5 +7,35 @@ picture's frame; 3D models in metres, +Y up).
 """
 
 from zoopraxis.motion._body import VIEWS, BodyMotion, as_points3, still_motion
+from zoopraxis.motion._rig import Rig, matrix_to_quat, quat_to_matrix, rig
+from zoopraxis.motion._roadmap import Roadmap, build_roadmap, interpolate_path, state_angles, state_distance
+from zoopraxis.motion._sequence import SkeletonSequence, load_sequence, read_midlines, skeletons_from_masks
+from zoopraxis.motion._snake import (
+    WAVE_KINDS,
+    WaveModel,
+    follow_head,
+    head_weight,
+    learn_wave,
+    synthesise_wave,
+    wave_motion,
+)
+from zoopraxis.motion._wave import (
+    WaveFit,
+    angles_from_coefficients,
+    energy_share,
+    fit_wave,
+    periodic_extension,
+    segment_angles,
+    skeleton_from_angles,
+    wave_coefficients,
+)
 
-__all__ = ["VIEWS", "BodyMotion", "as_points3", "still_motion"]
+__all__ = [
+    "VIEWS", "BodyMotion", "as_points3", "still_motion",
+    "Rig", "matrix_to_quat", "quat_to_matrix", "rig",
+    "Roadmap", "build_roadmap", "interpolate_path", "state_angles", "state_distance",
+    "SkeletonSequence", "load_sequence", "read_midlines", "skeletons_from_masks",
+    "WAVE_KINDS", "WaveModel", "follow_head", "head_weight", "learn_wave", "synthesise_wave", "wave_motion",
+    "WaveFit", "angles_from_coefficients", "energy_share", "fit_wave", "periodic_extension", "segment_angles",
+    "skeleton_from_angles", "wave_coefficients",
+]

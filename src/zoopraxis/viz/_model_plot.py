@@ -12,51 +12,33 @@ import io
 import numpy as np
 
 from zoopraxis.body._mesh import Mesh
+from zoopraxis.export._colours import TAB10
+from zoopraxis.viz._raster import rasterise
 
 
-def _render(mesh: Mesh, rotation: np.ndarray, light: np.ndarray, width: int, height: int) -> np.ndarray:
+def _render(mesh: Mesh, rotation: np.ndarray, light: np.ndarray, width: int, height: int,
+            fit: tuple[np.ndarray, float] | None = None) -> np.ndarray:
     """An ``(height, width, 4)`` float RGBA picture of ``mesh`` turned by ``rotation`` (rows:
-    screen right, screen up, toward the eye), orthographic, fitted to the picture: a depth
-    buffer, Gouraud-shaded Lambert light, each part in its own colour; alpha 0 off the model."""
-    from matplotlib import colormaps
-
+    screen right, screen up, toward the eye), orthographic: a depth buffer, Gouraud-shaded
+    Lambert light, each part in its own colour (:mod:`zoopraxis.export._colours`); alpha 0 off
+    the model. ``fit``: the screen point ``(x, y)`` (metres, rotated) at the picture's centre
+    and the pixels per metre; None: the model fitted to the picture."""
     v = mesh.vertices @ rotation.T
     nrm = mesh.normals @ rotation.T
     lit = 0.3 + 0.7 * np.clip(nrm @ light, 0.0, 1.0)
-    base = np.asarray(colormaps["tab10"](mesh.vertex_part % 10))[:, :3]
+    base = TAB10[mesh.vertex_part % len(TAB10)]
     colour = base * lit[:, None]
-    lo, hi = v[:, :2].min(axis=0), v[:, :2].max(axis=0)
-    f = 0.92 * min(width / max(hi[0] - lo[0], 1e-9), height / max(hi[1] - lo[1], 1e-9))
-    centre = 0.5 * (lo + hi)
+    if fit is None:
+        lo, hi = v[:, :2].min(axis=0), v[:, :2].max(axis=0)
+        f = 0.92 * min(width / max(hi[0] - lo[0], 1e-9), height / max(hi[1] - lo[1], 1e-9))
+        centre = 0.5 * (lo + hi)
+    else:
+        centre, f = np.asarray(fit[0], np.float64), float(fit[1])
     px = (v[:, 0] - centre[0]) * f + 0.5 * width   # x right, pixel centres at integers + 0.5
     py = (centre[1] - v[:, 1]) * f + 0.5 * height  # rows down
-    depth = np.full((height, width), -np.inf)
-    out = np.zeros((height, width, 4))
-    for a, b, c in mesh.faces:
-        x = px[[a, b, c]]
-        y = py[[a, b, c]]
-        area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0])
-        if abs(area) < 1e-12:
-            continue
-        c0, c1 = max(int(np.floor(x.min())), 0), min(int(np.ceil(x.max())), width)
-        r0, r1 = max(int(np.floor(y.min())), 0), min(int(np.ceil(y.max())), height)
-        if c0 >= c1 or r0 >= r1:
-            continue
-        gx, gy = np.meshgrid(np.arange(c0, c1) + 0.5, np.arange(r0, r1) + 0.5)
-        w1 = ((gx - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (gy - y[0])) / area
-        w2 = ((x[1] - x[0]) * (gy - y[0]) - (gx - x[0]) * (y[1] - y[0])) / area
-        w0 = 1.0 - w1 - w2
-        inside = (w0 >= 0) & (w1 >= 0) & (w2 >= 0)
-        if not inside.any():
-            continue
-        z = w0 * v[a, 2] + w1 * v[b, 2] + w2 * v[c, 2]
-        win = depth[r0:r1, c0:c1]
-        near = inside & (z > win)
-        if not near.any():
-            continue
-        win[near] = z[near]
-        rgb = w0[near, None] * colour[a] + w1[near, None] * colour[b] + w2[near, None] * colour[c]
-        out[r0:r1, c0:c1][near] = np.column_stack([rgb, np.ones(len(rgb))])
+    out = rasterise(px.astype(np.float64), py.astype(np.float64), v[:, 2].astype(np.float64),
+                    np.ascontiguousarray(colour, np.float64), np.ascontiguousarray(mesh.faces, np.int64),
+                    int(width), int(height))
     return np.clip(out, 0.0, 1.0)
 
 
