@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import os
+import shutil
+import subprocess
 from pathlib import Path
 
 # as the command line does (zoopraxis/cli/__init__.py): small solves on one BLAS thread
@@ -152,3 +155,67 @@ def where_the_motion_says(root: Path, frames, fps: float, *, dark: int = 128) ->
         inside = e is not None and e[0] > 0 and e[1] < w - 1
         out.append((e, extents(frame[..., :3].mean(-1) < dark), inside))
     return out
+
+
+def _node_path() -> str | None:
+    """Where npm put gltf-validator: ``NODE_PATH``, npm's global root, or tests/export."""
+    roots = [os.environ.get("NODE_PATH", "")]
+    npm = shutil.which("npm")
+    if npm:
+        try:
+            roots.append(subprocess.run([npm, "root", "-g"], capture_output=True, text=True, timeout=30).stdout.strip())
+        except (OSError, subprocess.SubprocessError):
+            pass
+    roots.append(str(Path(__file__).resolve().parent / "export" / "node_modules"))
+    for r in roots:
+        if r and (Path(r) / "gltf-validator").is_dir():
+            return r
+    return None
+
+
+def khronos_reports(files) -> list[dict]:
+    """The Khronos glTF-Validator's report of each file (``tests/export/gltf_validate.mjs``),
+    one dict per file: ``errors``, ``warnings``, ``infos``, ``hints``, ``messages``. Skips (or
+    fails with ``CI=true``) where node or the validator is missing; a file with an error is
+    reported, not raised."""
+    node = shutil.which("node")
+    if node is None:
+        skip_or_fail("node is not installed: the Khronos glTF-Validator runs on node (apt-get install nodejs npm)")
+    where = _node_path()
+    if where is None:
+        skip_or_fail("gltf-validator is not installed: npm install -g gltf-validator@2.0.0-dev.3.10")
+    script = Path(__file__).resolve().parent / "export" / "gltf_validate.mjs"
+    run = subprocess.run([node, str(script), *map(str, files)], capture_output=True, text=True, timeout=300,
+                         env={**os.environ, "NODE_PATH": where})
+    assert run.returncode in (0, 1), run.stdout + run.stderr
+    return [json.loads(line) for line in run.stdout.splitlines()]
+
+
+def tovrmlx3d_check(path) -> str:
+    """``tovrmlx3d``'s X3D translation of a VRML file, asserting it said nothing on stderr
+    (it exits 0 even on a parse error); skips (or fails with ``CI=true``) where it is missing."""
+    exe = shutil.which("tovrmlx3d")
+    if exe is None:
+        skip_or_fail("tovrmlx3d is not installed (Debian: apt-get install view3dscene)")
+    run = subprocess.run([exe, str(path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0 and run.stderr == "", run.stderr
+    return run.stdout
+
+
+# --- the real undulating bodies of ../shared/data/undulation (tests/motion) ---
+
+
+@pytest.fixture(scope="session")
+def worm(data_dir):
+    """The crawling C. elegans: skeletons of 30 points from its 150 masks (13.2 fps)."""
+    from zoopraxis.motion import load_sequence
+
+    return load_sequence(data_dir / "undulation/wormtracer_celegans", n_points=30)
+
+
+@pytest.fixture(scope="session")
+def lamprey(data_dir):
+    """The swimming sea lamprey's 20-point midline (50 fps, mm)."""
+    from zoopraxis.motion import read_midlines
+
+    return read_midlines(data_dir / "undulation/fishmechr/lamprey_midline_50fps.csv")

@@ -5,10 +5,7 @@ from __future__ import annotations
 
 import base64
 import json
-import os
-import shutil
 import struct
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +14,7 @@ import pytest
 
 from zoopraxis.export import encode_glb, encode_gltf, write_model
 
-from conftest import skip_or_fail
+from conftest import khronos_reports
 from export_models import any_mesh, arc_mesh, camel_mesh, snake_mesh  # noqa: F401 (fixtures)
 
 HERE = Path(__file__).resolve().parent
@@ -195,36 +192,12 @@ def test_large_part_uses_uint32_indices():
     assert doc["accessors"][doc["meshes"][0]["primitives"][0]["indices"]]["componentType"] == pygltflib.UNSIGNED_INT
 
 
-def _node_path() -> str | None:
-    roots = [os.environ.get("NODE_PATH", "")]
-    npm = shutil.which("npm")
-    if npm:
-        try:
-            roots.append(subprocess.run([npm, "root", "-g"], capture_output=True, text=True, timeout=30).stdout.strip())
-        except (OSError, subprocess.SubprocessError):
-            pass
-    roots.append(str(HERE / "node_modules"))
-    for r in roots:
-        if r and (Path(r) / "gltf-validator").is_dir():
-            return r
-    return None
-
-
 def test_khronos_validator_finds_no_issue(snake_mesh, camel_mesh, arc_mesh, tmp_path):
-    node = shutil.which("node")
-    if node is None:
-        skip_or_fail("node is not installed: the Khronos glTF-Validator runs on node (apt-get install nodejs npm)")
-    where = _node_path()
-    if where is None:
-        skip_or_fail("gltf-validator is not installed: npm install -g gltf-validator@2.0.0-dev.3.10")
     files = []
     for name, mesh in (("snake", snake_mesh), ("camel", camel_mesh), ("arc", arc_mesh)):
         for suffix in (".glb", ".gltf"):
             files.append(str(write_model(tmp_path / f"{name}{suffix}", mesh)))
-    run = subprocess.run([node, str(HERE / "gltf_validate.mjs"), *files], capture_output=True, text=True,
-                         timeout=120, env={**os.environ, "NODE_PATH": where})
-    assert run.returncode == 0, run.stdout + run.stderr
-    reports = [json.loads(line) for line in run.stdout.splitlines()]
+    reports = khronos_reports(files)
     assert len(reports) == len(files)
     for r in reports:  # no error, no warning, no info, no hint
         assert (r["errors"], r["warnings"], r["infos"], r["hints"]) == (0, 0, 0, 0), r

@@ -68,3 +68,46 @@ def model3d(
                f"{len(mesh.faces)} triangles; {size[0]:.2f} x {size[1]:.2f} x {size[2]:.2f} m)")
     if preview is not None:
         typer.echo(f"wrote: {preview}")
+
+
+SYNTH_FROM_HELP = ("The sequence to learn from: a folder of masks (or with masks/), a folder with frames/ and "
+                   "background.png (the empty scene), or a midline CSV (frame, point, x, y); for a quadruped a "
+                   "side-view folder with masks/ (and badja_joints.json, whose paws give the gait).")
+
+
+@app.command("synth")
+def synth(
+    kind: str = typer.Argument(..., help="snake (land: the head-to-tail rule), water-snake, or quadruped."),
+    source: Path = typer.Option(..., "--from", help=SYNTH_FROM_HELP),
+    seconds: float = typer.Option(10.0, "--seconds", help="Duration of the synthesised motion (> 0)."),
+    out: list[Path] = typer.Option(..., "--out", help="Animated model: .glb (skinned) or .wrl (VRML 2.0); repeat for both."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Also write the states and skeleton points per frame."),
+    preview: Optional[Path] = typer.Option(None, "--preview", help="Also write a clip of the motion (.gif, .mp4, .webp, .png)."),
+    fps: float = typer.Option(30.0, "--fps", help="Frames per second of the synthesised motion."),
+    seed: int = typer.Option(0, "--seed", help="Seed of every random choice (the same seed, the same motion)."),
+    length: Optional[float] = typer.Option(None, "--length", help="Body length in metres (default: snake 1.2, water-snake 0.8, quadruped 1.4)."),
+    points: int = typer.Option(30, "--points", help="K, skeleton points per frame of the sequence."),
+    head: str = typer.Option("left", help="The first frame's head end: left, right, top, bottom, or X,Y."),
+    source_fps: Optional[float] = typer.Option(None, "--source-fps", help="The sequence's frame rate, where its folder's cycle.json does not give it."),
+    frames: Optional[int] = typer.Option(None, "--frames", help="Learn from at most this many frames (the first)."),
+    states: int = typer.Option(1000, "--states", help="Random states in the roadmap (snakes)."),
+) -> None:
+    """Motion learned from an image sequence, synthesised for as long as wanted (paper: animal models, 2.3).
+
+    Example: zoopraxis synth snake --from worm/ --seconds 10 --out snake.glb --out snake.wrl --preview snake.gif
+    """
+    _about(source)
+    from zoopraxis.project.synth import synthesise
+
+    made = synthesise(kind, source, out, seconds=seconds, json_out=json_out, preview=preview, fps=fps, seed=seed,
+                      length_m=length, n_points=points, head=_parse_head(head), source_fps=source_fps, limit=frames,
+                      n_states=states)
+    info = made.motion.info
+    typer.echo(f"learned from: {info.get('learned_from', source)}")
+    typer.echo(f"synthesised: {made.motion.n_frames} frames at {made.motion.fps:g} fps ({made.motion.seconds:.2f} s), "
+               f"{len(made.rig.joint_names)} joints")
+    if "largest_angle_change_per_frame_rad" in info:
+        typer.echo(f"largest change of a skeleton angle per frame: {info['largest_angle_change_per_frame_rad']:.3f} rad; "
+                   f"states passed: {info['states_passed']} of {info['states_in_roadmap']}")
+    for p in made.files:
+        typer.echo(f"wrote: {p}")

@@ -12,7 +12,7 @@ Conventions: the world is metres, right-handed, +Y up. A ``"top"`` view maps the
 ``(x, y)`` to the ground ``(X, Z)`` and its depth to height (each ring's centre at its depth
 semi-axis above y = 0, so the body lies on the ground); a ``"side"`` view maps ``(x, y)`` to
 ``(X, -Y)`` with the lowest point of the rest pose (a foot's ring) on y = 0. The origin is
-under the centre of the first frame's points; the animal faces +X there. Quaternions are
+under the centre of the root part's points in the first frame; the animal faces +X there. Quaternions are
 ``(x, y, z, w)`` (glTF's order).
 """
 
@@ -210,18 +210,17 @@ def joint_frames(points: np.ndarray, normal: np.ndarray) -> np.ndarray:
     return np.stack([t, u, n], axis=-1)
 
 
-def _world(motion: BodyMotion, eccentricity: float):
+def _world(motion: BodyMotion, eccentricity: float, min_radius: float = 0.5, ground: float = 0.0):
     """The map from the motion's pixels to the world (a function of (..., K, 3) points and
-    their (K,) radii)."""
+    their (K,) radii); a side view's picture row ``ground`` is y = 0."""
     s = motion.scale
-    first = np.concatenate([f[0] for f in motion.frames])
+    first = motion.frames[0][0]  # the root part's first frame
     cx, cy = first[:, 0].mean(), first[:, 1].mean()
     if motion.view == "top":
         def world(p, radii):
-            return np.stack([(p[..., 0] - cx) * s, (p[..., 2] + eccentricity * radii) * s, (p[..., 1] - cy) * s], -1)
+            lift = eccentricity * np.maximum(radii, min_radius)  # each ring's lowest point on the ground
+            return np.stack([(p[..., 0] - cx) * s, (p[..., 2] + lift) * s, (p[..., 1] - cy) * s], -1)
     else:
-        ground = max(float((r[:, 1] + rad).max()) for r, rad in zip(motion.rest, motion.radii))
-
         def world(p, radii):
             return np.stack([(p[..., 0] - cx) * s, (ground - p[..., 1]) * s, p[..., 2] * s], -1)
     return world
@@ -280,8 +279,13 @@ def rig(motion: BodyMotion, *, eccentricity: float = DEFAULT_ECCENTRICITY, n_rin
         raise ConfigError(f"eccentricity: expected a ratio > 0, got {eccentricity!r}")
     if int(n_ring_points) != n_ring_points or n_ring_points < 3:
         raise ConfigError(f"n_ring_points: expected a whole number >= 3, got {n_ring_points!r}")
-    world = _world(motion, float(eccentricity))
+    world = _world(motion, float(eccentricity), float(min_radius))
     normal = PLANE_NORMAL[motion.view]
+    if motion.view == "side":  # the bind mesh's lowest vertex (a foot's) on y = 0
+        low = [_ring_mesh(w, joint_frames(w, normal), rad, float(eccentricity), int(n_ring_points), motion.scale,
+                          float(min_radius), float(cap))[0][:, 1].min()
+               for w, rad in ((world(r, rad), rad) for r, rad in zip(motion.rest, motion.radii))]
+        world = _world(motion, float(eccentricity), float(min_radius), ground=-min(low) / motion.scale)
     verts, faces, vpart, vjoint, jpart, names, binds, pos, rot, origins = [], [], [], [], [], [], [], [], [], []
     v_off = j_off = 0
     for i, (name, rest, radii, frames) in enumerate(zip(motion.names, motion.rest, motion.radii, motion.frames)):
