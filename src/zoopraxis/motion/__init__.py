@@ -8,6 +8,8 @@ picture's frame; 3D models in metres, +Y up).
 
 from zoopraxis.motion._body import VIEWS, BodyMotion, as_points3, still_motion
 from zoopraxis.motion._gait import LEGS, Gait, default_gait, gait_from_badja, pattern_table, phase_rule_disagreement
+from zoopraxis.motion._walk import quadruped_motion
 
 __all__ = ["VIEWS", "BodyMotion", "as_points3", "still_motion",
-           "LEGS", "Gait", "default_gait", "gait_from_badja", "pattern_table", "phase_rule_disagreement"]
+           "LEGS", "Gait", "default_gait", "gait_from_badja", "pattern_table", "phase_rule_disagreement",
+           "quadruped_motion"]

@@ -211,7 +211,7 @@ DEFAULT_LIMITS = {
 }
 
 
-def default_gait(*, period_s: float = 1.0, duty: float = 0.75, stride: float = 0.8, fps: float = 30.0) -> Gait:
+def default_gait(*, period_s: float = 1.0, duty: float = 0.75, stride: float = 1.3, fps: float = 30.0) -> Gait:
     """The walk to use when there is no data: a lateral-sequence walk of a quadruped.
 
     The paws lift in the order hind left, front left, hind right, front right, a quarter of a
@@ -226,7 +226,8 @@ def default_gait(*, period_s: float = 1.0, duty: float = 0.75, stride: float = 0
     duty : float, keyword-only
         Fraction of a cycle each paw is static, in (0.5, 1) for a walk.
     stride : float, keyword-only
-        Stride length over body length (the hip-to-shoulder distance).
+        Stride length over body length (the hip-to-shoulder distance; a walking horse: about
+        1.3, the DAVIS camel measured 1.25).
     fps : float, keyword-only
         Frames per second of the table's columns.
 
