@@ -246,7 +246,7 @@ def _swing_progress(table: np.ndarray) -> np.ndarray:
     return q
 
 
-def stance_shares(phases, duty: float, *, samples: int = 2000) -> np.ndarray:
+def _stance_shares(phases, duty: float, *, samples: int = 2000) -> np.ndarray:
     """How far each leg's hip travels while its paw stands, relative to ``duty`` strides, for a
     walk whose paws swing at a steady pace relative to their hips (paper eq. 9, 10).
 
@@ -311,20 +311,29 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
     * Gait: T, duty factor, phases and stride come from ``gait`` (what it lacks, as a clip with
       less than one cycle lacks T, from :func:`default_gait`; ``info["filled_from_default"]``).
       The stride is ``gait.stride`` body lengths (the hip-to-shoulder distance of the model),
-      unless ``speed`` is given (then ``speed * T``). A paw stands while its hip passes it by the
-      stance excursion ``duty * stride``, centred on the middle of the measured hip->paw angle
-      range; the excursion shrinks (and the speed with it) where a knee's flexion limit would
-      not reach.
-    * Eq. 9 and 10: each frame the body's centre ``c(t)`` is the mean of the four paws' x, and
-      ``u(t) = c(t) - c(t-1)``; a static paw keeps its x; the moving paws share ``4 u`` so that
-      each lands at the time the gait's pattern says (their advances ``u + v_i`` with
-      ``sum v_i = N(t) u``, N the static legs). A static leg becomes moving when its hip->paw
-      angle reaches the rear limit, a moving one static when it reaches the front limit (the
-      motion limits); ``info`` compares the table this gives with the gait's pattern.
-    * Poses: a static paw is on the ground line; a moving one rises on a half-sine arc, lower
-      where the knee's flexion limit says so. Head, body, tail and limbs that are not legs move
-      rigidly with ``c(t)``. The knee's flexion stays within the gait's limits for the leg
-      (widened to hold the rest pose where the model's leg is more or less bent).
+      unless ``speed`` is given (then ``speed * T``). The gait's pattern
+      (:func:`~zoopraxis.motion.pattern_table`, from a seeded starting phase) says which paws
+      stand in each frame.
+    * Eq. 9 and 10: a static paw keeps its x; each moving paw gains ``v_i`` on its hip, what it
+      needs to reach its front limit when the pattern lands it; the balance
+      ``c(t) = E(X_i(t))`` makes the body's speed ``u(t) = c(t) - c(t-1)`` satisfy
+      ``sum v_i = N(t) u(t)`` over the moving paws (N the static legs), so the body goes faster
+      while two paws swing and stops while all four stand. Each leg's hip passes its standing
+      paw by its stance excursion (about ``duty * stride``: the walk's own, measured on a
+      first pass), the range of paw-to-hip gaps centred on the middle of the measured hip->paw
+      angles and shrunk with the stride where a knee's flexion limits would not reach it.
+    * The motion limits: every paw lands at its front limit (the hip angle at touch-down) and
+      lifts at its rear limit (the mean hip angle at lift-off), so a leg switches when its
+      hip angle reaches its limit; ``info["limit_rule_disagreement"]`` is the fraction of table
+      entries that switching at those limits alone would change (0 for the default gait; the
+      frames' rounding for others), ``info["pattern_disagreement"]`` the table against the
+      pattern, ``info["phase_rule_disagreement"]`` against ``L_3(t) = L_1(t - T/2)``,
+      ``L_4(t) = L_2(t - T/2)``.
+    * Poses: a static paw is on the ground line; a moving one rises on a half-sine arc over its
+      swing, lower where the knee's flexion limit says so. Head, body, tail and limbs that are
+      not legs move rigidly with ``c(t)``. The knee's flexion stays within the gait's limits for
+      the leg (widened, ``info["flexion_widened_deg"]``, only where the model's standing leg
+      needs it).
 
     Parameters
     ----------
@@ -407,7 +416,7 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
     mid_x = 0.5 * (float(body[:, 0].min()) + float(body[:, 0].max()))
     front = [k for k in legs_src if chains[k][0][0, 0] >= mid_x]
     hind = [k for k in legs_src if chains[k][0][0, 0] < mid_x]
-    if not front:
+    if not front:  # one pair seen: the other drawn from it (copies)
         front = [hind[0]]
     if not hind:
         hind = [front[-1]]
@@ -417,27 +426,31 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
     rest3 = [as_points3(p) for p in rest_xy]
     radii = list(radii)
     assigned: list[tuple[str, int, int, float]] = []  # gait leg, output part, source part, z
-    copies = []
+    copies: list[dict] = []
+    used: set[int] = set()
     next_limb = 1 + max(int(nm[4:]) for nm in names if nm.startswith("limb") and nm[4:].isdigit())
+
+    def output_part(src: int, leg: str) -> int:
+        nonlocal next_limb
+        if src not in used:
+            used.add(src)
+            return src
+        names.append(f"limb{next_limb}")
+        next_limb += 1
+        parents.append(parents[src])
+        rest3.append(rest3[src].copy())
+        radii.append(radii[src].copy())
+        copies.append({"copy": names[-1], "of": names[src], "leg": leg})
+        return len(names) - 1
+
     for group, (near, far) in ((front, ("FR", "FL")), (hind, ("HR", "HL"))):
         k1 = group[0]
-        if len(group) >= 2:
-            k2 = group[1]
-            out2 = k2
-        else:
-            k2, out2 = k1, len(names)
-            names.append(f"limb{next_limb}")
-            next_limb += 1
-            parents.append(parents[k1])
-            rest3.append(rest3[k1].copy())
-            radii.append(radii[k1].copy())
-            copies.append({"copy": names[-1], "of": names[k1], "leg": far})
-        assigned += [(near, k1, k1, +depth), (far, out2, k2, -depth)]
+        k2 = group[1] if len(group) >= 2 else k1
+        assigned += [(near, output_part(k1, near), k1, +depth), (far, output_part(k2, far), k2, -depth)]
         for k in group[2:]:
             copies.append({"unused_leg": names[k]})
     for leg, out, _, z in assigned:
         rest3[out][:, 2] = z
-    # children of a leg part take the depth of their leg
     legs: list[_Leg] = []
     widened: dict[str, float] = {}
     scales: dict[str, float] = {}
@@ -472,7 +485,7 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
     body_px = float(fx - hx) if fx - hx > 1e-6 else float(arc_lengths(body)[-1])
     stride_px = float(speed) / fps * T if speed is not None else float(stride_bl) * body_px
     ph = np.asarray(phases, np.float64)
-    share = stance_shares(ph, duty)  # D_i / (duty * stride): 1 for every leg of a regular walk
+    share = _stance_shares(ph, duty)  # D_i / (duty * stride): 1 for every leg of a regular walk
     u = stride_px / T  # mean body speed, px per frame
     exc = {leg: float(share[i]) * duty * stride_px for i, leg in enumerate(LEGS)}
     offs = np.array([hip_x[leg] for leg in LEGS])
@@ -484,7 +497,7 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
     # shrink the stride (and speed) where a knee's flexion limits would not reach it
     gaps = X - (offs[None, :] + (c - c[0])[:, None])
     centre, fit = {}, 1.0
-    for i, lg in enumerate(legs_by_order := [by_leg[leg] for leg in LEGS]):
+    for i, lg in enumerate(by_leg[leg] for leg in LEGS):
         leg = lg.gait_leg
         leg_lim = gait.angle_limits.get(leg, {}).get("leg", base.angle_limits[leg]["leg"])
         mid = 0.5 * (leg_lim[0] + leg_lim[1])
