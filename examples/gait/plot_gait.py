@@ -5,7 +5,8 @@ Run from the repository root with ``../shared/data`` beside it::
     PYTHONPATH=src python examples/gait/plot_gait.py /tmp/gait_camel.png
 
 Top: the measured leg-state tables L_i(t) of the camel and the bear (red static, green moving,
-grey unseen; paper Figure 10). Middle: the table of the walk synthesised with the camel's gait.
+grey unseen; paper Figure 10), and the camel's paw speeds over the ground that give its table.
+Middle: the table of the walk synthesised with the camel's gait.
 Bottom: a strip of the walk's side-view skeleton frames (near legs solid, far legs dashed).
 Prints the measured figures as JSON.
 """
@@ -49,8 +50,8 @@ def main(out: str) -> None:
     camel, bear = measure("camel"), measure("bear")
     art = articulate(read_mask(DAVIS / "camel" / "masks" / "00010.png"), n_points=30, head="right")
     walk = quadruped_motion(art, camel, seconds=6.0, fps=24.0, seed=0, name="camel")
-    fig = plt.figure(figsize=(14, 10))
-    gs = fig.add_gridspec(4, 6, height_ratios=[1, 1, 1, 1.6])
+    fig = plt.figure(figsize=(14, 13))
+    gs = fig.add_gridspec(5, 6, height_ratios=[1, 1, 1, 1, 1.6])
     for row, (g, name) in enumerate(((camel, "camel"), (bear, "bear"))):
         ax = fig.add_subplot(gs[row, :])
         t = g.period_frames
@@ -58,6 +59,17 @@ def main(out: str) -> None:
                    f"{'%.1f frames' % t if t else 'none (less than one cycle)'}, duty {g.duty:.2f}, "
                    f"phase-rule disagreement {g.phase_rule_disagreement if g.phase_rule_disagreement is None else round(g.phase_rule_disagreement, 3)}")
     ax = fig.add_subplot(gs[2, :])
+    speed = np.array(camel.info["paw_ground_speed_body_per_s"], dtype=float)
+    for i, leg in enumerate(camel.legs):
+        ax.plot(camel.frames, speed[i], label=leg)
+    ax.axhline(camel.info["moving_speed_body_per_s"], color="k", ls=":", lw=1, label="threshold")
+    ax.set_yscale("symlog", linthresh=0.1)
+    ax.set_xlim(camel.frames[0] - 0.5, camel.frames[-1] + 0.5)
+    ax.set_ylabel("body lengths / s")
+    ax.legend(fontsize=7, ncol=5)
+    ax.set_title("camel: each paw's speed over the ground (camera motion removed), interpolated between annotations",
+                 fontsize=9)
+    ax = fig.add_subplot(gs[3, :])
     tab = np.array(walk.info["table"])
     draw_table(ax, tab, np.arange(tab.shape[1]), f"synthesised walk with the camel's gait: T = {walk.info['period_frames']:.1f} "
                f"frames, duty {walk.info['duty']:.2f}, off the pattern {walk.info['pattern_disagreement']:.3f}, "
@@ -66,7 +78,7 @@ def main(out: str) -> None:
     far = {legs["FL"], legs["HL"]}
     period = walk.info["period_frames"]
     for k, f in enumerate(np.round(np.arange(6) * period / 6.0).astype(int)):
-        ax = fig.add_subplot(gs[3, k])
+        ax = fig.add_subplot(gs[4, k])
         for name, pts in zip(walk.names, walk.frames):
             p = pts[f]
             ax.plot(p[:, 0], p[:, 1], "--" if name in far else "-", lw=1.5,

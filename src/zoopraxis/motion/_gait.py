@@ -26,6 +26,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -91,7 +92,8 @@ class Gait:
         Where the gait comes from (``"default"``, or the joints file).
     info : dict
         JSON-ready details: the speed threshold, the body length in pixels, the camera
-        motion, the periodic fit, the swings seen.
+        motion, the periodic fit, the swings seen, each paw's ground speed and ground position
+        (frame 0's pixels) per table column.
     """
 
     legs: tuple[str, ...]
@@ -408,14 +410,17 @@ def _interp(t_known: np.ndarray, v: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 
 def _body_frame(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Per annotated frame: girdle centres' midpoint, forward unit vector (hind girdle to front
-    girdle) and the unit normal toward the ground (the legs' side)."""
-    front = np.nanmean(xy[:, [BADJA_LEGS["FL"][0], BADJA_LEGS["FR"][0]]], axis=1)
-    hind = np.nanmean(xy[:, [BADJA_LEGS["HL"][0], BADJA_LEGS["HR"][0]]], axis=1)
+    """Per annotated frame: the girdles' midpoint, the forward unit vector (hind girdle to front
+    girdle), the unit normal toward the ground (the legs' side) and the girdles' distance; NaN
+    where a girdle's top joints are both unseen."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows stay NaN
+        front = np.nanmean(xy[:, [BADJA_LEGS["FL"][0], BADJA_LEGS["FR"][0]]], axis=1)
+        hind = np.nanmean(xy[:, [BADJA_LEGS["HL"][0], BADJA_LEGS["HR"][0]]], axis=1)
+        paws = np.nanmean(xy[:, [BADJA_LEGS[leg][2] for leg in LEGS]], axis=1)
     f = front - hind
     f /= np.linalg.norm(f, axis=1, keepdims=True)
     n = np.column_stack([-f[:, 1], f[:, 0]])
-    paws = np.nanmean(xy[:, [BADJA_LEGS[leg][2] for leg in LEGS]], axis=1)
     side = np.sign(np.nansum((paws - 0.5 * (front + hind)) * n, axis=1))
     n *= np.where(side == 0, 1.0, side)[:, None]
     return 0.5 * (front + hind), f, n, np.linalg.norm(front - hind, axis=1)
@@ -478,6 +483,8 @@ def periodic_fit(t: np.ndarray, signals: np.ndarray, *, periods=None, harmonics:
     for k, per in enumerate(periods):
         for j, s in enumerate(signals):
             ok = np.isfinite(s)
+            if ok.sum() < 2 * harmonics + 2:  # too few samples to fit: left out
+                continue
             cols = [np.ones(ok.sum())]
             for h in range(1, harmonics + 1):
                 w = 2 * np.pi * h * t[ok] / per
@@ -563,6 +570,8 @@ def gait_from_badja(path: str | os.PathLike, frames_dir: str | os.PathLike, mask
     size = (first.shape[1], first.shape[0])
     ann, xy = read_badja(path, size)
     centre, fwd, down, girdle = _body_frame(xy)
+    if not np.isfinite(girdle).any():
+        raise InputFileError(f"{path}: no frame shows a front and a hind leg's top joint (BADJA 8/12 and 18/22)")
     body_px = float(np.nanmedian(girdle))
     # T from the legs' hip->paw angles in the body's frame (every annotation, camera-free)
     paw_ids = [BADJA_LEGS[leg][2] for leg in LEGS]
@@ -579,7 +588,9 @@ def gait_from_badja(path: str | os.PathLike, frames_dir: str | os.PathLike, mask
     phases: tuple = (None,) * 4
     if period is not None:
         ang = np.angle(harm[kbest])
-        phases = tuple(float(np.mod(-(a - ang[0]) / (2 * np.pi), 1.0)) for a in ang)
+        seen = np.isfinite(swing).sum(axis=1) >= 4
+        phases = tuple(float(np.mod(-(a - ang[0]) / (2 * np.pi), 1.0)) if seen[i] and seen[0] else None
+                       for i, a in enumerate(ang))
     # leg states from ground speed, on the frames present on disk
     keep = np.isin(ann, on_disk)
     if keep.sum() < 2:
@@ -625,13 +636,18 @@ def gait_from_badja(path: str | os.PathLike, frames_dir: str | os.PathLike, mask
     known = table >= 0
     duty = float(np.mean(table[known] == 0)) if known.any() else float("nan")
     # angle limits over the annotated frames
-    limits = {}
+    limits, defaulted = {}, []
     for leg in LEGS:
         h, kn, p = (xy[:, j] for j in BADJA_LEGS[leg])
         th, sh, lg = _angles(kn - h, fwd, down), _angles(p - kn, fwd, down), _angles(p - h, fwd, down)
         fl = np.angle(np.exp(1j * (sh - th)))
-        limits[leg] = {k: (float(np.nanmin(a)), float(np.nanmax(a))) for k, a in
-                       (("thigh", th), ("shank", sh), ("leg", lg), ("flexion", fl))}
+        limits[leg] = {}
+        for k, a in (("thigh", th), ("shank", sh), ("leg", lg), ("flexion", fl)):
+            if np.isfinite(a).sum() >= 2:
+                limits[leg][k] = (float(np.nanmin(a)), float(np.nanmax(a)))
+            else:  # a joint never seen: the default walk's limit
+                limits[leg][k] = tuple(float(v) for v in DEFAULT_LIMITS[k])
+                defaulted.append(f"{leg} {k}")
     info = {
         "moving_speed_body_per_s": float(moving_speed),
         "body_length_px": round(body_px, 3),
@@ -645,6 +661,11 @@ def gait_from_badja(path: str | os.PathLike, frames_dir: str | os.PathLike, mask
         "camera": cam,
         "swings": swings,
         "frame_size": list(size),
+        "limits_defaulted": defaulted,
+        "paw_ground_speed_body_per_s": [[None if not np.isfinite(v) else round(float(v), 4) for v in row]
+                                        for row in speed_bl],
+        "paw_ground_xy_px": [[None if not np.isfinite(p).all() else [round(float(p[0]), 3), round(float(p[1]), 3)]
+                              for p in row] for row in ground],
     }
     return Gait(legs=LEGS, table=table, frames=t_tab, fps=float(fps), period_frames=period, phases=phases,
                 duty=duty, stride=float(np.median(strides)) if strides else None, angle_limits=limits,
