@@ -31,6 +31,8 @@ from zoopraxis.errors import ConfigError
 from zoopraxis.motion._body import BodyMotion, as_points3
 from zoopraxis.motion._gait import LEGS, Gait, default_gait, pattern_table, phase_rule_disagreement
 
+#: A limb is a leg if its tip reaches this fraction of the tallest limb's drop above the ground.
+LEG_REACH = 0.35
 #: Depth of the near and far legs, a fraction of the body's half-depth (its largest radius).
 LEG_DEPTH = 0.6
 #: Highest lift of a swinging paw, a fraction of the leg's hip height (less if the knee's limit says so).
@@ -298,7 +300,8 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
                      scale: float = 0.01) -> BodyMotion:
     """A quadruped's walk along +x from a side-view articulation and a gait (paper eq. 9, 10).
 
-    * Legs: the limbs whose tips reach the lowest quarter of the legs' height; front or hind by
+    * Legs: the limbs whose tips reach down to ``LEG_REACH`` of the tallest limb's drop above the
+      ground line (the lowest paw); front or hind by
       their hip's side of the body's middle. A group with one leg gets a copy (a new part
       ``limbN``, after the articulation's parts), the pair at depths ``+-LEG_DEPTH`` of the
       body's largest radius; the near legs (+z) are the right legs (``FR``, ``HR``: an animal
@@ -408,7 +411,7 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
     drop = {k: chains[k][0][-1, 1] - chains[k][0][0, 1] for k in limbs}
     tallest = max(drop.values())
     ground = max(chains[k][0][-1, 1] for k in limbs)
-    legs_src = [k for k in limbs if drop[k] > 0.5 * tallest and chains[k][0][-1, 1] >= ground - 0.25 * tallest]
+    legs_src = [k for k in limbs if drop[k] > 0.5 * tallest and chains[k][0][-1, 1] >= ground - LEG_REACH * tallest]
     if not legs_src or tallest <= 0:
         raise ConfigError("quadruped_motion: no limb of the articulation reaches down to the ground; "
                           "give a side view of an animal standing on its legs")
@@ -416,10 +419,14 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
     mid_x = 0.5 * (float(body[:, 0].min()) + float(body[:, 0].max()))
     front = [k for k in legs_src if chains[k][0][0, 0] >= mid_x]
     hind = [k for k in legs_src if chains[k][0][0, 0] < mid_x]
-    if not front:  # one pair seen: the other drawn from it (copies)
+    # one pair seen: the other pair is drawn from it (copies), moved to the body's other end
+    shift_x = {"F": 0.0, "H": 0.0}
+    if not front:
         front = [hind[0]]
+        shift_x["F"] = float(body[0, 0] - chains[hind[0]][0][0, 0])
     if not hind:
         hind = [front[-1]]
+        shift_x["H"] = float(body[-1, 0] - chains[front[-1]][0][0, 0])
     depth = LEG_DEPTH * float(max(r.max() for r in radii[:1]))
     names = [p.name for p in parts]
     parents = [p.parent for p in parts]
@@ -451,11 +458,13 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
             copies.append({"unused_leg": names[k]})
     for leg, out, _, z in assigned:
         rest3[out][:, 2] = z
+        rest3[out][:, 0] += shift_x[leg[0]]
     legs: list[_Leg] = []
     widened: dict[str, float] = {}
     scales: dict[str, float] = {}
     for leg, out, src, z in assigned:
         chain, own0 = chains[src]
+        chain = chain + np.array([shift_x[leg[0]], 0.0])
         kk, bend = _knee(chain, leg.startswith("F"))
         l1 = float(np.linalg.norm(chain[kk] - chain[0]))
         l2 = float(np.linalg.norm(chain[-1] - chain[kk]))
@@ -555,6 +564,18 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
             flex_seen[leg][0] = min(flex_seen[leg][0], abs(flex))
             flex_seen[leg][1] = max(flex_seen[leg][1], abs(flex))
             frames[lg.part][t, :, :2] = _pose_chain(lg, hip, knee, paw)
+    # a part that hangs on a leg but is not one (a dew claw, a limb too short) goes with the
+    # point of the leg it hangs from
+    def on_a_leg(k: int) -> bool:
+        p = parents[k]
+        return p is not None and (p in leg_parts or on_a_leg(p))
+
+    for k in range(len(rest3)):  # parents come before their children
+        if k in leg_parts or not on_a_leg(k):
+            continue
+        p = parents[k]
+        j = int(np.argmin(np.linalg.norm(rest3[p][:, :2] - rest3[k][0, :2], axis=1)))
+        frames[k] = rest3[k][None] + (frames[p][:, j] - rest3[p][j])[:, None, :]
     synth_rule = phase_rule_disagreement(table, T)
     info = {
         "synthesiser": "quadruped walk, paper 2.3.2 eq. 9-10",
