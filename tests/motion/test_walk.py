@@ -148,3 +148,26 @@ def test_no_legs_is_an_error():
 
     with pytest.raises(ConfigError, match="limbs"):
         quadruped_motion(articulate(disk((80, 120), (60.0, 40.0), 25.0), n_points=20), seconds=1.0)
+
+
+def test_muybridge_horse_legs(data_dir):
+    """Muybridge's galloping horse, frame 00000: three legs in the silhouette (one front, both
+    hind, a short limb hanging on a hind leg); the walk copies the front leg and keeps eq. 10."""
+    d = need_folder(data_dir / "muybridge" / "horse_gallop", "Muybridge horse gallop")
+    art = articulate(read_mask(d / "masks" / "00000.png"), n_points=30, head="right")
+    m = quadruped_motion(art, seconds=1.0)
+    assert m.info["n_legs_in_model"] == 3 and len(m.info["copied_legs"]) == 1
+    paws, table, shift = paws_and_centre(m)
+    x = paws[:, :, 0]
+    np.testing.assert_allclose(shift, x.mean(axis=1) - x[0].mean(), atol=1e-9)
+    moving = table[:, 1:].T == 1
+    u = np.diff(x.mean(axis=1))
+    v = np.where(moving, np.diff(x, axis=0) - u[:, None], 0.0)
+    np.testing.assert_allclose(v.sum(axis=1), (~moving).sum(axis=1) * u, atol=1e-9)
+    # the short limb on the hind leg moves with the leg, not rigidly with the body
+    legs = set(m.info["leg_parts"].values())
+    hanging = [k for k, p in enumerate(m.parents) if p is not None and m.names[p] in legs and m.names[k] not in legs]
+    assert hanging
+    for k in hanging:
+        moved = m.frames[k][:, 0, 0] - m.rest[k][0, 0]
+        assert np.ptp(moved - shift) > 1.0
