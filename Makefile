@@ -22,8 +22,9 @@ $(STAMP): pyproject.toml
 demo: setup
 	$(BIN)/zoopraxis demo --out $(OUT)
 
-# The validators the export tests run (issue 6): Khronos' glTF validator (npm, pinned) and
-# tovrmlx3d from Debian's view3dscene. Installed where missing; a failed install is said
+# The validators the export tests run (issue 6): Khronos' glTF validator (npm, pinned),
+# tovrmlx3d from Debian's view3dscene, and Blender (Debian's, with the numpy of its Python)
+# whose glTF importer opens the models. Installed where missing; a failed install is said
 # loudly and those tests skip with the reason, except in CI (CI=true), where they fail.
 $(TOOLS):
 	@command -v tovrmlx3d >/dev/null || { apt-get update -qq && apt-get install -y -qq --no-install-recommends view3dscene; } \
@@ -33,8 +34,11 @@ $(TOOLS):
 	@test -d tests/export/node_modules/gltf-validator || npm ls -g gltf-validator >/dev/null 2>&1 \
 	  || (cd tests/export && npm install --no-save --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10) \
 	  || echo "make: WARNING: could not install gltf-validator (npm); the glTF validation tests will skip (fail with CI=true)"
-	@# the stamp only when both are there, so a failed install is tried again next time
-	@command -v tovrmlx3d >/dev/null && { test -d tests/export/node_modules/gltf-validator \
+	@command -v blender >/dev/null && /usr/bin/python3 -c "import numpy" 2>/dev/null \
+	  || { apt-get update -qq && apt-get install -y -qq --no-install-recommends blender python3-numpy; } \
+	  || echo "make: WARNING: could not install blender; the Blender import tests will skip (fail with CI=true)"
+	@# the stamp only when all are there, so a failed install is tried again next time
+	@command -v tovrmlx3d >/dev/null && command -v blender >/dev/null && { test -d tests/export/node_modules/gltf-validator \
 	  || npm ls -g gltf-validator >/dev/null 2>&1; } && touch $(TOOLS) || true
 
 test: setup $(TOOLS)

@@ -108,3 +108,26 @@ def test_model3d_bad_input_exits_2(tmp_path, capsys):
         err = capsys.readouterr().err
         assert words in err and len(err.strip().splitlines()) == 1, (args, err)
     assert not out.exists()
+
+
+@pytest.mark.parametrize("view", ["side", "top"])
+def test_model_stands_on_the_ground_facing_x(tmp_path, capsys, view):
+    """As people place models in 3D tools: metres, +Y up, on y = 0, centred, facing +X (the
+    head, here the bar's left end, turned to +X)."""
+    _scene(tmp_path)
+    out = tmp_path / "model.glb"
+    code = main(["model3d", str(tmp_path / "animal.png"), "--mask", str(tmp_path / "mask.png"), "--no-parts",
+                 "--points", "12", "--rings", "8", "--head", "left", "--view", view, "--out", str(out)])
+    assert code == 0, capsys.readouterr().err
+    g = pygltflib.GLTF2.load(str(out))
+    acc = g.accessors[g.meshes[0].primitives[0].attributes.POSITION]
+    node = g.nodes[0]
+    lo, hi = np.add(acc.min, node.translation), np.add(acc.max, node.translation)
+    assert lo[1] == pytest.approx(0.0, abs=1e-6)
+    assert (lo[0] + hi[0]) / 2 == pytest.approx(0.0, abs=1e-6) and (lo[2] + hi[2]) / 2 == pytest.approx(0.0, abs=1e-6)
+    assert node.translation[0] > 0.5  # the head's joint (the root's first point) is at +X
+    size = hi - lo
+    if view == "side":  # the bar 36 px high and 7 deep (0.5 of 14 px each way)
+        assert size[1] > 2 * size[2]
+    else:  # lying on the ground: its depth is its height now
+        assert size[2] > 2 * size[1]

@@ -11,6 +11,7 @@ from zoopraxis.body._mesh import (
     is_consistently_oriented,
     is_watertight,
     signed_volume,
+    standing,
 )
 from zoopraxis.body._segment import (
     DEFAULT_MIN_DISTANCE,
@@ -32,6 +33,7 @@ __all__ = [
     "is_consistently_oriented",
     "is_watertight",
     "signed_volume",
+    "standing",
     "HEAD_SIDES",
     "Articulation",
     "Joint",

@@ -380,3 +380,40 @@ def body_mesh(
         name=str(name),
         scale=s,
     )
+
+
+def standing(mesh: Mesh, *, view: str = "side") -> Mesh:
+    """``mesh`` as people place models in 3D tools: on the ground y = 0, centred on the
+    origin, facing +X.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        From :func:`body_mesh` (the picture plane z = 0, Y up, +Z toward the viewer).
+    view : {"side", "top"}, keyword-only
+        How the picture saw the animal: from the side (the picture's up stays up) or from
+        above (a snake on the ground: the picture plane becomes the ground, its depth the
+        height; a turn of -90 degrees about X).
+
+    Returns
+    -------
+    Mesh
+        Turned (about Y by 180 degrees when the head, the root part's first skeleton point,
+        was on the -X side), then moved: the lowest vertex on y = 0 and the middle of the
+        bounds in x and z at 0. Part origins move with it.
+
+    Raises
+    ------
+    ConfigError
+        An unknown view.
+    """
+    if view not in ("side", "top"):
+        raise ConfigError(f"view: expected side or top, got {view!r}")
+    r = np.eye(3) if view == "side" else np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
+    v, n, o = mesh.vertices @ r.T, mesh.normals @ r.T, mesh.origins @ r.T
+    if o[0, 0] < v[:, 0].mean():  # the head toward -X: turn half round about Y
+        turn = np.diag([-1.0, 1.0, -1.0])
+        v, n, o = v @ turn.T, n @ turn.T, o @ turn.T
+    shift = np.array([-(v[:, 0].min() + v[:, 0].max()) / 2, -v[:, 1].min(), -(v[:, 2].min() + v[:, 2].max()) / 2])
+    return Mesh(vertices=v + shift, normals=n, faces=mesh.faces, vertex_part=mesh.vertex_part, parts=mesh.parts,
+                parents=mesh.parents, origins=o + shift, name=mesh.name, scale=mesh.scale)

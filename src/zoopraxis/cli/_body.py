@@ -49,10 +49,13 @@ def model3d(
     head: str = typer.Option("left", help="Which end is the head: left, right, top, bottom, or X,Y (the end nearer that point)."),
     axis: str = typer.Option("auto", help=AXIS_HELP),
     scale: float = typer.Option(0.01, help="Metres per pixel."),
+    view: str = typer.Option("side", "--view", help="How the picture saw the animal: side, or top (from above: a snake on the ground)."),
     out: Path = typer.Option(..., "--out", help="The model: .glb, .gltf (buffer embedded), .wrl (VRML 2.0) or .obj."),
     preview: Optional[Path] = typer.Option(None, help="Also write a PNG of the model rendered from two viewpoints."),
 ) -> None:
     """A 3D model of ellipse sections around skeleton points (paper: animal models from images, 2.2).
+
+    The model is in metres, +Y up, standing on y = 0, centred on the origin and facing +X.
 
     Example: zoopraxis model3d goat.jpg --background empty.jpg --points 30 --out goat.glb --preview goat.png
     """
@@ -61,7 +64,7 @@ def model3d(
 
     made = model_from_picture(image, out, background=background, mask=mask, n_points=points,
                               eccentricity=eccentricity, n_ring_points=rings, parts=parts, head=_parse_head(head),
-                              axis=axis, scale=scale, preview=preview)
+                              axis=axis, scale=scale, view=view, preview=preview)
     mesh = made.mesh
     size = mesh.bounds[1] - mesh.bounds[0]
     typer.echo(f"wrote: {out} ({len(mesh.parts)} part(s): {', '.join(mesh.parts)}; {len(mesh.vertices)} vertices, "

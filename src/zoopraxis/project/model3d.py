@@ -4,7 +4,7 @@ points along the body axis (or the parts: head, body, tail and legs joined at jo
 ellipse sections around them, and the model as GLB, glTF, VRML 2.0 or OBJ.
 
 Conventions: pictures ``[row, col]``; skeleton points ``(x, y)`` pixels; the model in
-metres, right-handed, Y up.
+metres, right-handed, Y up, standing on y = 0, centred on the origin, facing +X.
 """
 
 from __future__ import annotations
@@ -48,6 +48,7 @@ def model_from_picture(
     head="left",
     axis: str = "auto",
     scale: float = 0.01,
+    view: str = "side",
     preview: str | os.PathLike | None = None,
 ) -> Model3D:
     """Build an animal's model from its picture and write it (and a preview PNG).
@@ -79,6 +80,10 @@ def model_from_picture(
         The body axis rule (:func:`zoopraxis.body.skeleton`).
     scale : float, keyword-only
         Metres per pixel.
+    view : {"side", "top"}, keyword-only
+        How the picture saw the animal: from the side, or from above (a snake on the
+        ground); the model stands on y = 0, centred on the origin, facing +X
+        (:func:`zoopraxis.body.standing`).
     preview : path-like, optional, keyword-only
         Also a PNG of the model seen from two viewpoints.
 
@@ -96,11 +101,13 @@ def model_from_picture(
     MaskError
         A silhouette that gives no body (empty, the wrong size).
     """
-    from zoopraxis.body import articulate, body_mesh, skeleton, subtract_background
+    from zoopraxis.body import articulate, body_mesh, skeleton, standing, subtract_background
     from zoopraxis.export import encode_model, model_suffix
     from zoopraxis.io import atomic_write_bytes, check_mask, read_mask, read_picture
 
     suffix = model_suffix(out)
+    if view not in ("side", "top"):
+        raise ConfigError(f"--view: expected side or top, got {view!r}")
     if (background is None) == (mask is None):
         raise ConfigError("model3d: give either --background BG or --mask MASK (one of them)")
     picture = read_picture(image)
@@ -110,12 +117,13 @@ def model_from_picture(
         silhouette = check_mask(read_mask(mask), picture.shape, name=f"--mask: {mask}", picture=str(image))
     find = articulate if parts else skeleton
     body = find(silhouette, n_points=n_points, head=head, axis=axis, name=str(mask or image))
-    mesh = body_mesh(body, eccentricity=eccentricity, n_ring_points=n_ring_points, scale=scale, name=Path(image).stem)
+    flat = body_mesh(body, eccentricity=eccentricity, n_ring_points=n_ring_points, scale=scale, name=Path(image).stem)
+    mesh = standing(flat, view=view)
     files = {Path(out): encode_model(mesh, suffix)}
     if preview is not None:
         from zoopraxis.viz import model_preview
 
-        files[Path(preview)] = model_preview(mesh)
+        files[Path(preview)] = model_preview(flat)  # as photographed: in the picture's frame
     for path, data in files.items():
         atomic_write_bytes(path, data)
     return Model3D(mesh, body, tuple(files))
