@@ -111,6 +111,13 @@ def _value(v, indent: str, lines: list[str], head: str) -> None:
         lines.append(f"{indent}{head}{' '.join(_num(x) for x in v)}")
     elif isinstance(v, list) and not v:
         lines.append(f"{indent}{head}[ ]")
+    elif isinstance(v, np.ndarray) and v.ndim == 2 and v.dtype.kind == "f":
+        if not np.isfinite(v).all():
+            raise ValueError("VRML fields hold finite numbers, got NaN or infinity")
+        fmt = inner + " ".join(["%.7g"] * v.shape[1]) + ","
+        lines.append(f"{indent}{head}[")
+        lines.extend(fmt % tuple(row) for row in (v + 0.0).tolist())  # + 0.0: no "-0"
+        lines.append(f"{indent}]")
     elif isinstance(v, np.ndarray) and v.ndim == 2:
         lines.append(f"{indent}{head}[")
         lines.extend(f"{inner}{' '.join(_num(x) for x in row)}," for row in v)

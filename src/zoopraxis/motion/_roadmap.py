@@ -71,31 +71,36 @@ def state_angles(states: np.ndarray, n: int, *, extension: float = EXTENSION) ->
     return angles_from_coefficients(full, n, extension=extension)
 
 
-def self_crossing(points: np.ndarray) -> bool:
-    """Whether a polyline crosses itself (two segments that are not neighbours intersect).
+def self_crossing(points: np.ndarray) -> bool | np.ndarray:
+    """Whether a polyline crosses itself (two segments that are not neighbours intersect
+    properly).
 
     Parameters
     ----------
-    points : (K, 2) array_like
-        ``(x, y)`` points.
+    points : (K, 2) or (B, K, 2) array_like
+        ``(x, y)`` points of one polyline or of a batch.
 
     Returns
     -------
-    bool
+    bool or (B,) bool
     """
     p = np.asarray(points, np.float64)
-    a, b = p[:-1], p[1:]
-    n = len(a)
+    one = p.ndim == 2
+    p = p[None] if one else p
+    a, b = p[:, :-1], p[:, 1:]
+    n = a.shape[1]
     if n < 3:
-        return False
+        out = np.zeros(len(p), bool)
+        return bool(out[0]) if one else out
     i, j = np.triu_indices(n, k=2)
-    p1, p2, q1, q2 = a[i], b[i], a[j], b[j]
+    p1, p2, q1, q2 = a[:, i], b[:, i], a[:, j], b[:, j]
 
     def orient(u, v, w):
-        return np.sign((v[:, 0] - u[:, 0]) * (w[:, 1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (w[:, 0] - u[:, 0]))
+        return np.sign((v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1]) - (v[..., 1] - u[..., 1]) * (w[..., 0] - u[..., 0]))
 
     hit = (orient(p1, p2, q1) * orient(p1, p2, q2) < 0) & (orient(q1, q2, p1) * orient(q1, q2, p2) < 0)
-    return bool(hit.any())
+    out = hit.any(axis=1)
+    return bool(out[0]) if one else out
 
 
 @dataclass(frozen=True, eq=False)
@@ -232,13 +237,12 @@ def build_roadmap(measured: np.ndarray, n_random: int = 1000, *, n_angles: int, 
         cand = mag * np.exp(2j * np.pi * rng.random((want, len(lo))))       # Eq. 5
         ang = state_angles(cand, n_angles, extension=extension)
         ok = np.abs(np.diff(ang, axis=-1)).max(axis=-1) <= max_bend
-        for c, a, good in zip(cand, ang, ok):
-            if good and not self_crossing(skeleton_from_angles(a, 1.0)):
-                kept.append(c)
-                if len(kept) == n_random:
-                    break
-            else:
-                rejected += 1
+        ok[ok] = ~self_crossing(skeleton_from_angles(ang[ok], 1.0))
+        room = n_random - len(kept)
+        good = np.flatnonzero(ok)[:room]
+        kept.extend(cand[good])
+        # the draws up to the last one kept, less those kept, were thrown away
+        rejected += (int(good[-1]) + 1 if len(good) == room else want) - len(good)
     if len(kept) < n_random:
         raise ConfigError(f"roadmap: only {len(kept)} of {n_random} random states have a body that neither crosses "
                           f"itself nor bends more than {max_bend:.2f} rad")

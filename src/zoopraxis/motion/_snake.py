@@ -313,7 +313,7 @@ def centre_path(points: np.ndarray, n_frames: int, fps: float, speed: float):
 
 
 def synthesise_wave(model: WaveModel, *, seconds: float, fps: float = 30.0, kind: str = "snake",
-                    n_states: int = 1000, c_range=C_RANGE, seed: int = 0) -> tuple[np.ndarray, dict]:
+                    n_states: int = 1000, c_range=C_RANGE, seed: int = 0, roadmap=None) -> tuple[np.ndarray, dict]:
     """Skeleton points of a synthesised body wave, frame by frame: the prototype motion along
     a straight line, +x, the centre of mass starting at the origin.
 
@@ -338,6 +338,9 @@ def synthesise_wave(model: WaveModel, *, seconds: float, fps: float = 30.0, kind
         The range of Eq. 7's c (land snakes).
     seed : int, keyword-only
         For the roadmap, the walk and c.
+    roadmap : Roadmap, keyword-only
+        A roadmap built from ``model`` already (:func:`~zoopraxis.motion.build_roadmap`);
+        None: one of ``n_states`` random states, seeded by ``seed``.
 
     Returns
     -------
@@ -361,7 +364,8 @@ def synthesise_wave(model: WaveModel, *, seconds: float, fps: float = 30.0, kind
         raise ConfigError(f"the learned speed ({model.speed:.3g} body lengths per second) is too slow for the "
                           "head-to-tail rule to cross the body; learn from a sequence in which the animal travels")
     n_frames = wanted + warm
-    roadmap = build_roadmap(model.states, n_states, n_angles=model.n_angles, extension=model.extension, seed=seed)
+    if roadmap is None:
+        roadmap = build_roadmap(model.states, n_states, n_angles=model.n_angles, extension=model.extension, seed=seed)
     step = model.rate / fps
     # enough states for the whole duration: each leg takes at least one frame
     walk = roadmap.walk(n_frames, seed=seed + 1)
