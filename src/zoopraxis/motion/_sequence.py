@@ -84,9 +84,10 @@ def skeletons_from_masks(masks, *, n_points: int = 30, head="left", frames=None,
 
     Parameters
     ----------
-    masks : sequence of (H, W) bool
+    masks : sequence of (H, W) bool or None
         The animal in each frame, ``[row, col]``; each is cleaned (largest component, a
-        closing of ``close_radius``, holes filled) before its skeleton is taken.
+        closing of ``close_radius``, holes filled) before its skeleton is taken. None: a
+        frame without the animal (left out).
     n_points : int, keyword-only
         K.
     head : str or (x, y), keyword-only
@@ -119,6 +120,9 @@ def skeletons_from_masks(masks, *, n_points: int = 30, head="left", frames=None,
     pts, rad, kept, skipped = [], [], [], {}
     where = head
     for f, m in zip(frames, masks):
+        if m is None:
+            skipped[f] = "no animal in the frame"
+            continue
         try:
             sil = clean_mask(np.asarray(m, bool), close_radius=close_radius, name=f"{source} frame {f}")
             sk = skeleton(sil, n_points=n_points, head=where, name=f"{source} frame {f}")
@@ -291,7 +295,12 @@ def load_sequence(source: str | os.PathLike, *, n_points: int = 30, head="left",
         if not files:
             raise InputFileError(f"{src / 'frames'}: no frames")
         bg = read_picture(bg_files[0]).rgb
-        masks = [subtract_background(read_picture(p).rgb, bg, name=str(p)).mask for p in files]
+        masks = []
+        for i, p in enumerate(files):
+            try:
+                masks.append(subtract_background(read_picture(p).rgb, bg, name=str(p)).mask)
+            except MaskError:  # no animal in the frame (it has not come in yet)
+                masks.append(None)
         kind = "frames"
     else:
         raise InputFileError(f"{src}: holds neither masks/ nor frames/ with background.png")
