@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from zoopraxis.cli._app import _sequences, _write_report, eval_app
+from zoopraxis.cli._app import _about, _sequences, _write_report, eval_app
 
 
 def _say(done: int, total: int, message: str) -> None:
@@ -99,4 +99,47 @@ def eval_bullseye(
     report = evaluate_bullseye(root, classes=classes or None, one_to_one_queries=one_to_one,
                                progress=_say)
     typer.echo(format_bullseye(report))
+    _write_report(json_out, report)
+
+
+@eval_app.command("wave")
+def eval_wave(
+    sources: list[Path] = typer.Argument(..., help="Folders of masks (or frames/ with background.png), or midline CSV files."),
+    points: int = typer.Option(30, "--points", help="K, skeleton points per frame (masks and frames)."),
+    fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate where a folder's cycle.json does not give it."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write the figures to this JSON file."),
+) -> None:
+    """Body waves: the energy share of 8 Fourier coefficients of the skeleton angles and the
+    skeleton rebuilt from them (paper: animal models and motion, 2.3.1).
+
+    Example: zoopraxis eval wave ../shared/data/undulation/wormtracer_celegans ../shared/data/undulation/fishmechr/lamprey_midline_50fps.csv
+    """
+    from zoopraxis.eval.motion import evaluate_wave, format_wave
+
+    _about(sources[0])
+    report = evaluate_wave(sources, n_points=points, fps=fps, progress=_say)
+    typer.echo(format_wave(report))
+    _write_report(json_out, report)
+
+
+@eval_app.command("gait")
+def eval_gait(
+    dirs: list[Path] = typer.Argument(..., help="DAVIS clip folders with frames/, masks/ and badja_joints.json."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write the figures and tables to this JSON file."),
+) -> None:
+    """Leg gaits from hand-annotated joints: the leg-state table, T, duty, phases and the paper's
+    L3(t) = L1(t - T/2) rule (paper: animal models and motion, 2.3.2).
+
+    Example: zoopraxis eval gait ../shared/data/davis/camel ../shared/data/davis/bear
+    """
+    from zoopraxis.eval.motion import evaluate_gait, format_gait
+
+    dirs = _sequences(dirs, "frames")
+    for d in dirs:
+        if not (Path(d) / "badja_joints.json").is_file():
+            from zoopraxis.errors import InputFileError
+
+            raise InputFileError(f"{d}: no badja_joints.json (hand-annotated joints) in the folder")
+    report = evaluate_gait(dirs, progress=_say)
+    typer.echo(format_gait(report))
     _write_report(json_out, report)

@@ -1,1 +1,1 @@
-"""Evaluations on real data: ordering, retrieval."""
+"""Evaluations on real data: ordering, retrieval, extraction, in-betweens, motion models."""
