@@ -12,10 +12,11 @@ The few functions a user looks for first are here, each the same object as in it
   :func:`order_folder`, :func:`refine_project`, :func:`render_project` (with a
   :class:`RenderConfig`), :func:`animate_project`, :func:`run_demo`; and the folder itself,
   opened once and shared by them: :class:`ProjectFolder`;
-- from one picture: :func:`model_from_picture` (a 3D model, ``zoopraxis model3d``).
+- from one picture: :func:`model_from_picture` (a 3D model, ``zoopraxis model3d``); from a
+  sequence: :func:`synthesise` (motion learned and synthesised, ``zoopraxis synth``).
 
 Everything else lives in the package of its paper stage (``extract``, ``shape``, ``cycle``,
-``refine``, ``warp``, ``render``, ``body``, ``export``; ``project`` for the commands).
+``refine``, ``warp``, ``render``, ``body``, ``motion``, ``export``; ``project`` for the commands).
 
 Conventions: points are ``(N, 2)`` float64 ``(x, y)`` pixels with the origin at the centre of
 the top-left pixel and y pointing down; images are indexed ``[row, col]``.
@@ -43,6 +44,7 @@ _EXPORTS = {
     "render_project": "zoopraxis.project.render",
     "animate_project": "zoopraxis.project.animate",
     "model_from_picture": "zoopraxis.project.model3d",
+    "synthesise": "zoopraxis.project.synth",
     "run_demo": "zoopraxis.project.demo",
     "ProjectFolder": "zoopraxis.project.folder",
     "RenderConfig": "zoopraxis.project.render",

@@ -42,6 +42,10 @@ WAVE_KINDS = ("snake", "water-snake")
 #: The range c of Eq. 7 is drawn from, and how often (seconds) it is drawn again.
 C_RANGE = (4.0, 8.0)
 C_PERIOD = 1.5
+#: Seconds over which the leading point's drift from the path's heading is averaged out (chosen
+#: by eye on the worm among 1, 3, 6 and 12 s: 1 s leaves the trail nearly straight, 6 s and more
+#: let the body wander off its path).
+DRIFT_S = 3.0
 #: The tongue's full length and its radius, as fractions of the body length.
 TONGUE_LENGTH = 0.06
 TONGUE_RADIUS = 0.003
@@ -376,14 +380,13 @@ def synthesise_wave(model: WaveModel, *, seconds: float, fps: float = 30.0, kind
     way = np.array([[0.0, 0.0], [max(speed * n_frames / fps, length), 0.0]])
     centre, heading = centre_path(way, n_frames, fps, speed)
     if kind == "snake":
-        # the head sways about the path's heading: its angle less its own slow drift (a
-        # centred moving average over a second), so the trail it leaves runs along the path
         # p's direction sways about the path's heading: its angle less its own slow drift (a
-        # centred moving average over a second), so the trail it leaves runs along the path
+        # centred moving average over DRIFT_S), so the trail it leaves runs along the path
         cs = c_schedule(n_frames, fps, c_range=c_range, seed=seed + 2)
         lead = leader_points(cs, model.n_angles)
         at_p = shape[np.arange(n_frames), lead]
-        computed = shape - moving_average(at_p, max(1, int(round(fps))))[:, None] + np.pi + heading[:, None]
+        drift = moving_average(at_p, max(1, int(round(DRIFT_S * fps))))
+        computed = shape - drift[:, None] + np.pi + heading[:, None]
         angles = follow_head(computed, delta, cs)[warm:]
         points = trail(angles, model.spacing, speed / fps, centre[0], lead[warm:])
         heading, cs = heading[warm:], cs[warm:]
