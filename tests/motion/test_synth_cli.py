@@ -48,7 +48,10 @@ def test_synth_snake_writes_every_file(data_dir, tmp_path, capsys):
 @pytest.mark.parametrize("args, words", [
     (["synth", "eel"], ["kind", "eel"]),
     (["synth", "snake", "--out", "X.obj"], ["X.obj", "animated model format"]),
-    (["synth", "snake", "--seconds", "0"], ["seconds"]),
+    (["synth", "snake", "--seconds", "0"], ["--seconds"]),
+    (["synth", "snake", "--fps", "-5"], ["--fps"]),
+    (["synth", "snake", "--length", "0"], ["--length"]),
+    (["synth", "snake", "--states", "0"], ["--states"]),
     (["synth", "snake", "--from", "NOWHERE"], ["NOWHERE"]),
 ])
 def test_synth_refuses_bad_input(data_dir, deep, capsys, args, words):

@@ -162,6 +162,13 @@ def synthesise(kind: str, source: str | os.PathLike, out, *, seconds: float, jso
     from zoopraxis.io import atomic_write_bytes, atomic_write_json
     from zoopraxis.motion import rig as make_rig
 
+    for flag, value in (("--seconds", seconds), ("--fps", fps)):
+        if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+            raise ConfigError(f"{flag}: expected a number > 0, got {value!r}")
+    if int(n_states) != n_states or n_states < 1:
+        raise ConfigError(f"--states: expected a whole number >= 1, got {n_states!r}")
+    if int(n_points) != n_points or n_points < 3:
+        raise ConfigError(f"--points: expected a whole number >= 3, got {n_points!r}")
     outs = [Path(out)] if isinstance(out, (str, os.PathLike)) else [Path(p) for p in out]
     if not outs:
         raise ConfigError("--out: give at least one animated model (.glb or .wrl)")
