@@ -17,6 +17,9 @@ import pytest  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
+#: Scripts run by other programs, not modules to import (--doctest-modules would import them).
+collect_ignore = ["export/blender_import.py"]
+
 #: CI sets CI=true: there everything a test needs must be present (.ci/run, make test).
 IN_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes")
 
