@@ -63,3 +63,18 @@ def test_synth_refuses_bad_input(data_dir, deep, capsys, args, words):
     assert main([*argv, "--frames", "5"]) == 2
     one_line_error(capsys, *words)
     assert sorted(p.name for p in deep.iterdir()) == []  # nothing written
+
+
+def test_synth_lizard(data_dir, tmp_path, capsys):
+    glb, js = tmp_path / "lizard.glb", tmp_path / "lizard.json"
+    code = main(["synth", "lizard", "--from", str(data_dir / WORM), "--frames", "40", "--seconds", "2", "--fps", "20",
+                 "--states", "200", "--out", str(glb), "--json", str(js)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    report = json.loads(js.read_text())
+    assert report["kind"] == "lizard" and report["parts"] == ["body", "limb1", "limb2", "limb3", "limb4"]
+    body = np.array(report["points_m"]["body"])
+    length = np.linalg.norm(np.diff(body[..., [0, 2]], axis=1), axis=2).sum(axis=1)
+    assert np.allclose(length, 0.3, atol=2e-3)  # the default length
+    g = pygltflib.GLTF2.load(str(glb))
+    assert len(g.skins[0].joints) == 30 + 4 * 5

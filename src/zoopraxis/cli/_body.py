@@ -70,14 +70,14 @@ def model3d(
         typer.echo(f"wrote: {preview}")
 
 
-SYNTH_FROM_HELP = ("The sequence to learn from: a folder of masks (or with masks/), a folder with frames/ and "
-                   "background.png (the empty scene), or a midline CSV (frame, point, x, y); for a quadruped a "
-                   "side-view folder with masks/ (and badja_joints.json, whose paws give the gait).")
+SYNTH_FROM_HELP = ("The sequence to learn from (for a lizard: its body wave): a folder of masks (or with masks/), "
+                   "a folder with frames/ and background.png (the empty scene), or a midline CSV (frame, point, x, y); "
+                   "for a quadruped a side-view folder with masks/ (and badja_joints.json, whose paws give the gait).")
 
 
 @app.command("synth")
 def synth(
-    kind: str = typer.Argument(..., help="snake (land: the head-to-tail rule), water-snake, or quadruped."),
+    kind: str = typer.Argument(..., help="snake (land: the head-to-tail rule), water-snake, lizard (the snake's body wave plus four legs), or quadruped."),
     source: Path = typer.Option(..., "--from", help=SYNTH_FROM_HELP),
     seconds: float = typer.Option(10.0, "--seconds", help="Duration of the synthesised motion (> 0)."),
     out: list[Path] = typer.Option(..., "--out", help="Animated model: .glb (skinned) or .wrl (VRML 2.0); repeat for both."),
@@ -85,12 +85,12 @@ def synth(
     preview: Optional[Path] = typer.Option(None, "--preview", help="Also write a clip of the motion (.gif, .mp4, .webp, .png)."),
     fps: float = typer.Option(30.0, "--fps", help="Frames per second of the synthesised motion."),
     seed: int = typer.Option(0, "--seed", help="Seed of every random choice (the same seed, the same motion)."),
-    length: Optional[float] = typer.Option(None, "--length", help="Body length in metres (default: snake 1.2, water-snake 0.8, quadruped 1.4)."),
+    length: Optional[float] = typer.Option(None, "--length", help="Body length in metres (default: snake 1.2, water-snake 0.8, lizard 0.3, quadruped 1.4)."),
     points: int = typer.Option(30, "--points", help="K, skeleton points per frame of the sequence."),
     head: str = typer.Option("left", help="The first frame's head end: left, right, top, bottom, or X,Y."),
     source_fps: Optional[float] = typer.Option(None, "--source-fps", help="The sequence's frame rate, where its folder's cycle.json does not give it."),
     frames: Optional[int] = typer.Option(None, "--frames", help="Learn from at most this many frames (the first)."),
-    states: int = typer.Option(1000, "--states", help="Random states in the roadmap (snakes)."),
+    states: int = typer.Option(1000, "--states", help="Random states in the roadmap (snakes, the lizard's body)."),
 ) -> None:
     """Motion learned from an image sequence, synthesised for as long as wanted (paper: animal models, 2.3).
 

@@ -8,6 +8,7 @@ picture's frame; 3D models in metres, +Y up).
 
 from zoopraxis.motion._body import VIEWS, BodyMotion, as_points3, still_motion
 from zoopraxis.motion._gait import LEGS, Gait, default_gait, gait_from_badja, pattern_table, phase_rule_disagreement
+from zoopraxis.motion._lizard import lizard_motion, lizard_radii, two_link
 from zoopraxis.motion._rig import Rig, matrix_to_quat, quat_to_matrix, rig
 from zoopraxis.motion._roadmap import Roadmap, build_roadmap, interpolate_path, state_angles, state_distance
 from zoopraxis.motion._sequence import SkeletonSequence, load_sequence, read_midlines, skeletons_from_masks
@@ -35,6 +36,7 @@ from zoopraxis.motion._wave import (
 __all__ = [
     "VIEWS", "BodyMotion", "as_points3", "still_motion",
     "LEGS", "Gait", "default_gait", "gait_from_badja", "pattern_table", "phase_rule_disagreement", "quadruped_motion",
+    "lizard_motion", "lizard_radii", "two_link",
     "Rig", "matrix_to_quat", "quat_to_matrix", "rig",
     "Roadmap", "build_roadmap", "interpolate_path", "state_angles", "state_distance",
     "SkeletonSequence", "load_sequence", "read_midlines", "skeletons_from_masks",

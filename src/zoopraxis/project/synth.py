@@ -2,7 +2,9 @@
 wanted (Panagiotakis and Tziritas, section 2.3), written as an animated 3D model.
 
 Kinds: ``snake`` (a land snake: the body wave of the sequence, the head-to-tail rule),
-``water-snake`` (the plain roadmap motion), ``quadruped`` (a leg gait on a straight line).
+``water-snake`` (the plain roadmap motion), ``lizard`` (the land snake's body wave, smaller,
+with four sprawling legs walking the default lateral-sequence gait), ``quadruped`` (a leg
+gait on a straight line).
 Every file is encoded before any is written, and each is written atomically.
 
 Conventions: the written models are in metres, right-handed, +Y up, the animal on y = 0,
@@ -20,11 +22,11 @@ import numpy as np
 from zoopraxis.errors import ConfigError
 
 #: The kinds ``synth`` makes.
-KINDS = ("snake", "water-snake", "quadruped")
+KINDS = ("snake", "water-snake", "lizard", "quadruped")
 #: The animated formats, by suffix.
 MOTION_SUFFIXES = (".glb", ".wrl")
 #: A typical body length per kind, metres (``--length``'s default).
-LENGTHS = {"snake": 1.2, "water-snake": 0.8, "quadruped": 1.4}
+LENGTHS = {"snake": 1.2, "water-snake": 0.8, "lizard": 0.3, "quadruped": 1.4}
 
 
 @dataclass(frozen=True)
@@ -61,10 +63,10 @@ def learn_motion(kind: str, source: str | os.PathLike, *, seconds: float, fps: f
 
     Parameters
     ----------
-    kind : {"snake", "water-snake", "quadruped"}
+    kind : {"snake", "water-snake", "lizard", "quadruped"}
         What to synthesise.
     source : path-like
-        For the snakes: a folder of masks, of frames with ``background.png``, or a midline
+        For the snakes and the lizard (its body wave): a folder of masks, of frames with ``background.png``, or a midline
         CSV (:func:`zoopraxis.motion.load_sequence`). For a quadruped: a folder with
         ``masks/`` of a side view (the body is built from its middle mask), and
         ``badja_joints.json`` (the gait is measured there) if it has one.
@@ -85,7 +87,7 @@ def learn_motion(kind: str, source: str | os.PathLike, *, seconds: float, fps: f
     limit : int, keyword-only
         Read at most this many frames of the sequence.
     n_states : int, keyword-only
-        Random states in the roadmap (snakes).
+        Random states in the roadmap (snakes, the lizard's body).
 
     Returns
     -------
@@ -103,6 +105,12 @@ def learn_motion(kind: str, source: str | os.PathLike, *, seconds: float, fps: f
         model = learn_wave(seq)
         return wave_motion(model, seconds=seconds, fps=fps, kind=kind, length_m=length_m, seed=seed,
                            n_states=n_states, name=kind.replace("-", "_"))
+    if kind == "lizard":
+        from zoopraxis.motion import learn_wave, lizard_motion, load_sequence
+
+        seq = load_sequence(source, n_points=n_points, head=head, fps=source_fps, limit=limit)
+        return lizard_motion(learn_wave(seq), seconds=seconds, fps=fps, length_m=length_m, seed=seed,
+                             n_states=n_states)
     from zoopraxis.project.quadruped import quadruped_from_folder
 
     return quadruped_from_folder(source, seconds=seconds, fps=fps, seed=seed, length_m=length_m, n_points=n_points,
