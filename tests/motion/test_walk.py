@@ -171,3 +171,26 @@ def test_muybridge_horse_legs(data_dir):
     for k in hanging:
         moved = m.frames[k][:, 0, 0] - m.rest[k][0, 0]
         assert np.ptp(moved - shift) > 1.0
+
+
+def test_a_leg_hung_on_a_leg_is_a_whole_leg(data_dir):
+    """Muybridge's horse, frame 00006 (the mask ``synth quadruped`` picks): the second front
+    leg hangs on the first in the silhouette; its part is the whole leg, hip on the body to paw,
+    not a piece floating at the far leg's depth."""
+    d = need_folder(data_dir / "muybridge" / "horse_gallop", "Muybridge horse gallop")
+    art = articulate(read_mask(d / "masks" / "00006.png"), n_points=30, head="right")
+    hung = [p.name for p in art.parts if p.parent is not None and art.parts[p.parent].name.startswith("limb")]
+    assert hung
+    m = quadruped_motion(art, seconds=1.0)
+    legs = m.info["leg_parts"]
+    assert set(m.info["whole_legs"]) & set(hung)
+    body = m.frames[0]
+    for leg, part in legs.items():
+        k = m.names.index(part)
+        assert not m.names[m.parents[k]].startswith("limb")  # hung on the body
+        pts = m.frames[k]
+        # the leg's hip stays on the body's axis point it leaves from, the paw on the ground or above
+        near = np.linalg.norm(body[0, :, :2] - pts[0, 0, :2], axis=1).min()
+        assert near < 0.2 * np.linalg.norm(body[0, 0, :2] - body[0, -1, :2])
+        steps = np.linalg.norm(np.diff(pts[..., :2], axis=1), axis=2)
+        assert steps.max() < 0.25 * np.linalg.norm(pts[0, -1, :2] - pts[0, 0, :2])  # no gap along the leg

@@ -82,6 +82,16 @@ def _chain_of(names, parents, points, k: int) -> tuple[np.ndarray, int]:
     return np.vstack([up[: j + 1], own]), j + 1
 
 
+def _chain_radii(names, parents, points, radii, k: int) -> np.ndarray:
+    """The radii of :func:`_chain_of`'s points of limb ``k``."""
+    p = parents[k]
+    if p is None or not names[p].startswith("limb"):
+        return radii[k].copy()
+    up, _ = _chain_of(names, parents, points, p)
+    j = int(np.argmin(np.linalg.norm(up - points[k][0], axis=1)))
+    return np.r_[_chain_radii(names, parents, points, radii, p)[: j + 1], radii[k]]
+
+
 def _knee(chain: np.ndarray, front: bool) -> tuple[int, float]:
     """The chain's knee row (furthest from the hip->paw chord, within the middle of the leg)
     and the bend side (sign of the chord x knee cross product; y down)."""
@@ -138,54 +148,6 @@ def _pose_chain(leg: _Leg, hip: np.ndarray, knee: np.ndarray, paw: np.ndarray) -
     out[~up] = knee + f[:, None] * (paw - knee)
     out[-1] = paw
     return out[leg.own]
-
-
-def _share(total: float, moving: np.ndarray, want: np.ndarray, room: np.ndarray, due=()) -> np.ndarray:
-    """The moving paws' advances this frame: ``total`` shared in proportion to ``want``, but no
-    paw past its front limit at the frame's end (``step_i <= room_i + S / 4``, the hip moving by
-    ``u(t) = S / 4`` where S is the sum of the advances); what a capped paw cannot take the others
-    share, and if none can, S (and u(t)) is less.
-
-    Parameters
-    ----------
-    total : float
-        4 u, pixels.
-    moving : (M,) int
-        The moving legs.
-    want : (4,) float
-        Each leg's wanted advance (> 0 for the moving ones).
-    room : (4,) float
-        How far each paw is behind its front limit relative to the hip now, pixels.
-    due : iterable of int, optional
-        Legs that land on their front limit in this frame whatever the share.
-
-    Returns
-    -------
-    (4,) float
-        Advances, zero for the static legs, pixels.
-    """
-    step = np.zeros(4)
-    capped: set[int] = {int(i) for i in due}
-    for _ in range(5):
-        free = [i for i in moving if i not in capped]
-        cap = sorted(capped)
-        if free:
-            lam = (total - sum(room[i] for i in cap) - len(cap) * total / 4.0) / sum(want[i] for i in free)
-            s_total = total
-            if lam < 0:
-                capped |= set(free)
-                continue
-            for i in free:
-                step[i] = lam * want[i]
-        else:
-            s_total = sum(room[i] for i in cap) / (1.0 - len(cap) / 4.0) if len(cap) < 4 else total
-        for i in cap:
-            step[i] = room[i] + s_total / 4.0
-        new = {i for i in free if step[i] > room[i] + s_total / 4.0 + 1e-12}
-        if not new:
-            break
-        capped |= new
-    return np.maximum(step, 0.0)
 
 
 def _simulate(pattern, ph, duty, T, start, offs, g_td, exc):
@@ -306,7 +268,9 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
       ``limbN``, after the articulation's parts), the pair at depths ``+-LEG_DEPTH`` of the
       body's largest radius; the near legs (+z) are the right legs (``FR``, ``HR``: an animal
       walking toward +x shows the viewer its right side), the far ones the left. A limb hung on
-      another limb (the second hind leg of one silhouette branch) reaches from its root's hip.
+      another limb (the second hind leg of one silhouette branch) reaches from its root's hip:
+      its part becomes the whole leg, hip to paw, hung on the body (``info["whole_legs"]``), so
+      that it is not a piece of a leg floating at the other leg's depth.
       Each leg is a two-link chain hip -> knee -> paw, the knee the point of its skeleton
       furthest from the hip-paw chord, the links' lengths those of the rest pose scaled so that
       the leg standing straight under its hip on the ground line bends its knee as the rest
@@ -456,6 +420,18 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
         assigned += [(near, output_part(k1, near), k1, +depth), (far, output_part(k2, far), k2, -depth)]
         for k in group[2:]:
             copies.append({"unused_leg": names[k]})
+    completed = []
+    for leg, out, src, _ in assigned:
+        chain, own0 = chains[src]
+        if own0 > 0:  # a leg hung on another leg: the whole leg from the hip on the body, a part of its own
+            root = parents[src]
+            while root is not None and names[root].startswith("limb"):
+                root = parents[root]
+            rest3[out] = as_points3(chain)
+            radii[out] = _chain_radii([p.name for p in parts], [p.parent for p in parts], rest_xy,
+                                      [p.skeleton.radii.astype(np.float64) for p in parts], src)
+            parents[out] = root
+            completed.append(names[out])
     for leg, out, _, z in assigned:
         rest3[out][:, 2] = z
         rest3[out][:, 0] += shift_x[leg[0]]
@@ -485,7 +461,8 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
         if stand + LIFT_FLEXION > fmax:
             widened[leg] = round(float(np.degrees(stand + LIFT_FLEXION - fmax)), 3)
             fmax = stand + LIFT_FLEXION
-        legs.append(_Leg(leg, out, src, z, chain, slice(own0, None), kk, l1, l2, bend, h, (fmin, fmax)))
+        own = slice(0 if names[out] in completed else own0, None)
+        legs.append(_Leg(leg, out, src, z, chain, own, kk, l1, l2, bend, h, (fmin, fmax)))
     by_leg = {lg.gait_leg: lg for lg in legs}
     # ---- stance excursions: each leg's hip travel while its paw stands, from the pattern
     hip_x = {lg.gait_leg: float(lg.chain[0, 0]) for lg in legs}
@@ -591,6 +568,7 @@ def quadruped_motion(art: Articulation, gait: Gait | None = None, *, seconds: fl
         "legs": list(LEGS),
         "leg_parts": {lg.gait_leg: names[lg.part] for lg in legs},
         "copied_legs": copies,
+        "whole_legs": completed,
         "n_legs_in_model": len(legs_src),
         "mirrored": not right,
         "ground_y": float(ground),
