@@ -72,7 +72,8 @@ def model3d(
 
 SYNTH_FROM_HELP = ("The sequence to learn from (for a lizard: its body wave): a folder of masks (or with masks/), "
                    "a folder with frames/ and background.png (the empty scene), or a midline CSV (frame, point, x, y); "
-                   "for a quadruped a side-view folder with masks/ (and badja_joints.json, whose paws give the gait).")
+                   "for a quadruped a side-view folder with masks/ (and badja_joints.json, whose paws give the gait) "
+                   "or one side-view mask picture (a dark animal on a light ground is inverted).")
 
 
 @app.command("synth")

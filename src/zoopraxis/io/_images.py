@@ -58,6 +58,10 @@ def load_image(path: Path, max_pixels: int, formats: tuple[str, ...] | None = No
         raise InputFileError(f"{path}: not a readable image ({exc.__class__.__name__}: {exc})") from None
 
 
+#: An alpha channel opaque on more than this share of the pixels is not a silhouette.
+OPAQUE_SHARE = 0.999
+
+
 def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS, data: bytes | None = None) -> np.ndarray:
     """Read a silhouette mask as a 2-D ``bool`` array (``[row, col]``, ``True`` = animal).
 
@@ -65,7 +69,9 @@ def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS, 
     ----------
     path : path-like
         A 1-bit, greyscale, palette, RGB or RGBA picture. Pictures with an alpha channel use
-        ``alpha > 127``; the others are converted to greyscale and thresholded at 127.
+        ``alpha > 127`` (unless it is opaque on more than :data:`OPAQUE_SHARE` of the pixels: an
+        opaque drawing, like scikit-image's ``horse.png``, whose alpha holds no silhouette); the
+        others are converted to greyscale and thresholded at 127.
     max_pixels : int, keyword-only
         Pictures with more pixels are refused.
     data : bytes, optional, keyword-only
@@ -87,7 +93,7 @@ def read_mask(path: str | os.PathLike, *, max_pixels: int = DEFAULT_MAX_PIXELS, 
         return np.array(im, dtype=bool)
     if im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info):
         alpha = np.asarray(im.convert("RGBA"))[..., 3]
-        if alpha.min() < alpha.max():
+        if alpha.min() < alpha.max() and np.mean(alpha > 127) < OPAQUE_SHARE:
             return alpha > 127
     grey = np.asarray(im.convert("L"))
     return grey > 127

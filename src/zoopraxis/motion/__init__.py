@@ -21,6 +21,7 @@ from zoopraxis.motion._snake import (
     synthesise_wave,
     wave_motion,
 )
+from zoopraxis.motion._tidy import tidy_quadruped
 from zoopraxis.motion._walk import quadruped_motion
 from zoopraxis.motion._wave import (
     WaveFit,
@@ -36,6 +37,7 @@ from zoopraxis.motion._wave import (
 __all__ = [
     "VIEWS", "BodyMotion", "as_points3", "still_motion",
     "LEGS", "Gait", "default_gait", "gait_from_badja", "pattern_table", "phase_rule_disagreement", "quadruped_motion",
+    "tidy_quadruped",
     "lizard_motion", "lizard_radii", "two_link",
     "Rig", "matrix_to_quat", "quat_to_matrix", "rig",
     "Roadmap", "build_roadmap", "interpolate_path", "state_angles", "state_distance",

@@ -1,6 +1,6 @@
 """A quadruped's walk learned from a side-view sequence folder (``synth quadruped``).
 
-The body is built from one mask of the folder (the one of median area among the middle half
+The body is built from one mask of the folder (or the one mask picture given) (the one of median area among the middle half
 of the sequence: a frame where the animal is whole), the gait is measured from the folder's
 BADJA joints where it has them (:func:`zoopraxis.motion.gait_from_badja`: DAVIS bear and
 camel) and is :func:`zoopraxis.motion.default_gait` otherwise.
@@ -23,6 +23,31 @@ from zoopraxis.errors import InputFileError
 BADJA_FILE = "badja_joints.json"
 
 
+#: A mask that covers more than this share of the picture's border is the ground, not the animal.
+BORDER_SHARE = 0.5
+
+
+def animal_side(mask: np.ndarray) -> tuple[np.ndarray, bool]:
+    """The mask with the animal True: inverted where it covers most of the picture's border
+    (a dark animal drawn on a light ground, as scikit-image's ``horse.png``).
+
+    Parameters
+    ----------
+    mask : (H, W) bool
+        ``[row, col]``, True as read (:func:`zoopraxis.io.read_mask`: white or opaque).
+
+    Returns
+    -------
+    mask : (H, W) bool
+        True = the animal.
+    inverted : bool
+        Whether it was inverted.
+    """
+    border = np.r_[mask[0], mask[-1], mask[:, 0], mask[:, -1]]
+    inverted = bool(border.mean() > BORDER_SHARE)
+    return (~mask if inverted else mask), inverted
+
+
 def _masks_folder(source: Path) -> Path:
     folder = source / "masks" if (source / "masks").is_dir() else source
     if not folder.is_dir():
@@ -37,25 +62,27 @@ def body_mask(source: str | os.PathLike) -> tuple[Path, np.ndarray]:
     Parameters
     ----------
     source : path-like
-        The folder (with ``masks/``, or of masks).
+        The folder (with ``masks/``, or of masks), or one mask picture.
 
     Returns
     -------
     path : Path
         The mask chosen.
     mask : (H, W) bool
-        ``[row, col]``.
+        ``[row, col]``, True = the animal (:func:`animal_side`).
     """
     from zoopraxis.io import read_mask
     from zoopraxis.motion._sequence import _pictures
 
+    if Path(source).is_file():  # one silhouette
+        return Path(source), animal_side(read_mask(source))[0]
     folder = _masks_folder(Path(source))
     files = _pictures(folder)
     if not files:
         raise InputFileError(f"{folder}: no mask pictures")
     n = len(files)
     middle = files[n // 4: max(n // 4 + 1, (3 * n) // 4)]
-    masks = [read_mask(p) for p in middle]
+    masks = [animal_side(read_mask(p))[0] for p in middle]
     areas = np.array([m.sum() for m in masks])
     pick = int(np.argsort(areas)[len(areas) // 2])
     return middle[pick], masks[pick]
@@ -69,7 +96,7 @@ def quadruped_from_folder(source: str | os.PathLike, *, seconds: float, fps: flo
     ----------
     source : path-like
         A side-view folder with ``masks/`` (and ``frames/`` with ``badja_joints.json`` for a
-        measured gait).
+        measured gait), or one side-view mask picture (the default gait).
     seconds, fps, seed : keyword-only
         As for :func:`zoopraxis.motion.quadruped_motion`.
     length_m : float, keyword-only
@@ -84,17 +111,18 @@ def quadruped_from_folder(source: str | os.PathLike, *, seconds: float, fps: flo
     Returns
     -------
     BodyMotion
-        View ``"side"``; ``info`` says which mask and which gait.
+        View ``"side"``; ``info`` says which mask and which gait, and what
+        :func:`zoopraxis.motion.tidy_quadruped` dropped or slimmed (``articulation_tidied``).
     """
     from zoopraxis.body import articulate
-    from zoopraxis.motion import default_gait, gait_from_badja, quadruped_motion
+    from zoopraxis.motion import default_gait, gait_from_badja, quadruped_motion, tidy_quadruped
     from zoopraxis.motion._gait import DAVIS_FPS
 
     src = Path(source)
     path, mask = body_mask(src)
-    art = articulate(mask, n_points=n_points, head=head, axis="auto", name=str(path))
+    art, tidy = tidy_quadruped(articulate(mask, n_points=n_points, head=head, axis="auto", name=str(path)))
     joints = src / BADJA_FILE
-    if joints.is_file() and (src / "frames").is_dir():
+    if src.is_dir() and joints.is_file() and (src / "frames").is_dir():
         try:
             gait = gait_from_badja(joints, src / "frames", _masks_folder(src), fps=source_fps or DAVIS_FPS)
         except (json.JSONDecodeError, KeyError, ValueError) as exc:
@@ -105,5 +133,5 @@ def quadruped_from_folder(source: str | os.PathLike, *, seconds: float, fps: flo
     scale = float(length_m) / art.axis.length
     motion = quadruped_motion(art, gait, seconds=seconds, fps=fps, seed=seed, scale=scale, name="quadruped")
     motion.info.update(kind="quadruped", learned_from=f"{src} (body: {path.name}; gait: {gait_from})",
-                       body_length_m=float(length_m))
+                       body_length_m=float(length_m), articulation_tidied=tidy)
     return motion

@@ -69,7 +69,8 @@ def learn_motion(kind: str, source: str | os.PathLike, *, seconds: float, fps: f
         For the snakes and the lizard (its body wave): a folder of masks, of frames with ``background.png``, or a midline
         CSV (:func:`zoopraxis.motion.load_sequence`). For a quadruped: a folder with
         ``masks/`` of a side view (the body is built from its middle mask), and
-        ``badja_joints.json`` (the gait is measured there) if it has one.
+        ``badja_joints.json`` (the gait is measured there) if it has one, or one side-view mask
+        picture (the default gait).
     seconds : float, keyword-only
         Duration of the synthesised motion (> 0).
     fps : float, keyword-only
@@ -191,7 +192,7 @@ def synthesise(kind: str, source: str | os.PathLike, out, *, seconds: float, jso
     if preview is not None:
         from zoopraxis.viz import motion_frames
 
-        frames = motion_frames(rig, fps=min(fps, 25.0))
+        frames = motion_frames(rig, fps=min(fps, 25.0), view=motion.view)
     for p, data in files.items():
         atomic_write_bytes(p, data)
     written = list(files)

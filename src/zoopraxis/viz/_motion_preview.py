@@ -4,18 +4,43 @@ seen by a camera that follows the animal.
 Conventions: the rig is in metres, right-handed, +Y up, the ground y = 0
 (:mod:`zoopraxis.motion._rig`). The camera is orthographic, turned ``turn_deg`` about Y and
 looking down ``tilt_deg``; it keeps one scale for the whole clip and follows the animal's
-centre smoothly.
+centre smoothly. Its defaults depend on how the animal was seen (:data:`CAMERAS`): a body on
+the ground (a snake, a lizard: view ``"top"``) is seen from well above, an animal standing on
+its legs (view ``"side"``) in a three-quarter view from low down, larger in the frame, so that
+its legs and their steps show.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from zoopraxis.errors import ConfigError
 from zoopraxis.viz._model_plot import _render, _rotation
 
 #: Ground colours (sRGB) of the checker's two squares, and the sky's.
 GROUND = (np.array([0.80, 0.78, 0.70]), np.array([0.70, 0.68, 0.60]))
 SKY = np.array([0.93, 0.95, 0.98])
+#: Default camera per view: (turn_deg, tilt_deg, zoom, tiles), zoom the share of the frame the
+#: body's bind pose spans along its tighter side, tiles the ground's squares per body length
+#: (fewer from low down, where more would shimmer).
+CAMERAS = {"top": (-30.0, 35.0, 0.6, 4.0), "side": (-35.0, 12.0, 0.8, 2.0)}
+
+
+def guess_view(rig) -> str:
+    """``"side"`` for a rig that stands up (its bind mesh at least a quarter as tall as it is
+    long: legs), else ``"top"`` (a body lying on the ground).
+
+    Parameters
+    ----------
+    rig : Rig
+        Metres, Y up.
+
+    Returns
+    -------
+    {"top", "side"}
+    """
+    ext = np.ptp(rig.mesh.vertices, axis=0)
+    return "side" if ext[1] >= 0.25 * max(ext[0], ext[2], 1e-12) else "top"
 
 
 def _ground(rotation: np.ndarray, centre: np.ndarray, f: float, width: int, height: int, tile: float) -> np.ndarray:
@@ -35,8 +60,9 @@ def _ground(rotation: np.ndarray, centre: np.ndarray, f: float, width: int, heig
     return np.where(odd[..., None], GROUND[1], GROUND[0])
 
 
-def motion_frames(rig, *, size: tuple[int, int] = (480, 270), fps: float | None = None, turn_deg: float = -30.0,
-                  tilt_deg: float = 35.0, follow: float = 0.5, max_frames: int | None = None) -> list[np.ndarray]:
+def motion_frames(rig, *, size: tuple[int, int] = (480, 270), fps: float | None = None, turn_deg: float | None = None,
+                  tilt_deg: float | None = None, follow: float = 0.5, max_frames: int | None = None,
+                  view: str | None = None, zoom: float | None = None) -> list[np.ndarray]:
     """The frames of a preview clip of a rig (:func:`zoopraxis.motion.rig`).
 
     Parameters
@@ -48,18 +74,31 @@ def motion_frames(rig, *, size: tuple[int, int] = (480, 270), fps: float | None 
     fps : float, keyword-only
         Frames per second of the clip (the rig's frames are sampled at it); None: the rig's.
     turn_deg, tilt_deg : float, keyword-only
-        The camera: degrees turned about the vertical, then tilted to look down.
+        The camera: degrees turned about the vertical, then tilted to look down; None: the
+        view's (:data:`CAMERAS`).
     follow : float, keyword-only
         Seconds over which the camera catches up with the animal (a moving average of its
         centre; 0: locked on it).
     max_frames : int, keyword-only
         At most this many frames (the first ones).
+    view : {"top", "side"}, keyword-only
+        How the motion's source saw the animal (:attr:`zoopraxis.motion.BodyMotion.view`), for
+        the camera's defaults; None: :func:`guess_view`.
+    zoom : float, keyword-only
+        The share of the frame the bind pose spans along its tighter side; None: the view's.
 
     Returns
     -------
     list of (H, W, 3) uint8
         RGB, ``[row, col]``.
     """
+    view = guess_view(rig) if view is None else view
+    if view not in CAMERAS:
+        raise ConfigError(f"view: expected one of {', '.join(CAMERAS)}, got {view!r}")
+    d_turn, d_tilt, d_zoom, tiles = CAMERAS[view]
+    turn_deg = d_turn if turn_deg is None else float(turn_deg)
+    tilt_deg = d_tilt if tilt_deg is None else float(tilt_deg)
+    zoom = d_zoom if zoom is None else float(zoom)
     fps = rig.fps if fps is None else float(fps)
     n = max(1, int(np.floor((rig.n_frames - 1) / rig.fps * fps)) + 1)
     if max_frames:
@@ -77,8 +116,8 @@ def motion_frames(rig, *, size: tuple[int, int] = (480, 270), fps: float | None 
     extent = np.ptp(rig.mesh.vertices @ rot.T, axis=0)[:2]
     length = float(np.ptp(rig.mesh.vertices, axis=0).max())
     w, h = int(size[0]), int(size[1])
-    f = 0.6 * min(w / max(extent[0], 1e-9), h / max(extent[1], 1e-9), w / max(length, 1e-9))
-    tile = max(length / 4.0, 1e-6)
+    f = zoom * min(w / max(extent[0], 1e-9), h / max(extent[1], 1e-9), w / max(length, 1e-9))
+    tile = max(length / tiles, 1e-6)
     out = []
     for t, c in zip(picks, centres):
         body = _render(rig.mesh_at(int(t)), rot, light, 2 * w, 2 * h, fit=(c[:2], 2 * f)).astype(np.float32)
