@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 TOOLS  := $(VENV)/.tools
 OUT    ?= demo-out
 
-.PHONY: setup demo test bench herd flock models clean
+.PHONY: setup demo test bench herd flock models motion clean
 
 setup: $(STAMP)
 
@@ -74,6 +74,25 @@ models: setup
 	  $(BIN)/zoopraxis model3d $(CAMEL)/frames/00020.jpg --mask $(CAMEL)/masks/00020.png \
 	    --head right --out $(MODELS)/camel.$$s --preview $(MODELS)/camel.png || exit 1; \
 	done
+
+# Synthesised motion of every kind (examples/motion/README.md; needs ../shared): animated GLB
+# and VRML, the states as JSON, a preview clip and the README's strip of it.
+MOTION := examples/motion/out
+UNDULATION := ../shared/data/undulation
+motion: setup
+	mkdir -p $(MOTION)
+	$(BIN)/zoopraxis synth snake --from $(UNDULATION)/wormtracer_celegans --seconds 10 \
+	  --out $(MOTION)/snake.glb --out $(MOTION)/snake.wrl --json $(MOTION)/snake.json --preview $(MOTION)/snake.gif
+	$(BIN)/zoopraxis synth water-snake --from $(UNDULATION)/fishmechr/lamprey_midline_50fps.csv --seconds 10 \
+	  --out $(MOTION)/water-snake.glb --out $(MOTION)/water-snake.wrl --json $(MOTION)/water-snake.json \
+	  --preview $(MOTION)/water-snake.gif
+	$(BIN)/zoopraxis synth lizard --from $(UNDULATION)/wormtracer_celegans --seconds 10 \
+	  --out $(MOTION)/lizard.glb --out $(MOTION)/lizard.wrl --json $(MOTION)/lizard.json --preview $(MOTION)/lizard.gif
+	$(BIN)/zoopraxis synth quadruped --from ../shared/data/silhouettes/skimage_horse.png --gait ../shared/data/davis/camel \
+	  --head right --seconds 10 --out $(MOTION)/quadruped.glb --out $(MOTION)/quadruped.wrl \
+	  --json $(MOTION)/quadruped.json --preview $(MOTION)/quadruped.gif
+	for k in snake water-snake lizard quadruped; do \
+	  $(BIN)/python examples/motion/strip.py $(MOTION)/$$k.gif examples/motion/$$k.png || exit 1; done
 
 clean:
 	rm -rf $(VENV) $(OUT) build dist src/*.egg-info

@@ -81,3 +81,17 @@ def test_synth_lizard(data_dir, tmp_path, capsys):
     assert np.allclose(length, 0.3, atol=2e-3)  # the default length
     g = pygltflib.GLTF2.load(str(glb))
     assert len(g.skins[0].joints) == 30 + 4 * 5
+
+
+def test_synth_quadruped_from_one_picture_with_a_measured_gait(data_dir, tmp_path, capsys):
+    js = tmp_path / "horse.json"
+    code = main(["synth", "quadruped", "--from", str(data_dir / "silhouettes/skimage_horse.png"), "--gait",
+                 str(data_dir / "davis/camel"), "--head", "right", "--seconds", "1", "--out", str(tmp_path / "h.glb"),
+                 "--json", str(js)])
+    assert code == 0, capsys.readouterr().err
+    info = json.loads(js.read_text())["info"]
+    assert "camel/badja_joints.json" in info["learned_from"] and "skimage_horse.png" in info["learned_from"]
+    capsys.readouterr()
+    assert main(["synth", "quadruped", "--from", str(data_dir / "silhouettes/skimage_horse.png"), "--gait",
+                 str(tmp_path), "--out", str(tmp_path / "x.glb")]) == 2
+    one_line_error(capsys, "--gait", "badja_joints.json")

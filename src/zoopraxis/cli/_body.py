@@ -95,6 +95,7 @@ def synth(
     source_fps: Optional[float] = typer.Option(None, "--source-fps", help="The sequence's frame rate, where its folder's cycle.json does not give it."),
     frames: Optional[int] = typer.Option(None, "--frames", help="Learn from at most this many frames (the first)."),
     states: int = typer.Option(1000, "--states", help="Random states in the roadmap (snakes, the lizard's body)."),
+    gait: Optional[Path] = typer.Option(None, "--gait", help="quadruped: measure the gait on this clip (frames/, masks/, badja_joints.json) instead of --from's."),
 ) -> None:
     """Motion learned from an image sequence, synthesised for as long as wanted (paper: animal models, 2.3).
 
@@ -105,7 +106,7 @@ def synth(
 
     made = synthesise(kind, source, out, seconds=seconds, json_out=json_out, preview=preview, fps=fps, seed=seed,
                       length_m=length, n_points=points, head=_parse_head(head), source_fps=source_fps, limit=frames,
-                      n_states=states)
+                      n_states=states, gait_from=gait)
     info = made.motion.info
     typer.echo(f"learned from: {info.get('learned_from', source)}")
     typer.echo(f"synthesised: {made.motion.n_frames} frames at {made.motion.fps:g} fps ({made.motion.seconds:.2f} s), "

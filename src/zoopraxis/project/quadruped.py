@@ -89,7 +89,8 @@ def body_mask(source: str | os.PathLike) -> tuple[Path, np.ndarray]:
 
 
 def quadruped_from_folder(source: str | os.PathLike, *, seconds: float, fps: float = 30.0, seed: int = 0,
-                          length_m: float = 1.4, n_points: int = 30, head="left", source_fps: float | None = None):
+                          length_m: float = 1.4, n_points: int = 30, head="left", source_fps: float | None = None,
+                          gait_from: str | os.PathLike | None = None):
     """A quadruped's prototype walk (paper section 2.3.2) learned from a folder.
 
     Parameters
@@ -107,6 +108,9 @@ def quadruped_from_folder(source: str | os.PathLike, *, seconds: float, fps: flo
         The head's end in the chosen mask.
     source_fps : float, keyword-only
         The clip's frame rate for the gait (default DAVIS's 24).
+    gait_from : path-like, keyword-only
+        Another clip's folder (``frames/``, ``masks/``, ``badja_joints.json``) to measure the
+        gait on, for a body from a single picture (``synth --gait``); None: ``source``'s own.
 
     Returns
     -------
@@ -121,17 +125,20 @@ def quadruped_from_folder(source: str | os.PathLike, *, seconds: float, fps: flo
     src = Path(source)
     path, mask = body_mask(src)
     art, tidy = tidy_quadruped(articulate(mask, n_points=n_points, head=head, axis="auto", name=str(path)))
-    joints = src / BADJA_FILE
-    if src.is_dir() and joints.is_file() and (src / "frames").is_dir():
+    clip = src if gait_from is None else Path(gait_from)
+    joints = clip / BADJA_FILE
+    if clip.is_dir() and joints.is_file() and (clip / "frames").is_dir():
         try:
-            gait = gait_from_badja(joints, src / "frames", _masks_folder(src), fps=source_fps or DAVIS_FPS)
+            gait = gait_from_badja(joints, clip / "frames", _masks_folder(clip), fps=source_fps or DAVIS_FPS)
         except (json.JSONDecodeError, KeyError, ValueError) as exc:
             raise InputFileError(f"{joints}: cannot read the joints ({exc})") from None
-        gait_from = str(joints)
+        measured = str(joints)
+    elif gait_from is not None:
+        raise InputFileError(f"--gait: {clip}: expected a clip folder with frames/, masks/ and {BADJA_FILE}")
     else:
-        gait, gait_from = default_gait(), "default_gait (no badja_joints.json beside frames/)"
+        gait, measured = default_gait(), "default_gait (no badja_joints.json beside frames/)"
     scale = float(length_m) / art.axis.length
     motion = quadruped_motion(art, gait, seconds=seconds, fps=fps, seed=seed, scale=scale, name="quadruped")
-    motion.info.update(kind="quadruped", learned_from=f"{src} (body: {path.name}; gait: {gait_from})",
+    motion.info.update(kind="quadruped", learned_from=f"{src} (body: {path.name}; gait: {measured})",
                        body_length_m=float(length_m), articulation_tidied=tidy)
     return motion

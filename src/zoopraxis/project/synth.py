@@ -58,7 +58,7 @@ def _suffix(path: Path) -> str:
 
 def learn_motion(kind: str, source: str | os.PathLike, *, seconds: float, fps: float = 30.0, seed: int = 0,
                  length_m: float | None = None, n_points: int = 30, head="left", source_fps: float | None = None,
-                 limit: int | None = None, n_states: int = 1000):
+                 limit: int | None = None, n_states: int = 1000, gait_from: str | os.PathLike | None = None):
     """Learn the motion of ``kind`` from ``source`` and synthesise ``seconds`` of it.
 
     Parameters
@@ -89,6 +89,9 @@ def learn_motion(kind: str, source: str | os.PathLike, *, seconds: float, fps: f
         Read at most this many frames of the sequence.
     n_states : int, keyword-only
         Random states in the roadmap (snakes, the lizard's body).
+    gait_from : path-like, keyword-only
+        A quadruped's gait measured on another clip (a folder with ``frames/``, ``masks/``
+        and ``badja_joints.json``), for a body from a single picture.
 
     Returns
     -------
@@ -115,7 +118,7 @@ def learn_motion(kind: str, source: str | os.PathLike, *, seconds: float, fps: f
     from zoopraxis.project.quadruped import quadruped_from_folder
 
     return quadruped_from_folder(source, seconds=seconds, fps=fps, seed=seed, length_m=length_m, n_points=n_points,
-                                 head=head, source_fps=source_fps)
+                                 head=head, source_fps=source_fps, gait_from=gait_from)
 
 
 def motion_report(motion, rig) -> dict:
@@ -146,12 +149,13 @@ def motion_report(motion, rig) -> dict:
 
 def synthesise(kind: str, source: str | os.PathLike, out, *, seconds: float, json_out=None, preview=None,
                fps: float = 30.0, seed: int = 0, length_m: float | None = None, n_points: int = 30, head="left",
-               source_fps: float | None = None, limit: int | None = None, n_states: int = 1000) -> Synthesis:
+               source_fps: float | None = None, limit: int | None = None, n_states: int = 1000,
+               gait_from: str | os.PathLike | None = None) -> Synthesis:
     """Learn, synthesise and write: the animated models, the JSON and the preview clip.
 
     Parameters
     ----------
-    kind, source, seconds, fps, seed, length_m, n_points, head, source_fps, limit, n_states
+    kind, source, seconds, fps, seed, length_m, n_points, head, source_fps, limit, n_states, gait_from
         As for :func:`learn_motion`.
     out : path-like or sequence of path-like
         Animated models: ``.glb`` (a skin with a joint per skeleton point) or ``.wrl`` (VRML
@@ -190,7 +194,7 @@ def synthesise(kind: str, source: str | os.PathLike, out, *, seconds: float, jso
         if not p.parent.is_dir():
             raise ConfigError(f"{p}: its folder {p.parent} does not exist")
     motion = learn_motion(kind, source, seconds=seconds, fps=fps, seed=seed, length_m=length_m, n_points=n_points,
-                          head=head, source_fps=source_fps, limit=limit, n_states=n_states)
+                          head=head, source_fps=source_fps, limit=limit, n_states=n_states, gait_from=gait_from)
     rig = make_rig(motion)
     files: dict[Path, bytes] = {}
     for p, s in zip(outs, suffixes):
