@@ -124,7 +124,7 @@ def build_graph(world: World, animal_length: float, config: PlannerConfig | None
     la = _check_length(animal_length)
     cfg = PlannerConfig() if config is None else config
     p = world.points
-    tree = cKDTree(p)
+    tree = cKDTree(p[:, [0, 2]])
     safe, e = safe_set(p, la, c1=cfg.c1, c2=cfg.c2, tree=tree)
     spacing = world.ground_spacing()
     n_ref = float(np.pi * la * la / (spacing * spacing))

@@ -2,13 +2,21 @@
 the graph of safe edges (Eq. 12-14) of Panagiotakis and Tziritas, section 2.4.
 
 A world point P is safe when the mean elevation difference to the world points within
-``c1 * L_a`` of it is below ``c2 * L_a`` (Eq. 11; distances in 3D, P itself counted). S is
-then thinned (a deterministic greedy Poisson-disc sampling: the safest points first, a
-point kept when no kept point lies closer than ``thin * L_a`` on the ground) so that no two
-nodes are closer than that threshold. Two nodes within ``edge_radius * L_a`` of each other
-are joined when the elevation variability along their segment, W of Eq. 13 (the sum over
-the world points within L_a of the segment of their depth under the highest of them, Eq.
-12), is below ``c3 * L_a`` (Eq. 14).
+``c1 * L_a`` of it is below ``c2 * L_a`` (Eq. 11, P itself counted). S is then thinned (a
+deterministic greedy Poisson-disc sampling: the safest points first, a point kept when no
+kept point lies closer than ``thin * L_a``) so that no two nodes are closer than that
+threshold. Two nodes within ``edge_radius * L_a`` of each other are joined when the
+elevation variability along their segment, W of Eq. 13 (the sum over the world points
+within L_a of the segment of their depth under the highest of them, Eq. 12), is below
+``c3 * L_a`` (Eq. 14).
+
+Distances are measured on the ground ``(X, Z)``, not in 3D as Eq. 11's ``|P_i - K_j|_2``
+reads: with 3D distances the top of a wall or a pillar and the bottom of a pit look safe
+(their neighbours within ``c1 * L_a`` are only the points of the top or the bottom itself),
+and the wall is not seen from the ground beside it, while the paper's intent is that "the
+animal should avoid obstacles and holes". On a height field the two differ only where the
+ground is steep. Worlds are height fields here (one height per ground point; a cloud with
+overhangs would mix its levels).
 
 W is a sum, so it grows with the world's point density; the paper gives no value of c3.
 Its default here is ``c3 = C3_PER_POINT * n_ref``, ``n_ref`` the mean number of world points
@@ -119,7 +127,7 @@ def _pairs_within(centres: np.ndarray, tree, radius: float):
 
 def elevation_variability(points: np.ndarray, radius: float, *, tree=None) -> np.ndarray:
     """The left side of Eq. 11 at every point: the mean ``|Y(P) - Y(K)|`` over the points K
-    within ``radius`` of P (3D distance, P itself included).
+    within ``radius`` of P on the ground (P itself included).
 
     Parameters
     ----------
@@ -128,7 +136,7 @@ def elevation_variability(points: np.ndarray, radius: float, *, tree=None) -> np
     radius : float
         ``c1 * L_a``, metres.
     tree : scipy.spatial.cKDTree, keyword-only
-        A tree of ``points`` already built.
+        A tree of the ground points ``points[:, [0, 2]]`` already built.
 
     Returns
     -------
@@ -139,14 +147,15 @@ def elevation_variability(points: np.ndarray, radius: float, *, tree=None) -> np
 
     p = np.asarray(points, np.float64)
     n = len(p)
-    tree = cKDTree(p) if tree is None else tree
+    xz = p[:, [0, 2]]
+    tree = cKDTree(xz) if tree is None else tree
     if n <= 300_000:  # every pair once (fast; memory ~ n * neighbours * 8 bytes)
         pairs = tree.query_pairs(radius, output_type="ndarray")
         diff = np.abs(p[pairs[:, 0], 1] - p[pairs[:, 1], 1])
         total = np.bincount(pairs[:, 0], weights=diff, minlength=n) + np.bincount(pairs[:, 1], weights=diff, minlength=n)
         count = np.bincount(pairs[:, 0], minlength=n) + np.bincount(pairs[:, 1], minlength=n) + 1  # P itself
         return total / count
-    own, idx = _pairs_within(p, tree, radius)
+    own, idx = _pairs_within(xz, tree, radius)
     diff = np.abs(p[own, 1] - p[idx, 1])
     return np.bincount(own, weights=diff, minlength=n) / np.bincount(own, minlength=n)
 
@@ -163,6 +172,7 @@ def safe_set(points: np.ndarray, animal_length: float, *, c1: float = 1.5, c2: f
     c1, c2 : float, keyword-only
         Eq. 11's constants (c1 in (1, 2), c2 in (0, 0.5)).
     tree : scipy.spatial.cKDTree, keyword-only
+        A tree of ``points[:, [0, 2]]``.
 
     Returns
     -------
@@ -231,12 +241,12 @@ def thin_points(xz: np.ndarray, radius: float, *, order: np.ndarray | None = Non
 
 
 def segment_distances(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """D(p, ab): the distance of each point to its segment (row by row, 3D).
+    """D(p, ab): the distance of each point to its segment (row by row).
 
     Parameters
     ----------
-    p, a, b : (N, 3) array_like
-        Points and the segments' ends, metres.
+    p, a, b : (N, D) array_like
+        Points and the segments' ends, metres (ground ``(X, Z)`` or 3D).
 
     Returns
     -------
@@ -252,7 +262,7 @@ def segment_distances(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray
 
 def edge_variability(points: np.ndarray, i: np.ndarray, j: np.ndarray, animal_length: float, *, tree=None):
     """Eq. 12-13 for segments between world points: Y_m, the highest world point within
-    L_a of the segment, and W, the sum of ``Y_m - Y`` over those points.
+    L_a of the segment on the ground, and W, the sum of ``Y_m - Y`` over those points.
 
     Parameters
     ----------
@@ -263,6 +273,7 @@ def edge_variability(points: np.ndarray, i: np.ndarray, j: np.ndarray, animal_le
     animal_length : float
         L_a, metres.
     tree : scipy.spatial.cKDTree, keyword-only
+        A tree of ``points[:, [0, 2]]``.
 
     Returns
     -------
@@ -277,18 +288,19 @@ def edge_variability(points: np.ndarray, i: np.ndarray, j: np.ndarray, animal_le
 
     la = _check_length(animal_length)
     p = np.asarray(points, np.float64)
-    tree = cKDTree(p) if tree is None else tree
+    xz = p[:, [0, 2]]
+    tree = cKDTree(xz) if tree is None else tree
     i, j = np.asarray(i, np.int64), np.asarray(j, np.int64)
     n_e = len(i)
     w, ym, cnt = np.zeros(n_e), np.full(n_e, -np.inf), np.zeros(n_e, np.int64)
     step = CHUNK // 4
     for start in range(0, n_e, step):
         ii, jj = i[start:start + step], j[start:start + step]
-        a, b = p[ii], p[jj]
+        a, b = xz[ii], xz[jj]
         mid = 0.5 * (a + b)
         reach = 0.5 * float(np.linalg.norm(b - a, axis=1).max(initial=0.0)) + la
         own, idx = _pairs_within(mid, tree, reach)
-        near = segment_distances(p[idx], a[own], b[own]) < la
+        near = segment_distances(xz[idx], a[own], b[own]) < la
         own, y = own[near], p[idx[near], 1]
         k = len(ii)
         top = np.full(k, -np.inf)

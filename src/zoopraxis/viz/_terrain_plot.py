@@ -68,7 +68,7 @@ def plan_png(world, plan=None, *, graph=None, paths=(), size: tuple[float, float
         ax.invert_yaxis()
     if graph is not None:
         n = world.points[graph.nodes]
-        ax.scatter(n[:, 0], n[:, 2], s=1.5, color="k", alpha=0.35, linewidths=0)
+        ax.scatter(n[:, 0], n[:, 2], s=2.5, color="k", alpha=0.5, linewidths=0)
     if plan is not None:
         pts = plan.points
         ax.plot(pts[:, 0], pts[:, 2], "-", color="white", lw=2.2, alpha=0.9)
