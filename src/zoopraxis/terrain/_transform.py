@@ -3,8 +3,9 @@ Tziritas, section 2.5, Eq. 15-19).
 
 The path: one cubic Hermite segment between consecutive path points (Eq. 16: ``c(0) = A``,
 ``c(1) = B`` and the path's direction at both ends), the direction at a point the mean of the
-unit chords on either side of it, the tangent's length the segment's chord (so a segment
-neither overshoots nor loops; the path is C1 in direction, G1). Arc length (Eq. 17) is
+unit chords on either side of it (at the ends, the next direction mirrored in the end chord,
+as a circle through three points has it), the tangent's length the segment's chord (so a
+segment neither overshoots nor loops; the path is continuous in direction, G1). Arc length (Eq. 17) is
 computed numerically: dense samples of each segment, the cumulative chord length, and its
 inverse by linear interpolation.
 
@@ -154,6 +155,9 @@ def smooth_path(points, *, samples: int = SAMPLES) -> SmoothPath:
     mid = unit[:-1] + unit[1:]
     norm = np.linalg.norm(mid, axis=1, keepdims=True)
     tan[1:-1] = np.where(norm > 1e-9, mid / np.maximum(norm, 1e-12), unit[1:])  # a U-turn: the outgoing chord
+    if len(xz) > 2:  # the ends: the next direction mirrored in the end chord (a circle's tangent on an arc)
+        tan[0] = 2 * (tan[1] @ unit[0]) * unit[0] - tan[1]
+        tan[-1] = 2 * (tan[-2] @ unit[-1]) * unit[-1] - tan[-2]
     m = len(xz) - 1
     param = (np.arange(m)[:, None] + np.linspace(0.0, 1.0, int(samples) + 1)[None, :-1]).ravel()
     param = np.r_[param, float(m)]
