@@ -1,0 +1,96 @@
+"""Commands of the 3D world (Panagiotakis and Tziritas, sections 2.4-2.5): plan."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from zoopraxis.cli._app import _about, _write_report, app
+
+WORLD_HELP = ("The world: jacksboro (matplotlib's Jacksboro fault DEM), topobathy (its Salish Sea grid), an .npz "
+              "DEM, or a point cloud (.npy, .csv, .xyz: X, Y, Z per row, metres, +Y up).")
+
+
+def _floats(text: str, option: str, n: int | None = None) -> list[float]:
+    from zoopraxis.errors import ConfigError
+
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if not values or (n is not None and len(values) != n):
+        raise ConfigError(f"{option}: expected {n or 'some'} comma-separated numbers, got {text!r}")
+    return values
+
+
+def parse_waypoints(text: str) -> list[list[float]]:
+    """``--waypoints``: ``X,Z;X,Z;...`` (ground metres), two at least."""
+    from zoopraxis.errors import ConfigError
+
+    points = [_floats(p.strip(), "--waypoints", 2) for p in text.split(";") if p.strip()]
+    if len(points) < 2:
+        raise ConfigError(f"--waypoints: expected at least two X,Z points separated by ';', got {text!r}")
+    return points
+
+
+@app.command("plan")
+def plan_cmd(
+    world: str = typer.Argument(..., help=WORLD_HELP),
+    waypoints: str = typer.Option(..., "--waypoints", help="U_1..U_l on the ground: X,Z;X,Z;... (world metres; "
+                                  "for a DEM X east and Z south of its north-west corner)."),
+    animal_length: float = typer.Option(..., "--animal-length", help="L_a, the animal's length in metres."),
+    json_out: Path = typer.Option(..., "--json", help="Where to write the path points, length and safety weights."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Also draw the plan over the shaded relief (PNG)."),
+    scale: Optional[float] = typer.Option(None, "--scale", help="DEM: world metres per real metre, all three axes "
+                                          "(default: jacksboro 1:250, topobathy 1:8000)."),
+    crop: Optional[str] = typer.Option(None, "--crop", help="DEM: rows and columns of the file kept, "
+                                       "ROW0,ROW1,COL0,COL1 (row 0 north)."),
+    spacing: Optional[float] = typer.Option(None, "--spacing", help="DEM: resample to square cells of this many world "
+                                            "metres (bicubic)."),
+    c1: float = typer.Option(1.5, "--c1", help="Eq. 11: neighbourhood radius in L_a, in (1, 2)."),
+    c2: float = typer.Option(0.25, "--c2", help="Eq. 11: bound on the mean elevation difference in L_a, in (0, 0.5)."),
+    c3: Optional[float] = typer.Option(None, "--c3", help="Eq. 14: bound on an edge's W in L_a (default from the "
+                                       "world's point density)."),
+    thin: float = typer.Option(0.5, "--thin", help="No two nodes closer than this, in L_a."),
+) -> None:
+    """A safe path through waypoints over a 3D world (paper: animal models and motion synthesis in 3D, 2.4).
+
+    Writes {"points": [[X, Y, Z], ...], "length_m", "safety_weights", "waypoint_nodes", "graph", "world"}
+    in world metres, +Y up.
+
+    Example: zoopraxis plan jacksboro --waypoints "10,10;60,75;110,40" --animal-length 1 --json plan.json --plot plan.png
+    """
+    _about(Path(world))
+    from zoopraxis.errors import ConfigError
+    from zoopraxis.terrain import PlannerConfig, build_graph, load_world, plan_path, smooth_path
+
+    points = parse_waypoints(waypoints)
+    config = PlannerConfig(c1=c1, c2=c2, c3=c3, thin=thin)
+    box = None if crop is None else [int(v) for v in _floats(crop, "--crop", 4)]
+    w = load_world(world, scale=scale, crop=box, spacing=spacing)
+    graph = build_graph(w, animal_length, config)
+    try:
+        made = plan_path(graph, points)
+    except ConfigError as exc:
+        raise ConfigError(f"--waypoints: {exc}") from None
+    report = made.to_json()
+    report["world"] = dict(w.info, name=w.name, points=w.n_points)
+    path = smooth_path(made.points)
+    report["smooth_path_length_m"] = round(path.length, 6)
+    _write_report(json_out, report)
+    typer.echo(f"planned: {len(made.points)} nodes, {made.length:.2f} m ({made.ground_length:.2f} m on the ground), "
+               f"safety weight {float(made.weights.sum()):.3g}; {graph.safe.sum()} of {w.n_points} points safe, "
+               f"{len(graph.nodes)} nodes, {len(graph.edges)} edges")
+    typer.echo(f"wrote: {json_out}")
+    if plot is not None:
+        import numpy as np
+
+        from zoopraxis.io import atomic_write_bytes
+        from zoopraxis.viz import plan_png
+
+        xz, _, _ = path.at(np.linspace(0.0, path.length, 2000))
+        atomic_write_bytes(plot, plan_png(w, made, graph=graph, paths=[xz],
+                                          title=f"{w.name}: {made.length:.1f} m for an animal of {animal_length:g} m"))
+        typer.echo(f"wrote: {plot}")
