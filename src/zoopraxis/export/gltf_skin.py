@@ -22,6 +22,73 @@ import numpy as np
 from zoopraxis.export.gltf import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GENERATOR, TRIANGLES, BufferBuilder, part_material
 
 
+def add_skinned(g, buf, doc: dict, rig, *, info: dict | None = None) -> list[int]:
+    """Append a rig's armature, joints, part meshes, skin, materials and animation channels
+    to the lists of a glTF document being built.
+
+    Parameters
+    ----------
+    g : module
+        :mod:`pygltflib`.
+    buf : BufferBuilder
+        The document's buffer.
+    doc : dict
+        Lists ``nodes``, ``meshes``, ``skins``, ``materials``, ``samplers``, ``channels``
+        (appended to; indices are offset by what they already hold).
+    rig : Rig
+    info : dict, optional
+        JSON-ready facts written as the armature node's ``extras``.
+
+    Returns
+    -------
+    list of int
+        The scene's root nodes of this rig (the armature and the part meshes).
+    """
+    mesh = rig.mesh
+    n_joints = len(rig.joint_names)
+    mesh0, mat0, skin0 = len(doc["meshes"]), len(doc["materials"]), len(doc["skins"])
+    for i, part in enumerate(mesh.parts):
+        vi = np.flatnonzero(mesh.vertex_part == i)
+        v, n, f = mesh.part_arrays(i)
+        joints = np.zeros((len(vi), 4), np.int64)
+        joints[:, 0] = rig.vertex_joint[vi]
+        weights = np.zeros((len(vi), 4))
+        weights[:, 0] = 1.0
+        attrs = g.Attributes(POSITION=buf.floats(v, "VEC3", bounds=True, target=ARRAY_BUFFER),
+                             NORMAL=buf.floats(n, "VEC3", target=ARRAY_BUFFER),
+                             JOINTS_0=buf.integers(joints, "VEC4", n_joints, target=ARRAY_BUFFER),
+                             WEIGHTS_0=buf.floats(weights, "VEC4", target=ARRAY_BUFFER))
+        idx = buf.integers(f, "SCALAR", len(v), target=ELEMENT_ARRAY_BUFFER)
+        doc["meshes"].append(g.Mesh(name=part, primitives=[g.Primitive(attributes=attrs, indices=idx,
+                                                                        material=mat0 + i, mode=TRIANGLES)]))
+    nodes = doc["nodes"]
+    arm = len(nodes)
+    first = arm + 1  # the joints follow the armature
+    nodes.append(g.Node(name=mesh.name, children=list(range(first, first + n_joints)),
+                        extras=dict(info or {}, metres_per_pixel=float(mesh.scale), parts=list(mesh.parts))))
+    for j, name in enumerate(rig.joint_names):
+        nodes.append(g.Node(name=name, translation=[float(x) for x in rig.positions[0, j]],
+                            rotation=[float(x) for x in rig.rotations[0, j]]))
+    part_nodes = []
+    for i, part in enumerate(mesh.parts):
+        part_nodes.append(len(nodes))
+        nodes.append(g.Node(name=part, mesh=mesh0 + i, skin=skin0))
+    # glTF matrices are column-major: the transpose, row by row
+    ibm = buf.floats(np.linalg.inv(rig.bind).transpose(0, 2, 1), "MAT4")
+    doc["skins"].append(g.Skin(name=mesh.name, inverseBindMatrices=ibm, joints=list(range(first, first + n_joints)),
+                               skeleton=arm))
+    times = buf.floats(np.arange(rig.n_frames) / rig.fps, "SCALAR", bounds=True)
+    samplers, channels = doc["samplers"], doc["channels"]
+    for j in range(n_joints):
+        for path, values, kind in (("translation", rig.positions[:, j], "VEC3"),
+                                   ("rotation", rig.rotations[:, j], "VEC4")):
+            samplers.append(g.AnimationSampler(input=times, output=buf.floats(values, kind), interpolation="LINEAR"))
+            channels.append(g.AnimationChannel(sampler=len(samplers) - 1,
+                                               target=g.AnimationChannelTarget(node=first + j, path=path)))
+    doc["materials"].extend(part_material(g, part, i) for i, part in enumerate(mesh.parts))
+    return [arm, *part_nodes]
+
+
 def build_skinned(rig, *, info: dict | None = None):
     """The :class:`pygltflib.GLTF2` document of a :class:`~zoopraxis.motion.Rig`, binary blob
     set.
@@ -39,60 +106,26 @@ def build_skinned(rig, *, info: dict | None = None):
     """
     import pygltflib as g
 
-    mesh = rig.mesh
     buf = BufferBuilder(g)
-    n_joints = len(rig.joint_names)
-    meshes, part_nodes = [], []
-    for i, part in enumerate(mesh.parts):
-        vi = np.flatnonzero(mesh.vertex_part == i)
-        v, n, f = mesh.part_arrays(i)
-        joints = np.zeros((len(vi), 4), np.int64)
-        joints[:, 0] = rig.vertex_joint[vi]
-        weights = np.zeros((len(vi), 4))
-        weights[:, 0] = 1.0
-        attrs = g.Attributes(POSITION=buf.floats(v, "VEC3", bounds=True, target=ARRAY_BUFFER),
-                             NORMAL=buf.floats(n, "VEC3", target=ARRAY_BUFFER),
-                             JOINTS_0=buf.integers(joints, "VEC4", n_joints, target=ARRAY_BUFFER),
-                             WEIGHTS_0=buf.floats(weights, "VEC4", target=ARRAY_BUFFER))
-        idx = buf.integers(f, "SCALAR", len(v), target=ELEMENT_ARRAY_BUFFER)
-        meshes.append(g.Mesh(name=part, primitives=[g.Primitive(attributes=attrs, indices=idx, material=i,
-                                                                 mode=TRIANGLES)]))
-    first = 1  # node 0 is the armature
-    nodes = [g.Node(name=mesh.name, children=list(range(first, first + n_joints)),
-                    extras=dict(info or {}, metres_per_pixel=float(mesh.scale), parts=list(mesh.parts)))]
-    for j, name in enumerate(rig.joint_names):
-        nodes.append(g.Node(name=name, translation=[float(x) for x in rig.positions[0, j]],
-                            rotation=[float(x) for x in rig.rotations[0, j]]))
-    for i, part in enumerate(mesh.parts):
-        part_nodes.append(len(nodes))
-        nodes.append(g.Node(name=part, mesh=i, skin=0))
-    # glTF matrices are column-major: the transpose, row by row
-    ibm = buf.floats(np.linalg.inv(rig.bind).transpose(0, 2, 1), "MAT4")
-    skin = g.Skin(name=mesh.name, inverseBindMatrices=ibm, joints=list(range(first, first + n_joints)), skeleton=0)
-    times = buf.floats(np.arange(rig.n_frames) / rig.fps, "SCALAR", bounds=True)
-    samplers, channels = [], []
-    for j in range(n_joints):
-        for path, values, kind in (("translation", rig.positions[:, j], "VEC3"),
-                                   ("rotation", rig.rotations[:, j], "VEC4")):
-            samplers.append(g.AnimationSampler(input=times, output=buf.floats(values, kind), interpolation="LINEAR"))
-            channels.append(g.AnimationChannel(sampler=len(samplers) - 1,
-                                               target=g.AnimationChannelTarget(node=first + j, path=path)))
+    doc = {"nodes": [], "meshes": [], "skins": [], "materials": [], "samplers": [], "channels": []}
+    roots = add_skinned(g, buf, doc, rig, info=info)
     blob = buf.finish()
-    doc = g.GLTF2(
+    name = rig.mesh.name
+    out = g.GLTF2(
         asset=g.Asset(version="2.0", generator=GENERATOR),
         scene=0,
-        scenes=[g.Scene(name=mesh.name, nodes=[0, *part_nodes])],
-        nodes=nodes,
-        meshes=meshes,
-        skins=[skin],
-        animations=[g.Animation(name=mesh.name, samplers=samplers, channels=channels)],
-        materials=[part_material(g, part, i) for i, part in enumerate(mesh.parts)],
+        scenes=[g.Scene(name=name, nodes=roots)],
+        nodes=doc["nodes"],
+        meshes=doc["meshes"],
+        skins=doc["skins"],
+        animations=[g.Animation(name=name, samplers=doc["samplers"], channels=doc["channels"])],
+        materials=doc["materials"],
         accessors=buf.accessors,
         bufferViews=buf.views,
         buffers=[g.Buffer(byteLength=len(blob))],
     )
-    doc.set_binary_blob(blob)
-    return doc
+    out.set_binary_blob(blob)
+    return out
 
 
 def encode_skinned_glb(rig, *, info: dict | None = None) -> bytes:
