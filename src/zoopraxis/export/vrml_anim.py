@@ -22,13 +22,15 @@ from zoopraxis.export.vrml import Node, Route, Scene, appearance, format_scene, 
 CREASE_ANGLE = 1.2
 
 
-def animated_scene(rig) -> Scene:
+def animated_scene(rig, *, prefix: str = "") -> Scene:
     """The VRML scene of a :class:`~zoopraxis.motion.Rig`.
 
     Parameters
     ----------
     rig : Rig
         The skinned body and its joints per frame.
+    prefix : str, keyword-only
+        Put before every DEF name (the clock's too), so several animals share one file.
 
     Returns
     -------
@@ -43,17 +45,19 @@ def animated_scene(rig) -> Scene:
     for i, part in enumerate(mesh.parts):
         vi = np.flatnonzero(mesh.vertex_part == i)
         _, _, f = mesh.part_arrays(i)
-        coord = f"{vrml_name(part)}_coord"
-        move = f"{vrml_name(part)}_move"
+        coord = f"{prefix}{vrml_name(part)}_coord"
+        move = f"{prefix}{vrml_name(part)}_move"
         shapes.append(Node.of("Shape", appearance=appearance(i), geometry=Node.of(
             "IndexedFaceSet", solid=True, ccw=True, convex=True, creaseAngle=CREASE_ANGLE,
             coord=Node.of("Coordinate", name=coord, point=frames[0, vi]),
             coordIndex=np.c_[f, np.full(len(f), -1)].ravel().astype(np.int64))))
         movers.append(Node.of("CoordinateInterpolator", name=move, key=keys,
                               keyValue=frames[:, vi].reshape(-1, 3)))
-        routes += [Route("clock", "fraction_changed", move, "set_fraction"), Route(move, "value_changed", coord, "set_point")]
-    clock = Node.of("TimeSensor", name="clock", cycleInterval=max(t - 1, 1) / rig.fps, loop=True)
+        routes += [Route(f"{prefix}clock", "fraction_changed", move, "set_fraction"),
+                   Route(move, "value_changed", coord, "set_point")]
+    clock = Node.of("TimeSensor", name=f"{prefix}clock", cycleInterval=max(t - 1, 1) / rig.fps, loop=True)
     top = mesh.name if vrml_name(mesh.name) not in {vrml_name(p) for p in mesh.parts} else mesh.name + "_model"
+    top = prefix + top if prefix and not top.startswith(prefix) else top
     return Scene((Node.of("Transform", name=top, children=shapes), clock, *movers), tuple(routes))
 
 

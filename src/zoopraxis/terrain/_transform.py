@@ -353,7 +353,7 @@ def _curvature_report(path: SmoothPath, body: float, assumed: bool, step: float)
 
 
 def follow_path(rig: Rig, path, world=None, *, ground_radius: float | None = None, u0: float | None = None,
-                body_bend: float | None = None) -> PathMotion:
+                body_bend: float | None = None, rest: str = "plane") -> PathMotion:
     """Carry a prototype rig's motion along a path and onto the world's local ground.
 
     Parameters
@@ -375,11 +375,19 @@ def follow_path(rig: Rig, path, world=None, *, ground_radius: float | None = Non
         The body's largest curvature (1/m) for the realism check; None:
         :func:`body_curvature`, or ``2 / length`` (a turning circle of half the body's
         length, assumed) where the body never bends on the ground.
+    rest : {"plane", "terrain"}, keyword-only
+        ``"plane"`` (the paper): the lowest points on the local ground plane. ``"terrain"``:
+        then lifted straight up in frames where some of them would be under the terrain
+        (the plane of a convex patch, a ridge, runs under it), until the deepest touches it.
 
     Returns
     -------
     PathMotion
     """
+    if rest not in ("plane", "terrain"):
+        raise ConfigError(f"rest: expected plane or terrain, got {rest!r}")
+    if rest == "terrain" and world is None:
+        raise ConfigError("rest: 'terrain' needs a world")
     if not isinstance(path, SmoothPath):
         path = smooth_path(path)
     length = float(np.ptp(rig.mesh.vertices[:, 0]))
@@ -420,17 +428,26 @@ def follow_path(rig: Rig, path, world=None, *, ground_radius: float | None = Non
     # where none is), followed through the move
     to_plane = np.empty(t_n)
     to_terrain = np.empty(t_n)
+    lifted = np.zeros(t_n)
     for t0 in range(0, t_n, 100):
         frames = np.arange(t0, min(t0 + 100, t_n))
         proto, v = skin_frames(rig, frames), skin_frames(moved, frames)
         d = np.einsum("tvi,ti->tv", v - foot[frames, None, :], normal[frames])
-        to_plane[frames] = d.min(axis=1)
         low = proto[..., 1] < np.maximum(LOW, proto[..., 1].min(axis=1, keepdims=True) + LOW)
         if world is None:
             ground = np.zeros(v.shape[:2])
         else:
             ground = world.height_at(v[..., [0, 2]])
-        to_terrain[frames] = np.where(low, v[..., 1] - ground, 0.0).sum(axis=1) / low.sum(axis=1)
+        above = v[..., 1] - ground
+        if rest == "terrain":
+            lift = np.maximum(0.0, -np.where(low, above, np.inf).min(axis=1))
+            positions[frames, :, 1] += lift[:, None]
+            above = above + lift[:, None]
+            d = d + (lift * normal[frames, 1])[:, None]
+            lifted[frames] = lift
+        to_plane[frames] = d.min(axis=1)
+        to_terrain[frames] = np.where(low, above, 0.0).sum(axis=1) / low.sum(axis=1)
+    new_c[:, 1] += lifted
     assumed = False
     if body_bend is None:
         body_bend = body_curvature(rig)
@@ -443,6 +460,7 @@ def follow_path(rig: Rig, path, world=None, *, ground_radius: float | None = Non
     beyond = float(max(s.max() - path.length, 0.0))
     info = {"u0_m": round(u0, 6), "ground_radius_m": round(radius, 6), "path_length_m": round(path.length, 6),
             "beyond_path_end_m": round(beyond, 6), "travel_m": round(float(s.max() - s.min()), 6),
+            "rest": rest, "mean_lift_m": float(lifted.mean()), "frames_lifted": int((lifted > 0).sum()),
             "mean_abs_lowest_to_plane_m": float(np.mean(np.abs(to_plane))),
             "mean_lowest_to_terrain_m": float(np.mean(to_terrain)),
             "mean_abs_lowest_to_terrain_m": float(np.mean(np.abs(to_terrain)))}

@@ -22,8 +22,8 @@ def plan_png(world, plan=None, *, graph=None, paths=(), size: tuple[float, float
     ----------
     world : World
         With a grid (a DEM) for the relief; a point cloud is drawn as points coloured by height.
-    plan : Plan, optional
-        Its path (white line), nodes and waypoints (numbered red discs).
+    plan : Plan or sequence of Plan, optional
+        Each one's path (white line), nodes and waypoints (numbered red discs).
     graph : SafeGraph, keyword-only
         Also shades the unsafe ground (Eq. 11) and dots the graph's nodes.
     paths : sequence of (D, 2) array_like, keyword-only
@@ -69,15 +69,16 @@ def plan_png(world, plan=None, *, graph=None, paths=(), size: tuple[float, float
     if graph is not None:
         n = world.points[graph.nodes]
         ax.scatter(n[:, 0], n[:, 2], s=2.5, color="k", alpha=0.5, linewidths=0)
-    if plan is not None:
-        pts = plan.points
+    plans = [] if plan is None else [plan] if hasattr(plan, "points") else list(plan)
+    for one in plans:
+        pts = one.points
         ax.plot(pts[:, 0], pts[:, 2], "-", color="white", lw=2.2, alpha=0.9)
         ax.plot(pts[:, 0], pts[:, 2], ".", color="k", ms=3)
     for xz in paths:
         xz = np.asarray(xz)
         ax.plot(xz[:, 0], xz[:, 1], "-", color="#1f5fd0", lw=1.4)
-    if plan is not None:
-        for k, (x, z) in enumerate(plan.waypoints):
+    for one in plans:
+        for k, (x, z) in enumerate(one.waypoints):
             ax.plot([x], [z], "o", color="#d62728", ms=9, mec="white", mew=1.2)
             ax.annotate(str(k + 1), (x, z), color="white", fontsize=7, ha="center", va="center", weight="bold")
     ax.set_aspect("equal")
