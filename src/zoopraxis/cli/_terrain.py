@@ -94,3 +94,33 @@ def plan_cmd(
         atomic_write_bytes(plot, plan_png(w, made, graph=graph, paths=[xz],
                                           title=f"{w.name}: {made.length:.1f} m for an animal of {animal_length:g} m"))
         typer.echo(f"wrote: {plot}")
+
+
+@app.command("demo3d")
+def demo3d_cmd(
+    out: Path = typer.Option(Path("demo3d-out"), "--out", help="Folder for the results."),
+    seconds: Optional[float] = typer.Option(None, "--seconds", help="Synthesise this long per animal (default: "
+                                            "snake 14 s, quadruped 20 s; cut at each path's end)."),
+) -> None:
+    """A snake and a quadruped on planned paths over the real Jacksboro terrain (paper: 2.3-2.5).
+
+    Writes world.glb, world.wrl, plan.json, plan.png and world.gif; needs only the installed package.
+
+    Example: zoopraxis demo3d --out demo3d-out
+    """
+    _about(out)
+    from zoopraxis.errors import ConfigError
+    from zoopraxis.project.demo3d import run_demo3d
+
+    if seconds is not None and not seconds > 0:
+        raise ConfigError(f"--seconds: expected a duration > 0, got {seconds!r}")
+    made = run_demo3d(out, seconds=seconds)
+    for name, a in made.report["animals"].items():
+        c = a["curvature"]
+        typer.echo(f"{name}: path {a['smooth_path_length_m']:.2f} m, {a['frames']} frames ({a['seconds']:.1f} s); "
+                   f"lowest points {a['mean_lowest_to_terrain_m'] * 100:.1f} cm above the terrain on average; "
+                   f"path curvature up to {c['path_max_curvature_per_m']:.1f}/m against the body's "
+                   f"{c['body_max_curvature_per_m']:.1f}/m ({c['body_curvature']})"
+                   + ("" if c["realistic"] else f", bending more at {len(c['path_bends_more_at'])} place(s)"))
+    for p in made.files:
+        typer.echo(f"wrote: {p}")
