@@ -151,7 +151,8 @@ def run_demo3d(out: str | os.PathLike, *, seconds: float | None = None, gif_fram
         report["animals"][name] = {
             "plan": plan.to_json(), "smooth_path_length_m": round(path.length, 6), "frames": n,
             "seconds": round(n / FPS, 3), "travel_m": moved.info["travel_m"],
-            "rest": "terrain", "frames_lifted": int((moved.lowest_to_plane[:n] > 1e-9).sum()),
+            "rest": "terrain", "frames_lifted": int((moved.lift[:n] > 0).sum()),
+            "mean_lift_m": float(moved.lift[:n].mean()),
             "mean_abs_lowest_to_plane_m": float(np.mean(np.abs(moved.lowest_to_plane[:n]))),
             "mean_lowest_to_terrain_m": float(np.mean(moved.lowest_to_terrain[:n])),
             "mean_abs_lowest_to_terrain_m": float(np.mean(np.abs(moved.lowest_to_terrain[:n]))),

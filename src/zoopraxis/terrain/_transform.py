@@ -308,6 +308,9 @@ class PathMotion:
     curvature : dict
         The realism check: the path's largest curvature, the body's, and where the path
         bends more (arc-length intervals).
+    lift : (T,) float64
+        How far each frame was lifted off its plane to rest on the terrain, metres (0 for
+        ``rest="plane"``).
     info : dict
         JSON-ready: arc-length offset, how far the motion runs beyond the path, the radius.
     """
@@ -319,6 +322,7 @@ class PathMotion:
     lowest_to_plane: np.ndarray
     lowest_to_terrain: np.ndarray
     curvature: dict
+    lift: np.ndarray
     info: dict = field(default_factory=dict)
 
 
@@ -467,4 +471,4 @@ def follow_path(rig: Rig, path, world=None, *, ground_radius: float | None = Non
     if beyond > 0:
         log.info("terrain: the motion runs %.3g m beyond the path's end (straight on along its last tangent)", beyond)
     return PathMotion(rig=moved, path=path, planes=planes, centres=new_c, lowest_to_plane=to_plane,
-                      lowest_to_terrain=to_terrain, curvature=curvature, info=info)
+                      lowest_to_terrain=to_terrain, curvature=curvature, lift=lifted, info=info)
