@@ -45,7 +45,7 @@ def test_plan_errors_are_one_line(tmp_path, capsys):
     assert main([*base, "--waypoints", "1,1"]) == 2
     one_line_error(capsys, "--waypoints", "at least two")
     assert main([*base, "--waypoints", "1,1;2,2", "--c2", "0.7"]) == 2
-    one_line_error(capsys, "c2")
+    one_line_error(capsys, "--c2")
     assert main(["plan", str(tmp_path / "none.npy"), "--waypoints", "1,1;2,2", "--animal-length", "1",
                  "--json", out]) == 2
     one_line_error(capsys, "none.npy")

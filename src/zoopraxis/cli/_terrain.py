@@ -67,9 +67,17 @@ def plan_cmd(
     from zoopraxis.terrain import PlannerConfig, build_graph, load_world, plan_path, smooth_path
 
     points = parse_waypoints(waypoints)
-    config = PlannerConfig(c1=c1, c2=c2, c3=c3, thin=thin)
+    if not animal_length > 0:
+        raise ConfigError(f"--animal-length: expected L_a in metres > 0, got {animal_length!r}")
+    try:
+        config = PlannerConfig(c1=c1, c2=c2, c3=c3, thin=thin)
+    except ConfigError as exc:
+        raise ConfigError(f"--{exc}") from None
     box = None if crop is None else [int(v) for v in _floats(crop, "--crop", 4)]
-    w = load_world(world, scale=scale, crop=box, spacing=spacing)
+    try:
+        w = load_world(world, scale=scale, crop=box, spacing=spacing)
+    except ConfigError as exc:
+        raise ConfigError(f"--{exc}" if str(exc).split(":")[0] in ("crop", "scale", "spacing") else str(exc)) from None
     graph = build_graph(w, animal_length, config)
     try:
         made = plan_path(graph, points)
