@@ -64,19 +64,15 @@ def run() -> dict:
     plan10k = world10k = None
     for key, (r, c) in CROPS.items():
         world = load_dem("jacksboro", scale=SCALE, crop=(0, r, 0, c), spacing=SPACING)
+        t0 = time.perf_counter()
         graph = build_graph(world, ANIMAL_M)
-        way = _waypoints(graph)
-
-        def planning():
-            return plan_path(build_graph(world, ANIMAL_M), way)
-
+        build_s = time.perf_counter() - t0
+        way = _waypoints(graph)  # not timed
+        t0 = time.perf_counter()
+        made = plan_path(graph, way)
+        s = build_s + time.perf_counter() - t0  # one cold run (the 10^6 world: the only one)
         if REPEATS[key]:
-            s = median_seconds(planning, REPEATS[key])
-        else:
-            t0 = time.perf_counter()
-            planning()
-            s = time.perf_counter() - t0
-        made = planning() if key == "1e4" else plan_path(graph, way)
+            s = median_seconds(lambda: plan_path(build_graph(world, ANIMAL_M), way), REPEATS[key])
         if key == "1e4":
             plan10k, world10k = made, world
         rows.append({"points": world.n_points, "safe": int(graph.safe.sum()), "nodes": int(len(graph.nodes)),

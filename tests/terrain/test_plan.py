@@ -54,7 +54,11 @@ def test_path_stays_in_the_safe_set(graph):
     # it goes through the gap: no point of the path on the wall
     on_wall = np.abs(plan.points[:, 0] - 6.0) < 0.5
     assert ((plan.points[on_wall, 2] > 5.0) & (plan.points[on_wall, 2] < 11.0)).all() and on_wall.any()
-    # every world point within L_a / 2 of each edge's line is safe ground (edges keep off the wall)
+    from zoopraxis.terrain import smooth_path
+
+    path = smooth_path(plan.points)
+    xz, _, _ = path.at(np.linspace(0, path.length, 500))
+    assert graph.safe_at(xz).all()  # the smooth path stays on safe ground too
     doc = json.loads(json.dumps(plan.to_json()))
     assert doc["length_m"] == pytest.approx(plan.length) and len(doc["safety_weights"]) == len(plan.weights)
 

@@ -85,20 +85,21 @@ def plan_cmd(
         raise ConfigError(f"--waypoints: {exc}") from None
     report = made.to_json()
     report["world"] = dict(w.info, name=w.name, points=w.n_points)
+    import numpy as np
+
     path = smooth_path(made.points)
+    xz, _, _ = path.at(np.linspace(0.0, path.length, 2000))
     report["smooth_path_length_m"] = round(path.length, 6)
+    report["smooth_path_unsafe_fraction"] = round(float(1.0 - graph.safe_at(xz).mean()), 6)
     _write_report(json_out, report)
     typer.echo(f"planned: {len(made.points)} nodes, {made.length:.2f} m ({made.ground_length:.2f} m on the ground), "
                f"safety weight {float(made.weights.sum()):.3g}; {graph.safe.sum()} of {w.n_points} points safe, "
                f"{len(graph.nodes)} nodes, {len(graph.edges)} edges")
     typer.echo(f"wrote: {json_out}")
     if plot is not None:
-        import numpy as np
-
         from zoopraxis.io import atomic_write_bytes
         from zoopraxis.viz import plan_png
 
-        xz, _, _ = path.at(np.linspace(0.0, path.length, 2000))
         atomic_write_bytes(plot, plan_png(w, made, graph=graph, paths=[xz],
                                           title=f"{w.name}: {made.length:.1f} m for an animal of {animal_length:g} m"))
         typer.echo(f"wrote: {plot}")

@@ -149,7 +149,8 @@ def run_demo3d(out: str | os.PathLike, *, seconds: float | None = None, gif_fram
         xz, _, _ = path.at(np.linspace(0.0, path.length, 1500))
         paths.append(xz)
         report["animals"][name] = {
-            "plan": plan.to_json(), "smooth_path_length_m": round(path.length, 6), "frames": n,
+            "plan": plan.to_json(), "smooth_path_length_m": round(path.length, 6),
+            "smooth_path_unsafe_fraction": round(float(1.0 - graph.safe_at(xz).mean()), 6), "frames": n,
             "seconds": round(n / FPS, 3), "travel_m": moved.info["travel_m"],
             "rest": "terrain", "frames_lifted": int((moved.lift[:n] > 0).sum()),
             "mean_lift_m": float(moved.lift[:n].mean()),

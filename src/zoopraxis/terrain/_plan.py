@@ -97,6 +97,24 @@ class SafeGraph:
             object.__setattr__(self, "_matrix", mat)
         return self._matrix
 
+    def safe_at(self, xz) -> np.ndarray:
+        """Whether ground points are on safe ground: their nearest world point is in S.
+
+        Parameters
+        ----------
+        xz : (..., 2) array_like
+            Ground points ``(X, Z)``, world metres.
+
+        Returns
+        -------
+        (...,) bool
+        """
+        from scipy.spatial import cKDTree
+
+        xz = np.asarray(xz, np.float64)
+        _, i = cKDTree(self.world.points[:, [0, 2]]).query(xz.reshape(-1, 2))
+        return self.safe[i].reshape(xz.shape[:-1])
+
     def summary(self) -> dict:
         """Counts and constants, JSON-ready."""
         return {"world_points": self.world.n_points, "safe_points": int(self.safe.sum()), "nodes": int(len(self.nodes)),
