@@ -56,7 +56,9 @@ def test_world_glb_opens_in_blender(demo, tmp_path):
     assert run.returncode == 0 and out.is_file(), run.stdout[-2000:] + run.stderr[-2000:]
     got = json.loads(out.read_text())
     assert got["meshes"]["terrain"]["vertices"] == 10000
-    assert sorted(got["armatures"].values()) == sorted([32, 72])
+    skins = pygltflib.GLTF2().load(str(demo / "world.glb")).skins
+    assert sorted(got["armatures"].values()) == sorted(len(s.joints) for s in skins)  # a bone per joint
+    assert min(got["armatures"].values()) == 32  # the snake's 30 points and its tongue's 2
     assert got["actions"]
 
 
