@@ -95,6 +95,30 @@ class BufferBuilder:
         self.blob.extend(b"\0" * _pad4(len(self.blob)))
         return bytes(self.blob)
 
+    def document(self, *, name: str, roots: list, nodes: list, meshes: list, materials: list, skins=None,
+                 animation: tuple | None = None):
+        """The :class:`pygltflib.GLTF2` of one scene (``name``, its ``roots``) over this buffer,
+        its binary blob set; ``animation``: ``(samplers, channels)`` of one animation named
+        ``name``, or None."""
+        g = self.g
+        blob = self.finish()
+        doc = g.GLTF2(
+            asset=g.Asset(version="2.0", generator=GENERATOR),
+            scene=0,
+            scenes=[g.Scene(name=name, nodes=list(roots))],
+            nodes=nodes,
+            meshes=meshes,
+            skins=skins or None,
+            animations=None if animation is None else [g.Animation(name=name, samplers=animation[0],
+                                                                   channels=animation[1])],
+            materials=materials,
+            accessors=self.accessors,
+            bufferViews=self.views,
+            buffers=[g.Buffer(byteLength=len(blob))],
+        )
+        doc.set_binary_blob(blob)
+        return doc
+
 
 def part_material(g, name: str, i: int):
     """The glTF material of part ``i``: the preview's colour (linear), not metallic."""
@@ -130,20 +154,8 @@ def build_gltf(mesh: Mesh):
     roots = [i for i, p in enumerate(mesh.parents) if p is None]
     nodes.append(g.Node(name=mesh.name, children=roots,
                         extras={"metres_per_pixel": float(mesh.scale), "parts": list(mesh.parts)}))
-    blob = buf.finish()
-    doc = g.GLTF2(
-        asset=g.Asset(version="2.0", generator=GENERATOR),
-        scene=0,
-        scenes=[g.Scene(name=mesh.name, nodes=[len(nodes) - 1])],
-        nodes=nodes,
-        meshes=meshes,
-        materials=[part_material(g, part, i) for i, part in enumerate(mesh.parts)],
-        accessors=buf.accessors,
-        bufferViews=buf.views,
-        buffers=[g.Buffer(byteLength=len(blob))],
-    )
-    doc.set_binary_blob(blob)
-    return doc
+    return buf.document(name=mesh.name, roots=[len(nodes) - 1], nodes=nodes, meshes=meshes,
+                        materials=[part_material(g, part, i) for i, part in enumerate(mesh.parts)])
 
 
 def encode_glb(mesh: Mesh) -> bytes:

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from zoopraxis.export.gltf import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GENERATOR, TRIANGLES, BufferBuilder, part_material
+from zoopraxis.export.gltf import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, TRIANGLES, BufferBuilder, part_material
 
 
 def add_skinned(g, buf, doc: dict, rig, *, info: dict | None = None) -> list[int]:
@@ -109,23 +109,8 @@ def build_skinned(rig, *, info: dict | None = None):
     buf = BufferBuilder(g)
     doc = {"nodes": [], "meshes": [], "skins": [], "materials": [], "samplers": [], "channels": []}
     roots = add_skinned(g, buf, doc, rig, info=info)
-    blob = buf.finish()
-    name = rig.mesh.name
-    out = g.GLTF2(
-        asset=g.Asset(version="2.0", generator=GENERATOR),
-        scene=0,
-        scenes=[g.Scene(name=name, nodes=roots)],
-        nodes=doc["nodes"],
-        meshes=doc["meshes"],
-        skins=doc["skins"],
-        animations=[g.Animation(name=name, samplers=doc["samplers"], channels=doc["channels"])],
-        materials=doc["materials"],
-        accessors=buf.accessors,
-        bufferViews=buf.views,
-        buffers=[g.Buffer(byteLength=len(blob))],
-    )
-    out.set_binary_blob(blob)
-    return out
+    return buf.document(name=rig.mesh.name, roots=roots, nodes=doc["nodes"], meshes=doc["meshes"], materials=doc["materials"],
+                        skins=doc["skins"], animation=(doc["samplers"], doc["channels"]))
 
 
 def encode_skinned_glb(rig, *, info: dict | None = None) -> bytes:

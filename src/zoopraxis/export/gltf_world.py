@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from zoopraxis.export.gltf import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GENERATOR, TRIANGLES, BufferBuilder
+from zoopraxis.export.gltf import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, TRIANGLES, BufferBuilder
 from zoopraxis.export.gltf_skin import add_skinned
 
 
@@ -60,22 +60,8 @@ def build_world(terrain, rigs=(), *, infos=None, name: str = "world"):
     infos = list(infos or [{}] * len(rigs))
     for rig, info in zip(rigs, infos):
         roots += add_skinned(g, buf, doc, rig, info=info)
-    blob = buf.finish()
-    out = g.GLTF2(
-        asset=g.Asset(version="2.0", generator=GENERATOR),
-        scene=0,
-        scenes=[g.Scene(name=name, nodes=roots)],
-        nodes=doc["nodes"],
-        meshes=doc["meshes"],
-        skins=doc["skins"] or None,
-        animations=[g.Animation(name=name, samplers=doc["samplers"], channels=doc["channels"])] if rigs else None,
-        materials=doc["materials"],
-        accessors=buf.accessors,
-        bufferViews=buf.views,
-        buffers=[g.Buffer(byteLength=len(blob))],
-    )
-    out.set_binary_blob(blob)
-    return out
+    return buf.document(name=name, roots=roots, nodes=doc["nodes"], meshes=doc["meshes"], materials=doc["materials"],
+                        skins=doc["skins"], animation=(doc["samplers"], doc["channels"]) if rigs else None)
 
 
 def encode_world_glb(terrain, rigs=(), *, infos=None, name: str = "world") -> bytes:
