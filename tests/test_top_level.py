@@ -32,3 +32,13 @@ def test_import_is_light():
 def test_docstring_example_runs():
     result = doctest.testmod(zoopraxis)
     assert result.attempted >= 2 and result.failed == 0
+
+
+def test_python_dash_m_runs_the_command():
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "zoopraxis", "synth", "eel", "--from", "x", "--out", "y.glb"],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and run.stderr.strip() == \
+        "zoopraxis: kind: expected one of snake, water-snake, lizard, quadruped, got 'eel'"
