@@ -195,7 +195,8 @@ def extraction_settings(config: ExtractConfig = ExtractConfig()) -> dict:
 
 
 def extract_project(
-    root: str | os.PathLike | ProjectFolder, *, force: bool = False, propose: ProposalConfig | None = None
+    root: str | os.PathLike | ProjectFolder, *, force: bool = False, propose: ProposalConfig | None = None,
+    only=None,
 ) -> ProjectExtraction:
     """Extract every snapshot of a project that has a box, honouring its strokes.
 
@@ -214,6 +215,9 @@ def extract_project(
         Extract every snapshot with a box, imported masks too.
     propose : ProposalConfig or None, keyword-only
         Propose boxes first, with these settings.
+    only : collection of str, optional, keyword-only
+        Extract only these snapshots (the studio, after one box or stroke changed); the
+        others' masks and recorded keys are left as they are.
 
     Raises
     ------
@@ -233,6 +237,10 @@ def extract_project(
     settings = extraction_settings()
     done, skipped, keys, rejected = {}, [], {}, []
     for s in project.snapshots:
+        if only is not None and s.id not in only:
+            if s.id in cache:
+                keys[s.id] = cache[s.id]
+            continue
         if s.box is None:
             continue
         if not force and up_to_date(cache.get(s.id), folder, s, settings) and folder.has_mask(s.id):

@@ -1,0 +1,522 @@
+"""The studio's web application: the page and its JSON API over one project folder.
+
+Every route is a shell over :mod:`zoopraxis.project` (as the command line is): an edit is
+validated against the project schema (:mod:`zoopraxis.studio.edits`), the project layer
+computes what follows from it (a snapshot's extraction), and only then are the files written,
+each atomically; ``project.json`` goes into the edit history
+(:mod:`zoopraxis.studio.history`) for undo and redo. A refused request writes nothing.
+
+Status codes: 400 a bad path or request, 403 a foreign Host or Origin or a path leaving the
+project, 404 nothing there, 409 busy (a render is running), 413 a body over its limit, 415
+not JSON, 422 a body the schema or the project layer refuses (``{"detail": "<one line>"}``
+naming the key and the reason).
+
+Conventions: boxes, strokes and trajectories are ``(x, y)`` pixels of the snapshot's source
+picture (origin at the centre of the top-left pixel, y down).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+from fastapi import FastAPI, Request
+from fastapi.responses import JSONResponse, Response, StreamingResponse
+from starlette.concurrency import run_in_threadpool
+
+from zoopraxis.errors import ConfigError, ZoopraxisError
+from zoopraxis.io import encode_png, is_snapshot_id
+from zoopraxis.project.folder import ProjectFolder
+from zoopraxis.studio.edits import add_snapshot, edit_motion, edit_settings, edit_snapshot, remove_snapshot
+from zoopraxis.studio.history import History
+from zoopraxis.studio.jobs import Jobs
+from zoopraxis.studio.security import Guard, Refused, own_hosts, project_path
+
+STATIC = Path(__file__).resolve().parent / "static"
+#: Formats the page may ask the render for (the render issue's clips and the PNG frames).
+EXPORTS = ("gif", "mp4", "webp", "apng", "png")
+_TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".webp": "image/webp",
+          ".gif": "image/gif", ".mp4": "video/mp4", ".apng": "image/apng", ".json": "application/json",
+          ".tif": "image/tiff", ".tiff": "image/tiff", ".glb": "model/gltf-binary", ".wrl": "model/vrml",
+          ".js": "text/javascript", ".css": "text/css", ".html": "text/html; charset=utf-8"}
+_EXTRACTING = frozenset({"box", "fg", "bg", "brush"})
+
+
+def _version(path: Path) -> str:
+    try:
+        return str(path.stat().st_mtime_ns)
+    except FileNotFoundError:
+        return "0"
+
+
+class Studio:
+    """The state the routes share: the project folder, its history, the lock, the jobs.
+
+    Parameters
+    ----------
+    root : path-like
+        The project folder (it must hold a ``project.json``).
+    """
+
+    def __init__(self, root):
+        self.root = Path(root).resolve()
+        ProjectFolder(self.root)  # refuse a broken project before serving
+        self.lock = threading.Lock()
+        self.jobs = Jobs(self.lock)
+        self.history = History(self.root)
+
+    def folder(self) -> ProjectFolder:
+        """The project opened now (it may have been changed outside the studio)."""
+        return ProjectFolder(self.root)
+
+    # the state the page shows ------------------------------------------------------------
+    def url(self, relative: str) -> str:
+        return f"/api/files/{relative}?v={_version(self.root / relative)}"
+
+    def state(self) -> dict:
+        """``project.json`` as parsed, each snapshot's files, the outputs there are, the
+        motion path and the history."""
+        from zoopraxis.project.extract import extraction_settings
+        from zoopraxis.project.fingerprints import up_to_date
+
+        folder = self.folder()
+        project = folder.project
+        cache, settings = folder.read_extract_cache(), extraction_settings()
+        snaps = []
+        for s in project.snapshots:
+            has = folder.has_mask(s.id)
+            snaps.append({"id": s.id, "image": s.image, "box": None if s.box is None else list(s.box),
+                          "fg": [[list(p) for p in line] for line in s.fg],
+                          "bg": [[list(p) for p in line] for line in s.bg], "brush": s.brush,
+                          "excluded": s.excluded, "one_animal": s.one_animal, "has_mask": has,
+                          "fresh": bool(has and up_to_date(cache.get(s.id), folder, s, settings)),
+                          "mask": self.url(s.mask) if has else None,
+                          "overlay": f"/api/overlays/{s.id}.png?v={_version(folder.mask_file(s.id))}" if has else None,
+                          "cutout": self.url(f"out/snapshots/{s.id}.png")
+                          if (folder.cutouts_dir / f"{s.id}.png").is_file() else None})
+        images = []
+        for name in project.images:
+            from PIL import Image
+
+            try:
+                with Image.open(folder.image_file(name)) as im:
+                    width, height = im.size
+            except OSError:
+                width = height = None
+            images.append({"name": name, "url": self.url(f"images/{name}"), "width": width, "height": height})
+        out = self.root / "out"
+        files = {name: self.url(f"out/{name}") for name in
+                 ("motion.json", "graph.png", "animation.gif", "animation.mp4", "animation.webp", "animation.apng")
+                 if (out / name).is_file()}
+        try:
+            motion = folder.read_motion()
+        except ZoopraxisError:
+            motion = None
+        return {"name": self.root.name, "project": project.to_json(), "images": images, "snapshots": snaps,
+                "files": files, "frames": self.frames(), "motion": None if motion is None else motion.to_json(),
+                "history": self.history.to_json()}
+
+    def frames(self) -> list[str]:
+        """URLs of the rendered PNG frames (``out/frames/``), in order."""
+        folder = self.root / "out" / "frames"
+        return [self.url(f"out/frames/{p.name}") for p in sorted(folder.glob("frame-*.png"))] if folder.is_dir() else []
+
+    # changes -----------------------------------------------------------------------------
+    def save(self, folder: ProjectFolder, project) -> None:
+        """Save ``project.json`` (atomic, validated) and record it in the history."""
+        self.history.sync()
+        folder.save(project)
+        self.history.record()
+
+    def extract(self, folder: ProjectFolder, project, sid: str) -> dict:
+        """Extract snapshot ``sid`` of the unsaved ``project`` (its masks written first), then
+        save the project; nothing is written when the extraction fails."""
+        from zoopraxis.project.extract import extract_project
+
+        t0 = time.perf_counter()
+        folder.project = project  # extract from the edit; saved only once it succeeded
+        result = extract_project(folder, only={sid}, force=True)
+        seconds = time.perf_counter() - t0
+        self.save(folder, project)
+        r = result.done.get(sid)
+        return {"id": sid, "seconds": round(seconds, 3), "pixels": None if r is None else int(r.mask.sum())}
+
+    def apply(self, project, sid: str | None, changed) -> dict:
+        folder = self.folder()
+        entry = None if sid is None else project.snapshot(sid)
+        if entry is not None and entry.box is not None and "box" in changed:
+            check_inside(entry.box, folder.picture(entry.image).shape, name=f"body.box (snapshot {sid!r})")
+        if entry is not None and entry.box is not None and not entry.excluded and _EXTRACTING & set(changed):
+            extraction = self.extract(folder, project, sid)
+        else:
+            extraction = None
+            self.save(folder, project)
+        return {"extraction": extraction, **self.state()}
+
+    def order(self) -> dict:
+        """Order the project (:func:`zoopraxis.project.order.order_folder`), write
+        ``out/motion.json`` and ``out/graph.png``."""
+        from zoopraxis.io import atomic_write_bytes
+        from zoopraxis.project.order import order_folder, project_document
+        from zoopraxis.viz import render_graph_png
+
+        folder = self.folder()
+        t0 = time.perf_counter()
+        result, masks = order_folder(folder)
+        png = render_graph_png(result, masks)
+        folder.write_motion(project_document(folder, result))
+        atomic_write_bytes(self.root / "out" / "graph.png", png)
+        e = result.energy
+        return {"cycle": result.cycle, "order": list(result.order), "outliers": list(result.outliers),
+                "extremes": list(result.extremes), "converged": bool(result.converged),
+                "energy": {"total": e.total, "local": e.local, "uniformity": e.uniformity,
+                           "distinction": e.distinction},
+                "graph": self.url("out/graph.png"), "seconds": round(time.perf_counter() - t0, 3)}
+
+    def render(self, body, progress) -> dict:
+        """Every stage that is out of date, then the render in the asked formats."""
+        from zoopraxis.project.animate import animate_project
+
+        formats, config = render_request(body)
+        t0 = time.perf_counter()
+        result = animate_project(self.folder(), formats, config=config, progress=progress)
+        return {"ran": list(result.ran), "fresh": list(result.fresh),
+                "files": [self.url(str(Path(p).resolve().relative_to(self.root)))
+                          for p in result.files if Path(p).is_file()],
+                "frames": self.frames(), "seconds": round(time.perf_counter() - t0, 3)}
+
+    def import_mask(self, sid: str, data: bytes) -> dict:
+        """A mask PNG uploaded for snapshot ``sid`` (:func:`zoopraxis.project.import_masks.import_masks`)."""
+        from zoopraxis.project.import_masks import import_masks
+
+        folder = self.folder()
+        entry = folder.snapshot(sid)
+        with tempfile.TemporaryDirectory(prefix="zoopraxis-upload-") as tmp:
+            (Path(tmp) / f"{sid}.png").write_bytes(data)
+            self.history.sync()
+            import_masks(folder, tmp, image=entry.image)
+        if self.root.joinpath("project.json").read_bytes() != self.history._step(self.history.at).read_bytes():
+            self.history.record()
+        return self.state()
+
+
+def check_inside(box, shape, *, name: str = "box") -> None:
+    """Refuse a box that is not wholly inside its picture (the page clamps what it draws).
+
+    Parameters
+    ----------
+    box : (x0, y0, x1, y1)
+        Pixels, ``x`` the column (origin at the centre of the top-left pixel).
+    shape : (int, int)
+        The picture's ``(rows, cols)``.
+    name : str, keyword-only
+        How the error names the box.
+
+    Raises
+    ------
+    ConfigError
+        A corner outside ``[-0.5, cols - 0.5] x [-0.5, rows - 0.5]``.
+    """
+    rows, cols = shape[:2]
+    x0, y0, x1, y1 = box
+    if not (-0.5 <= x0 and -0.5 <= y0 and x1 <= cols - 0.5 and y1 <= rows - 0.5):
+        raise ConfigError(f"{name}: {[float(v) for v in box]} is not inside the picture "
+                          f"(x in [-0.5, {cols - 0.5}], y in [-0.5, {rows - 0.5}])")
+
+
+def render_request(body) -> tuple[list[str], object]:
+    """The formats and :class:`~zoopraxis.project.render.RenderConfig` of a render request
+    ``{"formats": [...], "fps", "seconds", "rate", "blur", "size": [w, h], "loop"}``.
+
+    Parameters
+    ----------
+    body : dict
+
+    Raises
+    ------
+    ConfigError
+        An unknown key or format, a bad value.
+    """
+    from zoopraxis.project.render import RenderConfig
+
+    if not isinstance(body, dict):
+        raise ConfigError("body: expected a JSON object")
+    allowed = {"formats", "fps", "seconds", "rate", "blur", "size", "loop"}
+    unknown = sorted(set(body) - allowed)
+    if unknown:
+        raise ConfigError(f"body.{unknown[0]}: unknown key (expected {', '.join(sorted(allowed))})")
+    formats = body.get("formats", ["gif"])
+    if not (isinstance(formats, list) and formats and all(f in EXPORTS for f in formats)):
+        raise ConfigError(f"body.formats: expected a list of {', '.join(EXPORTS)}, got {json.dumps(formats)}")
+    numbers = {}
+    for key in ("fps", "seconds", "rate"):
+        v = body.get(key)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 <= v < 1e4):
+            raise ConfigError(f"body.{key}: expected a number in [0, 10000), got {json.dumps(v)}")
+        numbers[key] = v
+    blur, size, loop = body.get("blur"), body.get("size"), body.get("loop")
+    if blur is not None and (isinstance(blur, bool) or not isinstance(blur, int) or not 1 <= blur <= 64):
+        raise ConfigError(f"body.blur: expected an integer in 1..64, got {json.dumps(blur)}")
+    if size is not None:
+        if not (isinstance(size, list) and len(size) == 2 and all(isinstance(v, int) and not isinstance(v, bool)
+                                                                  and 8 <= v <= 8192 for v in size)):
+            raise ConfigError(f"body.size: expected [width, height] in 8..8192, got {json.dumps(size)}")
+        size = tuple(size)
+    if loop is not None and not isinstance(loop, bool):
+        raise ConfigError(f"body.loop: expected true or false, got {json.dumps(loop)}")
+    return list(dict.fromkeys(formats)), RenderConfig(blur=blur, size=size, loop=loop, **numbers)
+
+
+def overlay_png(mask: np.ndarray, *, rgb=(255, 40, 160), alpha: int = 110) -> bytes:
+    """A mask as a translucent overlay: RGBA, ``rgb`` at ``alpha`` on the animal, clear
+    elsewhere, with its outline opaque.
+
+    Parameters
+    ----------
+    mask : (H, W) bool
+        ``[row, col]``.
+    rgb : (int, int, int), keyword-only
+    alpha : int, keyword-only
+
+    Returns
+    -------
+    bytes
+        A PNG.
+    """
+    import cv2
+
+    m = np.asarray(mask, bool)
+    out = np.zeros((*m.shape, 4), np.uint8)
+    out[m] = (*rgb, alpha)
+    edge = m & ~cv2.erode(m.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    out[edge] = (*rgb, 255)
+    return encode_png(out)
+
+
+def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
+    """The studio's ASGI application over the project folder ``root``.
+
+    Parameters
+    ----------
+    root : path-like
+        A project folder.
+    host, port : keyword-only
+        The address it is served at: requests whose Host or Origin is not it are refused.
+
+    Returns
+    -------
+    ASGI application
+        FastAPI wrapped in :class:`~zoopraxis.studio.security.Guard`.
+
+    Raises
+    ------
+    InputFileError
+        No project there, or a broken ``project.json``.
+    """
+    studio = Studio(root)
+    api = FastAPI(title="zoopraxis studio", docs_url=None, redoc_url=None, openapi_url=None)
+    api.state.studio = studio
+
+    def refusal(exc: Exception) -> JSONResponse:
+        if isinstance(exc, Refused):
+            return JSONResponse({"detail": exc.detail}, status_code=exc.status)
+        return JSONResponse({"detail": " ".join(str(exc).split())}, status_code=422)
+
+    async def run(fn, *args, lock: bool = True):
+        """``fn(*args)`` in a worker thread (under the studio's lock when it changes the
+        folder), errors as one-line answers."""
+
+        def call():
+            if not lock:
+                return fn(*args)
+            if not studio.lock.acquire(timeout=0.5):
+                job = studio.jobs.running()
+                raise Refused(409, f"busy: {job.id if job else 'another request'} is running; try again when it is done")
+            try:
+                return fn(*args)
+            finally:
+                studio.lock.release()
+
+        try:
+            result = await run_in_threadpool(call)
+        except (Refused, ZoopraxisError) as exc:
+            return refusal(exc)
+        return result if isinstance(result, Response) else JSONResponse(result)
+
+    async def body_of(request: Request):
+        kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
+        if kind != "application/json":
+            raise Refused(415, f"expected a JSON body (Content-Type: application/json), got {kind or 'none'!r}")
+        raw = await request.body()
+        try:
+            return json.loads(raw or b"{}")
+        except ValueError as exc:
+            raise Refused(422, f"body: not valid JSON ({exc})") from None
+
+    def check_sid(sid: str) -> str:
+        if not is_snapshot_id(sid):
+            raise Refused(400, f"{sid!r} is not a snapshot id")
+        return sid
+
+    def file_response(path: Path) -> Response:
+        return Response(path.read_bytes(), media_type=_TYPES.get(path.suffix.lower(), "application/octet-stream"))
+
+    # the page ------------------------------------------------------------------------------
+    @api.get("/")
+    async def page():
+        return file_response(STATIC / "index.html")
+
+    @api.get("/static/{name}")
+    async def static(name: str):
+        path = STATIC / name
+        if "/" in name or name.startswith(".") or not path.is_file():
+            return refusal(Refused(404, f"{name!r}: no such file of the page"))
+        return file_response(path)
+
+    # reading -------------------------------------------------------------------------------
+    @api.get("/api/project")
+    async def project():
+        return await run(studio.state, lock=False)
+
+    @api.get("/api/files/{relative:path}")
+    async def files(relative: str):
+        def read():
+            return file_response(project_path(studio.root, relative))
+        return await run(read, lock=False)
+
+    @api.get("/api/overlays/{name}")
+    async def overlay(name: str):
+        def read():
+            sid = check_sid(name.removesuffix(".png"))
+            folder = studio.folder()
+            folder.snapshot(sid)
+            if not folder.has_mask(sid):
+                raise Refused(404, f"snapshot {sid!r} has no mask yet")
+            project_path(studio.root, f"masks/{sid}.png")  # no symlink out of the folder
+            return Response(overlay_png(folder.mask(sid)), media_type="image/png")
+        return await run(read, lock=False)
+
+    @api.get("/api/jobs/{jid}")
+    async def job(jid: str):
+        j = studio.jobs.get(jid)
+        return JSONResponse(j.to_json()) if j else refusal(Refused(404, f"no job {jid!r}"))
+
+    @api.get("/api/jobs/{jid}/events")
+    async def job_events(jid: str):
+        j = studio.jobs.get(jid)
+        if j is None:
+            return refusal(Refused(404, f"no job {jid!r}"))
+
+        async def stream():
+            version, sent = -1, None
+            while True:
+                if version == sent:  # nothing new: a comment keeps the stream open
+                    yield ": waiting\n\n"
+                else:
+                    yield f"data: {json.dumps(j.to_json())}\n\n"
+                    sent = version
+                if j.finished and version == sent:
+                    return
+                version = await run_in_threadpool(j.wait, version, 1.0)
+                await asyncio.sleep(0.05)
+
+        return StreamingResponse(stream(), media_type="text/event-stream")
+
+    # changes -------------------------------------------------------------------------------
+    @api.post("/api/snapshots")
+    async def snapshot_add(request: Request):
+        try:
+            body = await body_of(request)
+        except Refused as exc:
+            return refusal(exc)
+
+        def go():
+            project, sid = add_snapshot(studio.folder().project, body)
+            return {"id": sid, **studio.apply(project, sid, body)}
+        return await run(go)
+
+    @api.put("/api/snapshots/{sid}")
+    async def snapshot_edit(sid: str, request: Request):
+        try:
+            check_sid(sid)
+            body = await body_of(request)
+        except Refused as exc:
+            return refusal(exc)
+        return await run(lambda: studio.apply(edit_snapshot(studio.folder().project, sid, body), sid, body))
+
+    @api.delete("/api/snapshots/{sid}")
+    async def snapshot_remove(sid: str):
+        return await run(lambda: studio.apply(remove_snapshot(studio.folder().project, check_sid(sid)), None, ()))
+
+    @api.put("/api/snapshots/{sid}/motion")
+    async def motion_edit(sid: str, request: Request):
+        try:
+            check_sid(sid)
+            body = await body_of(request)
+        except Refused as exc:
+            return refusal(exc)
+        return await run(lambda: studio.apply(edit_motion(studio.folder().project, sid, body), None, ()))
+
+    @api.put("/api/settings")
+    async def settings_edit(request: Request):
+        try:
+            body = await body_of(request)
+        except Refused as exc:
+            return refusal(exc)
+        return await run(lambda: studio.apply(edit_settings(studio.folder().project, body), None, ()))
+
+    @api.put("/api/upload/masks/{sid}")
+    async def mask_upload(sid: str, request: Request):
+        try:
+            check_sid(sid)
+            if request.headers.get("content-type", "").split(";")[0].strip().lower() != "image/png":
+                raise Refused(415, "expected a PNG body (Content-Type: image/png)")
+        except Refused as exc:
+            return refusal(exc)
+        data = await request.body()
+        return await run(studio.import_mask, sid, data)
+
+    @api.post("/api/extract")
+    async def extract_all():
+        def go():
+            from zoopraxis.project.extract import extract_project
+
+            t0 = time.perf_counter()
+            result = extract_project(studio.folder())
+            return {"done": sorted(result.done), "skipped": list(result.skipped),
+                    "seconds": round(time.perf_counter() - t0, 3), **studio.state()}
+        return await run(go)
+
+    @api.post("/api/order")
+    async def order():
+        return await run(studio.order)
+
+    @api.post("/api/render")
+    async def render(request: Request):
+        try:
+            body = await body_of(request)
+            render_request(body)  # refused now, not in the job
+        except (Refused, ZoopraxisError) as exc:
+            return refusal(exc)
+        if studio.jobs.running() is not None:
+            return refusal(Refused(409, f"busy: {studio.jobs.running().id} is running"))
+        j = studio.jobs.start("render", lambda progress: studio.render(body, progress))
+        return JSONResponse({"job": j.id, "events": f"/api/jobs/{j.id}/events", "status": f"/api/jobs/{j.id}"},
+                            status_code=202)
+
+    @api.post("/api/undo")
+    async def undo():
+        return await run(lambda: (studio.history.undo(), studio.state())[1])
+
+    @api.post("/api/redo")
+    async def redo():
+        return await run(lambda: (studio.history.redo(), studio.state())[1])
+
+    hosts = own_hosts(host, port)
+    return Guard(api, hosts, upload_paths=("/api/upload/",))
+

@@ -1,0 +1,84 @@
+"""Running the studio: uvicorn on one address, the URL printed, the browser opened."""
+
+from __future__ import annotations
+
+import logging
+import os
+import socket
+import threading
+import webbrowser
+from collections.abc import Callable
+
+log = logging.getLogger(__name__)
+
+
+def free_port(host: str = "127.0.0.1") -> int:
+    """A port free on ``host`` now (the system's choice).
+
+    Parameters
+    ----------
+    host : str
+    """
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as s:
+        s.bind((host, 0))
+        return s.getsockname()[1]
+
+
+def studio_url(host: str, port: int) -> str:
+    """The URL of a studio served at ``host:port``.
+
+    Parameters
+    ----------
+    host : str
+    port : int
+
+    >>> studio_url("127.0.0.1", 8765), studio_url("::1", 80)
+    ('http://127.0.0.1:8765/', 'http://[::1]:80/')
+    """
+    return f"http://[{host}]:{port}/" if ":" in host else f"http://{host}:{port}/"
+
+
+def serve(root: str | os.PathLike, *, host: str = "127.0.0.1", port: int = 8765, browser: bool = True,
+          say: Callable[[str], None] = print) -> None:
+    """Serve the studio over the project folder ``root`` until interrupted.
+
+    Parameters
+    ----------
+    root : path-like
+        A project folder.
+    host : str, keyword-only
+        The address to bind (127.0.0.1: this machine only).
+    port : int, keyword-only
+        The port (0: a free one).
+    browser : bool, keyword-only
+        Open the page in the user's browser once the server listens.
+    say : callable, keyword-only
+        Where the URL is told.
+
+    Raises
+    ------
+    InputFileError
+        No project at ``root``, or a broken one.
+    """
+    import uvicorn
+
+    from zoopraxis.studio.app import create_app
+
+    port = port or free_port(host)
+    app = create_app(root, host=host, port=port)
+    url = studio_url(host, port)
+    config = uvicorn.Config(app, host=host, port=port, log_level="warning", access_log=False, lifespan="off")
+    server = uvicorn.Server(config)
+    say(f"studio: {url} (project {os.fspath(root)}; Ctrl-C to stop)")
+    if browser:
+        def open_when_up():
+            import time
+
+            for _ in range(100):
+                if server.started:
+                    webbrowser.open(url)
+                    return
+                time.sleep(0.1)
+        threading.Thread(target=open_when_up, daemon=True).start()
+    server.run()
