@@ -40,6 +40,9 @@ def studio(
         raise typer.BadParameter(f"{project}: --picture is for a new project (with --create)")
     if host not in ("127.0.0.1", "localhost", "::1"):
         typer.echo(f"zoopraxis: warning: serving on {host}, which other machines may reach", err=True)
+    from zoopraxis.project.folder import ProjectFolder
     from zoopraxis.studio import serve
+
+    ProjectFolder(project)  # a missing or broken project: one line, exit 2
 
     serve(project, host=host, port=port, browser=browser, say=typer.echo)
