@@ -24,9 +24,10 @@ demo: setup
 
 # The validators the export tests run (issue 6): Khronos' glTF validator (npm, pinned),
 # tovrmlx3d from Debian's view3dscene, and Blender (Debian's, with the numpy of its Python)
-# whose glTF importer opens the models. Installed where missing; a failed install is said
+# whose glTF importer opens the models, and Debian's chromium for the studio's browser tests.
+# Installed where missing (checked again when this Makefile changes); a failed install is said
 # loudly and those tests skip with the reason, except in CI (CI=true), where they fail.
-$(TOOLS):
+$(TOOLS): Makefile
 	@command -v tovrmlx3d >/dev/null || { apt-get update -qq && apt-get install -y -qq --no-install-recommends view3dscene; } \
 	  || echo "make: WARNING: could not install view3dscene (tovrmlx3d); the VRML validation tests will skip (fail with CI=true)"
 	@command -v npm >/dev/null || { apt-get update -qq && apt-get install -y -qq --no-install-recommends nodejs npm; } \
@@ -37,8 +38,10 @@ $(TOOLS):
 	@command -v blender >/dev/null && /usr/bin/python3 -c "import numpy" 2>/dev/null \
 	  || { apt-get update -qq && apt-get install -y -qq --no-install-recommends blender python3-numpy; } \
 	  || echo "make: WARNING: could not install blender; the Blender import tests will skip (fail with CI=true)"
+	@test -x /usr/bin/chromium || { apt-get update -qq && apt-get install -y -qq --no-install-recommends chromium; } \
+	  || echo "make: WARNING: could not install chromium; the studio's browser tests will skip (fail with CI=true)"
 	@# the stamp only when all are there, so a failed install is tried again next time
-	@command -v tovrmlx3d >/dev/null && command -v blender >/dev/null && { test -d tests/export/node_modules/gltf-validator \
+	@command -v tovrmlx3d >/dev/null && command -v blender >/dev/null && test -x /usr/bin/chromium && { test -d tests/export/node_modules/gltf-validator \
 	  || npm ls -g gltf-validator >/dev/null 2>&1; } && touch $(TOOLS) || true
 
 test: setup $(TOOLS)

@@ -167,6 +167,15 @@ class Studio:
 
         folder = self.folder()
         t0 = time.perf_counter()
+        if len(folder.usable()) == 2:  # the only motion there is (project_motion): no graph
+            from zoopraxis.project.order import project_motion
+
+            motion = project_motion(folder)
+            folder.write_motion(motion)
+            (self.root / "out" / "graph.png").unlink(missing_ok=True)  # an earlier ordering's
+            return {"cycle": motion.cycle, "order": list(motion.order), "outliers": [], "extremes": list(motion.extremes),
+                    "converged": True, "energy": None, "graph": None, "trivial": True,
+                    "seconds": round(time.perf_counter() - t0, 3)}
         result, masks = order_folder(folder)
         png = render_graph_png(result, masks)
         folder.write_motion(project_document(folder, result))

@@ -46,6 +46,7 @@ export class Editor {
     this.overlayUrl = url;
     if (!url) {
       this.overlay = null;
+      delete this.canvas.dataset.overlay;
       this.draw();
       return;
     }
@@ -53,7 +54,10 @@ export class Editor {
     image.src = url;
     try {
       await image.decode();
-      if (this.overlayUrl === url) this.overlay = image;
+      if (this.overlayUrl === url) {
+        this.overlay = image;
+        this.canvas.dataset.overlay = url;  // what the page shows, for its tests
+      }
     } catch (e) {
       this.overlay = null;
     }
@@ -133,9 +137,14 @@ export class Editor {
       ctx.strokeStyle = mine ? "#ff28a0" : s.excluded ? "rgba(255,255,255,.55)" : "rgba(255,255,255,.9)";
       ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
       ctx.setLineDash([]);
-      ctx.font = `${Math.round(13 * scale)}px system-ui, sans-serif`;
-      ctx.fillStyle = ctx.strokeStyle;
-      ctx.fillText(s.id, x0 + 3 * scale, y0 - 4 * scale > 10 * scale ? y0 - 4 * scale : y0 + 14 * scale);
+      const size = Math.round(13 * scale);
+      ctx.font = `${size}px system-ui, sans-serif`;
+      const ty = y0 - size - 6 * scale > 0 ? y0 - size - 6 * scale : y0 + 2 * scale;  // above the box, or inside
+      ctx.fillStyle = "rgba(0,0,0,.6)";
+      ctx.fillRect(x0, ty, ctx.measureText(s.id).width + 8 * scale, size + 6 * scale);
+      ctx.fillStyle = mine ? "#ff7cc8" : "#ffffff";
+      ctx.textBaseline = "top";
+      ctx.fillText(s.id, x0 + 4 * scale, ty + 3 * scale);
       if (mine) {
         for (const [kind, colour] of [["fg", "#12e070"], ["bg", "#ff3b3b"]]) {
           for (const line of s[kind]) this.polyline(line.map(at), colour, Math.max(2, s.brush * 2), true);

@@ -97,6 +97,7 @@ function renderList() {
     h.textContent = image.name;
     h.classList.toggle("current", image.name === state.picture);
     h.addEventListener("click", () => { state.picture = image.name; state.selected = null; update(state.data); });
+    nav.append(h);
     const list = document.createElement("ul");
     for (const s of state.data.snapshots.filter((s) => s.image === image.name)) {
       const li = document.createElement("li");

@@ -47,7 +47,7 @@ export class Preview {
   start() {
     if (!this.frames.length) return;
     this.playing = true;
-    this.play.textContent = "\u23F8 Pause";
+    this.play.textContent = "\u275A\u275A Pause";
     const t0 = performance.now() - (this.index / this.fps) * 1000;
     const tick = (now) => {
       if (!this.playing) return;
@@ -59,6 +59,6 @@ export class Preview {
 
   pause() {
     this.playing = false;
-    this.play.textContent = "\u23F5 Play";
+    this.play.textContent = "\u25B6 Play";
   }
 }
