@@ -307,3 +307,29 @@ def test_the_studio_command(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "not a zoopraxis project" in err
     assert main(["studio", str(root), "--picture", "x.png"]) == 2
+
+
+def test_proposals_are_snapshots_undone_in_one_step(one):
+    c = client(one)
+    first = (one / "project.json").read_bytes()
+    r = c.post("/api/propose")
+    assert r.status_code == 200, r.text
+    data = r.json()
+    ids = [s["id"] for s in data["snapshots"]]
+    assert ids == data["added"] and data["found"]["00000.png"] >= len(ids)
+    assert all((one / "masks" / f"{sid}.png").is_file() for sid in ids)
+    if ids:
+        assert c.post("/api/undo").status_code == 200
+        assert (one / "project.json").read_bytes() == first
+
+
+def test_a_busy_studio_answers_409_and_writes_nothing(one):
+    app = create_app(one, port=PORT)
+    c = TestClient(app, base_url=URL)
+    before = folder_hash(one)
+    lock = app.app.state.studio.lock
+    with lock:  # as a render job holds it
+        r = c.put("/api/settings", json={"seed": 4})
+    assert r.status_code == 409 and "busy" in one_line(r)
+    assert folder_hash(one) == before
+    assert c.put("/api/settings", json={"seed": 4}).status_code == 200

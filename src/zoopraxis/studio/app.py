@@ -209,8 +209,7 @@ class Studio:
             (Path(tmp) / f"{sid}.png").write_bytes(data)
             self.history.sync()
             import_masks(folder, tmp, image=entry.image)
-        if self.root.joinpath("project.json").read_bytes() != self.history._step(self.history.at).read_bytes():
-            self.history.record()
+        self.history.sync()  # a snapshot given a box by the import is a step
         return self.state()
 
 
@@ -499,6 +498,21 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
             result = extract_project(studio.folder())
             return {"done": sorted(result.done), "skipped": list(result.skipped),
                     "seconds": round(time.perf_counter() - t0, 3), **studio.state()}
+        return await run(go)
+
+    @api.post("/api/propose")
+    async def propose():
+        def go():
+            from zoopraxis.extract import ProposalConfig
+            from zoopraxis.project.extract import extract_project
+
+            t0 = time.perf_counter()
+            studio.history.sync()
+            result = extract_project(studio.folder(), propose=ProposalConfig())
+            studio.history.sync()  # the proposals kept are one step
+            p = result.proposals
+            return {"added": [s.id for s in p.added], "rejected": list(result.rejected), "found": p.found,
+                    "known": p.known, "seconds": round(time.perf_counter() - t0, 3), **studio.state()}
         return await run(go)
 
     @api.post("/api/order")

@@ -33,6 +33,7 @@ export const api = {
   editMotion: (id, body) => call("PUT", `/api/snapshots/${encodeURIComponent(id)}/motion`, body),
   settings: (body) => call("PUT", "/api/settings", body),
   order: () => call("POST", "/api/order"),
+  propose: () => call("POST", "/api/propose"),
   render: (body) => call("POST", "/api/render", body),
   job: (id) => call("GET", `/api/jobs/${encodeURIComponent(id)}`),
   undo: () => call("POST", "/api/undo"),

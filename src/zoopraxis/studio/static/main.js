@@ -289,6 +289,12 @@ $("run-order").addEventListener("click", () => act("Ordering", async () => {
   update(await api.project());
   say(`Ordered ${result.order.length} snapshot(s) in ${result.seconds.toFixed(2)} s`);
 }));
+$("propose").addEventListener("click", () => act("Proposing boxes", async () => {
+  const data = await api.propose();
+  update(data);
+  const left = data.rejected.length ? `, ${data.rejected.length} left out (GrabCut found nothing)` : "";
+  say(`${data.added.length} proposal(s) added${left}: delete or exclude the wrong ones`);
+}));
 $("preview-button").addEventListener("click", () => render(["gif", "png"]));
 document.querySelectorAll(".export button").forEach((b) => b.addEventListener("click", () => render([b.dataset.format])));
 $("undo").addEventListener("click", () => act("Undo", async () => { update(await api.undo()); say("Undone"); }));
