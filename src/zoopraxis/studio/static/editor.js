@@ -38,6 +38,16 @@ export class Editor {
     this.picture = image;
     this.canvas.width = width || image.naturalWidth;
     this.canvas.height = height || image.naturalHeight;
+    this.fit();
+  }
+
+  // shown as large as the stage allows (small pictures scaled up), at most 72% of the window's height
+  fit() {
+    const stage = this.canvas.parentElement;
+    const w = this.canvas.width, h = this.canvas.height;
+    const scale = Math.min(stage.clientWidth / w, (window.innerHeight * 0.72) / h);
+    this.canvas.style.width = `${Math.floor(w * scale)}px`;
+    this.canvas.style.height = `${Math.floor(h * scale)}px`;
     this.draw();
   }
 

@@ -165,7 +165,11 @@ function renderOrder() {
   box.replaceChildren();
   const graph = state.data.files["graph.png"];
   $("graph").hidden = !graph;
-  if (graph) $("graph").src = graph;
+  $("graph-link").hidden = !graph;
+  if (graph) {
+    $("graph").src = graph;
+    $("graph-link").href = graph;
+  }
   if (!motion) {
     box.textContent = "Not ordered yet.";
     return;
@@ -304,7 +308,7 @@ document.addEventListener("keydown", (e) => {
   e.preventDefault();
   $(e.shiftKey ? "redo" : "undo").click();
 });
-window.addEventListener("resize", () => editor.draw());
+window.addEventListener("resize", () => editor.fit());
 
 act("Loading", async () => {
   update(await api.project());
