@@ -276,6 +276,34 @@ def test_a_trajectory_and_a_render_with_progress(gallop):
     png = c.get(last["result"]["frames"][1])
     assert png.status_code == 200 and png.content == (gallop / "out" / "frames" / "frame-00001.png").read_bytes()
     assert c.get("/api/jobs/none").status_code == 404
+    # the other export formats of the render issue, through the same job (refined once: fresh now)
+    r = c.post("/api/render", json={"formats": ["mp4", "webp", "apng"], "fps": 5, "seconds": 0.6, "blur": 1})
+    job = r.json()["job"]
+    for _ in range(600):
+        state = c.get(f"/api/jobs/{job}").json()
+        if state["state"] in ("done", "failed"):
+            break
+        time.sleep(0.1)
+    assert state["state"] == "done", state
+    assert "refine" not in state["result"]["ran"]
+    for suffix in ("mp4", "webp", "apng"):
+        frames, _ = read_animation(gallop / "out" / f"animation.{suffix}")
+        assert len(frames) == 3 and frames[0].shape[:2] == (300, 400), suffix
+
+
+def test_undo_of_a_box_marks_its_mask_stale_and_extract_makes_it_again(one):
+    c = client(one)
+    sid = c.post("/api/snapshots", json={"image": "00000.png", "box": horse_box()}).json()["id"]
+    first = (one / "masks" / f"{sid}.png").read_bytes()
+    smaller = horse_box()
+    smaller[0] += 30
+    c.put(f"/api/snapshots/{sid}", json={"box": smaller})
+    assert (one / "masks" / f"{sid}.png").read_bytes() != first
+    state = c.post("/api/undo").json()
+    assert not state["snapshots"][0]["fresh"]
+    r = c.post("/api/extract")
+    assert r.status_code == 200 and r.json()["done"] == [sid] and r.json()["snapshots"][0]["fresh"]
+    assert (one / "masks" / f"{sid}.png").read_bytes() == first
 
 
 def test_the_page_and_its_modules_are_served(one):

@@ -6,6 +6,29 @@ computes what follows from it (a snapshot's extraction), and only then are the f
 each atomically; ``project.json`` goes into the edit history
 (:mod:`zoopraxis.studio.history`) for undo and redo. A refused request writes nothing.
 
+Routes (JSON unless said):
+
+- ``GET /``, ``GET /static/<file>``: the page and its modules;
+- ``GET /api/project``: ``project.json`` as parsed, each snapshot with its files (mask,
+  overlay, cut-out URLs; ``fresh``: its mask was made from its box and strokes as they are),
+  the pictures and their sizes, the outputs there are, ``motion.json``, the PNG frames, the
+  history;
+- ``GET /api/files/<images|masks|out>/...``: a file of the project (path-checked);
+  ``GET /api/overlays/<id>.png``: a mask as a translucent overlay;
+- ``POST /api/snapshots`` (``{"image", "box", ...}``), ``PUT /api/snapshots/<id>`` (any of
+  ``box``, ``fg``, ``bg``, ``brush``, ``excluded``, ``one_animal``), ``DELETE
+  /api/snapshots/<id>``: a changed box or stroke is extracted at once; the answer has
+  ``extraction`` (``id``, ``seconds``, ``pixels``) and the new state;
+- ``PUT /api/snapshots/<id>/motion``: its trajectory, speed and the rest of
+  ``animation.individuals.<id>``; ``PUT /api/settings``: ``cycle``, ``seed``, ``animation``;
+- ``PUT /api/upload/masks/<id>`` (a PNG body): a mask made elsewhere, imported;
+- ``POST /api/extract`` (every changed snapshot), ``POST /api/propose`` (box proposals);
+- ``POST /api/order``: ``order``, ``outliers``, ``extremes``, ``energy``, the graph's URL;
+- ``POST /api/render`` (``{"formats": [gif, mp4, webp, apng, png], "fps", "seconds", ...}``):
+  202 and a job; ``GET /api/jobs/<id>`` its state, ``GET /api/jobs/<id>/events`` its
+  progress as Server-Sent Events;
+- ``POST /api/undo``, ``POST /api/redo``.
+
 Status codes: 400 a bad path or request, 403 a foreign Host or Origin or a path leaving the
 project, 404 nothing there, 409 busy (a render is running), 413 a body over its limit, 415
 not JSON, 422 a body the schema or the project layer refuses (``{"detail": "<one line>"}``

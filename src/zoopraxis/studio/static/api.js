@@ -34,6 +34,7 @@ export const api = {
   settings: (body) => call("PUT", "/api/settings", body),
   order: () => call("POST", "/api/order"),
   propose: () => call("POST", "/api/propose"),
+  extract: () => call("POST", "/api/extract"),
   render: (body) => call("POST", "/api/render", body),
   job: (id) => call("GET", `/api/jobs/${encodeURIComponent(id)}`),
   undo: () => call("POST", "/api/undo"),

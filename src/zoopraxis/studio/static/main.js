@@ -80,6 +80,9 @@ function update(data) {
   $("redo").disabled = !data.history.redo;
   $("cycle").value = project.cycle;
   for (const key of ["fps", "seconds", "rate"]) $(key).value = project.animation[key];
+  const stale = data.snapshots.filter((s) => s.box && !s.excluded && !s.fresh).length;
+  $("extract-stale").hidden = !stale;
+  $("extract-stale").textContent = `Extract ${stale} changed mask(s)`;
   renderList();
   renderEditor();
   renderOrder();
@@ -292,6 +295,11 @@ $("run-order").addEventListener("click", () => act("Ordering", async () => {
   const result = await api.order();
   update(await api.project());
   say(`Ordered ${result.order.length} snapshot(s) in ${result.seconds.toFixed(2)} s`);
+}));
+$("extract-stale").addEventListener("click", () => act("Extracting", async () => {
+  const data = await api.extract();
+  update(data);
+  say(`Extracted ${data.done.join(", ") || "nothing"} in ${data.seconds.toFixed(2)} s`);
 }));
 $("propose").addEventListener("click", () => act("Proposing boxes", async () => {
   const data = await api.propose();
