@@ -52,17 +52,16 @@ from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse, Response, StreamingResponse
 from starlette.concurrency import run_in_threadpool
 
-from zoopraxis.errors import ConfigError, ZoopraxisError
+from zoopraxis.errors import ZoopraxisError
 from zoopraxis.io import encode_png, is_snapshot_id
 from zoopraxis.project.folder import ProjectFolder
+from zoopraxis.studio.checks import check_inside, render_request
 from zoopraxis.studio.edits import add_snapshot, edit_motion, edit_settings, edit_snapshot, remove_snapshot
 from zoopraxis.studio.history import History
 from zoopraxis.studio.jobs import Jobs
 from zoopraxis.studio.security import Guard, Refused, own_hosts, project_path
 
 STATIC = Path(__file__).resolve().parent / "static"
-#: Formats the page may ask the render for (the render issue's clips and the PNG frames).
-EXPORTS = ("gif", "mp4", "webp", "apng", "png")
 _TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".webp": "image/webp",
           ".gif": "image/gif", ".mp4": "video/mp4", ".apng": "image/apng", ".json": "application/json",
           ".tif": "image/tiff", ".tiff": "image/tiff", ".glb": "model/gltf-binary", ".wrl": "model/vrml",
@@ -234,73 +233,6 @@ class Studio:
             import_masks(folder, tmp, image=entry.image)
         self.history.sync()  # a snapshot given a box by the import is a step
         return self.state()
-
-
-def check_inside(box, shape, *, name: str = "box") -> None:
-    """Refuse a box that is not wholly inside its picture (the page clamps what it draws).
-
-    Parameters
-    ----------
-    box : (x0, y0, x1, y1)
-        Pixels, ``x`` the column (origin at the centre of the top-left pixel).
-    shape : (int, int)
-        The picture's ``(rows, cols)``.
-    name : str, keyword-only
-        How the error names the box.
-
-    Raises
-    ------
-    ConfigError
-        A corner outside ``[-0.5, cols - 0.5] x [-0.5, rows - 0.5]``.
-    """
-    rows, cols = shape[:2]
-    x0, y0, x1, y1 = box
-    if not (-0.5 <= x0 and -0.5 <= y0 and x1 <= cols - 0.5 and y1 <= rows - 0.5):
-        raise ConfigError(f"{name}: {[float(v) for v in box]} is not inside the picture "
-                          f"(x in [-0.5, {cols - 0.5}], y in [-0.5, {rows - 0.5}])")
-
-
-def render_request(body) -> tuple[list[str], object]:
-    """The formats and :class:`~zoopraxis.project.render.RenderConfig` of a render request
-    ``{"formats": [...], "fps", "seconds", "rate", "blur", "size": [w, h], "loop"}``.
-
-    Parameters
-    ----------
-    body : dict
-
-    Raises
-    ------
-    ConfigError
-        An unknown key or format, a bad value.
-    """
-    from zoopraxis.project.render import RenderConfig
-
-    if not isinstance(body, dict):
-        raise ConfigError("body: expected a JSON object")
-    allowed = {"formats", "fps", "seconds", "rate", "blur", "size", "loop"}
-    unknown = sorted(set(body) - allowed)
-    if unknown:
-        raise ConfigError(f"body.{unknown[0]}: unknown key (expected {', '.join(sorted(allowed))})")
-    formats = body.get("formats", ["gif"])
-    if not (isinstance(formats, list) and formats and all(f in EXPORTS for f in formats)):
-        raise ConfigError(f"body.formats: expected a list of {', '.join(EXPORTS)}, got {json.dumps(formats)}")
-    numbers = {}
-    for key in ("fps", "seconds", "rate"):
-        v = body.get(key)
-        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 <= v < 1e4):
-            raise ConfigError(f"body.{key}: expected a number in [0, 10000), got {json.dumps(v)}")
-        numbers[key] = v
-    blur, size, loop = body.get("blur"), body.get("size"), body.get("loop")
-    if blur is not None and (isinstance(blur, bool) or not isinstance(blur, int) or not 1 <= blur <= 64):
-        raise ConfigError(f"body.blur: expected an integer in 1..64, got {json.dumps(blur)}")
-    if size is not None:
-        if not (isinstance(size, list) and len(size) == 2 and all(isinstance(v, int) and not isinstance(v, bool)
-                                                                  and 8 <= v <= 8192 for v in size)):
-            raise ConfigError(f"body.size: expected [width, height] in 8..8192, got {json.dumps(size)}")
-        size = tuple(size)
-    if loop is not None and not isinstance(loop, bool):
-        raise ConfigError(f"body.loop: expected true or false, got {json.dumps(loop)}")
-    return list(dict.fromkeys(formats)), RenderConfig(blur=blur, size=size, loop=loop, **numbers)
 
 
 def overlay_png(mask: np.ndarray, *, rgb=(255, 40, 160), alpha: int = 110) -> bytes:
