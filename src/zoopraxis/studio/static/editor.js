@@ -161,7 +161,8 @@ export class Editor {
         }
       }
     });
-    Object.entries(this.trajectories).forEach(([id, points], k) => {
+    this.snapshots.forEach((s, k) => {  // each individual's colour is its place in the picture's list
+      const points = this.trajectories[s.id];
       if (points && points.length > 1) this.polyline(points.map(at), colourOf(k), lw * 1.5, false, true);
     });
     if (this.path.length) this.polyline(this.path.map(at), "#ffffff", lw * 1.5, false, true);

@@ -102,9 +102,13 @@ function renderList() {
     h.addEventListener("click", () => { state.picture = image.name; state.selected = null; update(state.data); });
     nav.append(h);
     const list = document.createElement("ul");
-    for (const s of state.data.snapshots.filter((s) => s.image === image.name)) {
+    state.data.snapshots.filter((s) => s.image === image.name).forEach((s, k) => {
       const li = document.createElement("li");
       li.dataset.id = s.id;
+      if (state.data.project.animation.individuals[s.id]?.trajectory) {
+        li.style.borderLeft = `4px solid ${colourOf(k)}`;  // its trajectory's colour on the picture
+        li.title = "its trajectory is drawn in this colour";
+      }
       li.classList.toggle("selected", s.id === state.selected);
       const thumb = document.createElement("img");
       thumb.alt = "";
@@ -124,7 +128,7 @@ function renderList() {
         update(state.data);
       });
       list.append(li);
-    }
+    });
     if (!list.children.length) {
       const li = document.createElement("li");
       li.textContent = "no snapshots yet: drag a box";
@@ -153,6 +157,9 @@ function renderEditor() {
   $("new-snapshot").classList.toggle("primary", state.newSnapshot || !sel);
   const motion = sel ? individuals[sel.id] : null;
   if (motion?.speed) $("speed").value = motion.speed;
+  $("scale-end").value = motion?.scale_end ?? 1;
+  $("anchor").checked = !!motion?.anchor;
+  for (const id of ["scale-end", "anchor"]) $(id).disabled = !sel;
   $("selected-info").textContent = sel
     ? `${sel.id}: box ${sel.box ? sel.box.map((v) => Math.round(v)).join(", ") : "none"}; ${sel.fg.length} fg, ${sel.bg.length} bg stroke(s)`
       + (motion?.trajectory ? `; trajectory of ${motion.trajectory.length} points at ${motion.speed} px/s` : "")
@@ -219,7 +226,8 @@ async function finishTrajectory() {
     return;
   }
   await act("Saving the trajectory", async () => {
-    const data = await api.editMotion(sel.id, { trajectory: editor.path, speed: Number($("speed").value) || 0 });
+    const data = await api.editMotion(sel.id, { trajectory: editor.path, speed: Number($("speed").value) || 0,
+      scale_end: Number($("scale-end").value) || 1, anchor: $("anchor").checked });
     editor.clearPath();
     update(data);
     say(`${sel.id}: trajectory saved`);
@@ -282,6 +290,17 @@ $("delete-snapshot").addEventListener("click", () => act("Deleting", async () =>
   say(`${id} deleted (undo brings it back)`);
 }));
 $("finish-trajectory").addEventListener("click", finishTrajectory);
+for (const [id, key, value] of [["speed", "speed", (e) => Number(e.value) || 0], ["scale-end", "scale_end", (e) => Number(e.value) || 1],
+  ["anchor", "anchor", (e) => e.checked]]) {
+  $(id).addEventListener("change", () => {
+    const sel = selected();
+    if (!sel || !state.data.project.animation.individuals[sel.id]) return;  // sent with the trajectory
+    act("Saving", async () => {
+      update(await api.editMotion(sel.id, { [key]: value($(id)) }));
+      say(`${sel.id}: ${key} saved`);
+    });
+  });
+}
 $("clear-trajectory").addEventListener("click", () => act("Saving", async () => {
   editor.clearPath();
   update(await api.editMotion(state.selected, { trajectory: null }));
@@ -327,4 +346,4 @@ act("Loading", async () => {
   say(`Opened ${state.data.name}: ${state.data.images.length} picture(s), ${state.data.snapshots.length} snapshot(s)`);
 });
 
-export { state, colourOf };
+export { state };
