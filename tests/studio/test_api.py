@@ -104,17 +104,20 @@ def test_a_foreign_host_or_origin_is_refused_and_nothing_written(one):
     c = client(one)
     before = folder_hash(one)
     for headers in ({"host": "evil.example"}, {"host": f"evil.example:{PORT}"}, {"host": "127.0.0.1:9999"},
-                    {"origin": "http://evil.example"}, {"origin": "null"}, {"origin": f"https://127.0.0.1:{PORT}"}):
+                    {"origin": "http://evil.example"}, {"origin": "null"}, {"origin": f"https://127.0.0.1:{PORT}"},
+                    {"sec-fetch-site": "cross-site"}, {"sec-fetch-site": "same-site"}):
         for method, path, body in (("GET", "/api/project", None), ("GET", "/", None),
                                    ("POST", "/api/snapshots", {"image": "00000.png", "box": horse_box()}),
                                    ("PUT", "/api/settings", {"seed": 3}), ("POST", "/api/undo", None)):
             r = c.request(method, path, json=body, headers=headers)
             assert r.status_code == 403, (headers, path, r.text)
-            assert "not this studio" in one_line(r)
+            assert "not this studio" in one_line(r) or "other sites" in one_line(r)
     assert folder_hash(one) == before
     # its own address is served, under every name of the loopback
     for host in (f"127.0.0.1:{PORT}", f"localhost:{PORT}"):
-        assert c.get("/api/project", headers={"host": host, "origin": f"http://{host}"}).status_code == 200
+        for site in ("same-origin", "none"):
+            assert c.get("/api/project", headers={"host": host, "origin": f"http://{host}",
+                                                  "sec-fetch-site": site}).status_code == 200
 
 
 def test_paths_outside_the_project_are_refused(one, tmp_path):
@@ -360,3 +363,18 @@ def test_a_busy_studio_answers_409_and_writes_nothing(one):
     assert r.status_code == 409 and "busy" in one_line(r)
     assert folder_hash(one) == before
     assert c.put("/api/settings", json={"seed": 4}).status_code == 200
+
+
+def test_the_history_keeps_its_last_steps(one):
+    from zoopraxis.studio.history import HISTORY_DIR, History
+
+    h = History(one, max_steps=5)
+    for seed in range(1, 9):
+        text = (one / "project.json").read_text()
+        (one / "project.json").write_text(text.replace(f'"seed": {seed - 1}', f'"seed": {seed}'))
+        h.record()
+    steps = sorted((one / HISTORY_DIR).glob("0*.json"))
+    assert len(steps) == 5 and h.to_json() == {"undo": True, "redo": False, "step": 9, "steps": 9}
+    for _ in range(4):
+        h.undo()
+    assert not h.can_undo and json.loads((one / "project.json").read_text())["seed"] == 4

@@ -1,8 +1,9 @@
 """The studio's guards for a server on the user's own machine.
 
 - **DNS rebinding and cross-site requests**: a request whose ``Host`` is not the server's
-  own address, or whose ``Origin`` (when the browser sends one) is not the server's own
-  origin, is refused with 403 before any route runs. A page on another site cannot read or
+  own address, whose ``Origin`` (when the browser sends one) is not the server's own
+  origin, or that the browser marks as sent by another site (``Sec-Fetch-Site``), is
+  refused with 403 before any route runs. A page on another site cannot read or
   change the project even when its domain resolves to 127.0.0.1.
 - **Upload sizes**: a request body over its limit is refused with 413 (from its
   ``Content-Length``, or while it streams in); nothing reaches a route.
@@ -102,6 +103,9 @@ class Guard:
         if host not in self.hosts:
             return await _send_refusal(send, 403, f"Host {host!r} is not this studio's address "
                                        f"({', '.join(sorted(self.hosts))}); open the URL it printed")
+        site = headers.get("sec-fetch-site")
+        if site in ("cross-site", "same-site"):  # a browser says another site (or port) asked, even for a picture
+            return await _send_refusal(send, 403, f"Sec-Fetch-Site {site!r}: requests from other sites are refused")
         origin = headers.get("origin")
         if origin is not None and origin.lower() not in self.origins:
             return await _send_refusal(send, 403, f"Origin {origin!r} is not this studio's; "
