@@ -9,6 +9,7 @@ Conventions: points are ``[x, y]`` pixels, read as ``(x, y)`` float tuples.
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 
@@ -43,7 +44,10 @@ class JsonReader:
         return value
 
     def number(self, value, where: str) -> float:
-        return float(self.typed(value, where, (int, float), "a number"))
+        v = float(self.typed(value, where, (int, float), "a number"))
+        if not math.isfinite(v):  # json reads NaN, Infinity and -Infinity
+            self.fail(where, f"expected a finite number, got {value}")
+        return v
 
     def points(self, value, where: str) -> tuple[tuple[float, float], ...]:
         self.typed(value, where, list, "a list of [x, y] points")

@@ -144,7 +144,7 @@ def _feet(r: JsonReader, raw, raw_pairs, ids: set[str]) -> tuple[dict, tuple[tup
 
 
 def _positive(r: JsonReader, value, where: str, *, zero: bool = False) -> float:
-    v = r.number(value, where)
+    v = float(r.typed(value, where, (int, float), "a number"))  # NaN and infinity refused below, with the range
     if not (v >= 0 if zero else v > 0) or v != v or v == float("inf"):
         r.fail(where, f"expected a number {'>=' if zero else '>'} 0, got {v}")
     return v
