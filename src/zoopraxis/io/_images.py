@@ -36,6 +36,7 @@ def load_image(path: Path, max_pixels: int, formats: tuple[str, ...] | None = No
         raise InputFileError(f"{path}: no such file")
     try:
         with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a decoder's complaint (corrupt EXIF...) is no second line on stderr
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             with Image.open(path if data is None else io.BytesIO(data)) as im:
                 if formats is not None and im.format not in formats:
@@ -46,8 +47,9 @@ def load_image(path: Path, max_pixels: int, formats: tuple[str, ...] | None = No
                 w, h = im.size
                 if w * h > max_pixels:
                     raise InputFileError(
-                        f"{path}: {w}x{h} = {w * h} pixels is over the limit of {max_pixels}; "
-                        "raise max_pixels if the picture is genuine"
+                        f"{path}: {w}x{h} = {w * h} pixels is over the limit of {max_pixels} "
+                        "(a guard against decompression bombs); scale the picture down, or raise max_pixels "
+                        "if it is genuine"
                     )
                 im.load()
                 return im.copy()
