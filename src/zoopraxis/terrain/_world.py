@@ -253,10 +253,15 @@ def _jacksboro_file():
 
 def _read_npz(path) -> dict:
     try:
-        with np.load(path) as d:
-            return {k: d[k] for k in d.files}
-    except (OSError, ValueError) as exc:
-        raise InputFileError(f"{path}: cannot read the elevation model ({exc})") from None
+        with open(path, "rb") as fh:  # numpy leaves its own handle open when the archive is broken
+            d = np.load(fh)
+            if not hasattr(d, "files"):
+                raise ValueError("an .npy array, not an .npz archive")
+            with d:
+                return {k: d[k] for k in d.files}
+    except Exception as exc:  # noqa: BLE001  (an empty file, not a zip, a bad member: all unreadable)
+        why = f"{exc.__class__.__name__}: {exc}" if str(exc) else exc.__class__.__name__
+        raise InputFileError(f"{path}: cannot read the elevation model ({why})") from None
 
 
 def load_dem(source: str | os.PathLike = "jacksboro", *, scale: float | None = None, crop=None,
@@ -299,6 +304,10 @@ def load_dem(source: str | os.PathLike = "jacksboro", *, scale: float | None = N
         if not path.is_file():
             raise InputFileError(f"{source}: no such file (expected jacksboro, topobathy, or a DEM/point file)")
         d = _read_npz(path)
+    need = ("elevation", "dx", "dy", "ymin", "ymax") if "elevation" in d else ("topo", "longitude", "latitude")
+    if ("elevation" in d or "topo" in d) and any(k not in d for k in need):
+        raise InputFileError(f"{source}: the elevation grid lacks {', '.join(k for k in need if k not in d)} "
+                             f"(expected keys {', '.join(need)})")
     if "elevation" in d:  # Jacksboro's layout: row 0 at latitude "ymin" (the northern edge)
         elev = np.asarray(d["elevation"], np.float64)
         lat = float(max(d["ymin"], d["ymax"])) - 0.5 * abs(float(d["ymin"]) - float(d["ymax"]))
@@ -322,6 +331,10 @@ def load_dem(source: str | os.PathLike = "jacksboro", *, scale: float | None = N
     if not (np.isfinite(k) and k > 0):
         raise ConfigError(f"scale: expected world metres per real metre > 0, got {scale!r}")
     elev, (r0, c0) = _crop(elev, crop)
+    bad = int(np.size(elev) - np.count_nonzero(np.isfinite(elev)))
+    if bad:
+        raise InputFileError(f"{source}: the elevation grid has {bad} NaN or infinite cell(s) (holes); "
+                             "fill them, or crop them away with --crop")
     grid = Grid(elevation=elev * k, spacing=(dx_m * k, dz_m * k))
     if spacing is not None:
         grid = resample(grid, float(spacing))
@@ -369,6 +382,9 @@ def load_points(path: str | os.PathLike) -> World:
     a = np.asarray(a, np.float64)
     if a.ndim != 2 or a.shape[1] != 3:
         raise InputFileError(f"{path}: expected N rows of X, Y, Z, got an array of shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        bad = int(np.count_nonzero(~np.isfinite(a).all(axis=1)))
+        raise InputFileError(f"{path}: {bad} point(s) with a NaN or infinite coordinate")
     return World(points=a, name=p.name, info={"source": str(p), "n_points": int(len(a))})
 
 
