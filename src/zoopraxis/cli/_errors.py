@@ -7,6 +7,23 @@ def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
+def os_error_line(exc: OSError) -> str:
+    """``<path>: <problem>`` for an operating-system error about a path (the command's
+    output under a file, a folder it may not write, a full disk)."""
+    path = exc.filename
+    if isinstance(exc, FileExistsError):
+        why = "is a file, not a folder: nothing can be written inside it"
+    elif isinstance(exc, NotADirectoryError):
+        why = "a file stands where a folder is needed on this path: nothing can be written there"
+    elif isinstance(exc, IsADirectoryError):
+        why = "is a folder, not a file"
+    elif isinstance(exc, PermissionError):
+        why = "permission denied"
+    else:
+        why = (exc.strerror or str(exc)).lower()
+    return _one_line(f"{path}: {why}")
+
+
 def _param_name(param) -> str:
     """How the user wrote a parameter: ``--cycle`` for an option, ``SOURCE`` for an argument."""
     opts = [o for o in getattr(param, "opts", None) or [] if o.startswith("-")]

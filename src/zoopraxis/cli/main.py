@@ -15,7 +15,7 @@ from zoopraxis.errors import ZoopraxisError
 
 from zoopraxis.cli import _body, _eval, _still, _terrain  # noqa: F401  (they register their commands)
 from zoopraxis.cli._app import _INPUT, _names_input, app
-from zoopraxis.cli._errors import _one_line, usage_line
+from zoopraxis.cli._errors import _one_line, os_error_line, usage_line
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the app, turning every error a user can cause (bad input, a bad
@@ -39,6 +39,11 @@ def main(argv: list[str] | None = None) -> int:
         if not _names_input(message) and _INPUT:
             message = f"{_INPUT[0]}: {message}"
         typer.echo(f"zoopraxis: {message}", err=True)
+        return 2
+    except OSError as exc:  # a path the command cannot write (or read): a file where a folder is needed...
+        if exc.filename is None:
+            raise
+        typer.echo(f"zoopraxis: {os_error_line(exc)}", err=True)
         return 2
     except typer.Abort:
         typer.echo("zoopraxis: aborted", err=True)
