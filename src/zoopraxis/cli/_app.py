@@ -53,6 +53,18 @@ def _names_input(message: str) -> bool:
     return bool(sep) and " " not in head.strip()
 
 
+def _check(ok: bool, option: str, expected: str, value) -> None:
+    """Refuse an option's value before any work, in one line naming the option."""
+    if not ok:
+        raise typer.BadParameter(f"{option}: expected {expected}, got {value}")
+
+
+def _finite(v) -> bool:
+    import math
+
+    return v is not None and math.isfinite(v)
+
+
 def _write_report(json_out: Path | None, report: dict) -> None:
     if json_out is not None:
         from zoopraxis.io import atomic_write_json

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from zoopraxis.cli._app import _about, _parse_head, _write_report, app
+from zoopraxis.cli._app import _about, _check, _finite, _parse_head, _write_report, app
 
 AXIS_HELP = ("The body axis: auto (body for a side view whose longest path runs into a hanging leg, else longest), "
              "longest (the paper's), thickest, or body (ends in the lowest quarter are feet, not the body's ends).")
@@ -28,6 +28,7 @@ def skeleton_cmd(
     Example: zoopraxis skeleton snake.png --points 30 --json skeleton.json
     """
     _about(mask)
+    _check(points >= 2, "--points", "at least 2 skeleton points", points)
     from zoopraxis.body import skeleton
     from zoopraxis.io import read_mask
 
@@ -60,6 +61,9 @@ def model3d(
     Example: zoopraxis model3d goat.jpg --background empty.jpg --points 30 --out goat.glb --preview goat.png
     """
     _about(image)
+    _check(points >= 2, "--points", "at least 2 skeleton points", points)
+    _check(rings >= 3, "--rings", "at least 3 vertices on each section", rings)
+    _check(_finite(scale) and scale > 0, "--scale", "metres per pixel > 0", scale)
     from zoopraxis.project.model3d import model_from_picture
 
     made = model_from_picture(image, out, background=background, mask=mask, n_points=points,

@@ -9,7 +9,8 @@ from typing import Optional
 
 import typer
 
-from zoopraxis.cli._app import Cycle, Metric, Schedule, _about, _formats, _progress, _read_aux, _write_report, app
+from zoopraxis.cli._app import (Cycle, Metric, Schedule, _about, _check, _finite, _formats, _progress, _read_aux,
+                                _write_report, app)
 
 
 @app.command()
@@ -34,6 +35,9 @@ def order(
     Example: zoopraxis order ../shared/data/muybridge/horse_gallop --json motion.json --plot graph.png
     """
     _about(source)
+    _check(points >= 3, "--points", "at least 3 contour points", points)
+    _check(max_border is None or (_finite(max_border) and 0 <= max_border <= 1), "--max-border", "a share in [0, 1]",
+           max_border)
     from zoopraxis.project.order import order_folder
 
     from zoopraxis.io import MOTION_FILE, is_project
@@ -156,6 +160,7 @@ def extract(
             raise typer.BadParameter(f"{source}: --auto is for a project folder (zoopraxis new PROJECT PICTURE first)")
         from zoopraxis.project.extract import extract_picture
 
+        _check(_finite(brush) and brush > 0, "--brush", "a stroke radius > 0 pixels", brush)
         if not box or out is None:
             raise typer.BadParameter(f"{source}: a picture needs at least one --box and --out")
         boxes = []
@@ -242,6 +247,7 @@ def morph(
 
     if frames < 1:
         raise typer.BadParameter(f"--frames: expected at least 1, got {frames}")
+    _check(points >= 3, "--points", "at least 3 outline points", points)
     pictures = []
     for path in (src, dst):
         pic = read_picture(path)
@@ -338,6 +344,10 @@ def render(
     from zoopraxis.project.render import RenderConfig, render_project
 
     formats = _formats(format)
+    _check(fps is None or (_finite(fps) and fps > 0), "--fps", "frames per second > 0", fps)
+    _check(seconds is None or (_finite(seconds) and seconds > 0), "--seconds", "a length > 0 seconds", seconds)
+    _check(rate is None or (_finite(rate) and rate >= 0), "--rate", "cycles per second >= 0", rate)
+    _check(blur is None or blur >= 1, "--blur", "at least 1 sample", blur)
     wh = None
     if size is not None:
         try:
