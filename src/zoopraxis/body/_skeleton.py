@@ -40,6 +40,7 @@ from zoopraxis.body._skeleton_graph import (
 )
 from zoopraxis.errors import ConfigError
 from zoopraxis.io import mask_box
+from zoopraxis.io._masks import check_thickness
 
 log = logging.getLogger(__name__)
 
@@ -356,6 +357,7 @@ def radii_along(dist: np.ndarray, xy: np.ndarray) -> np.ndarray:
 
 def analyse_silhouette(mask: np.ndarray, head: Head, spur_ratio: float, min_spur: float, axis: str, name: str) -> _Analysis:
     sil = _as_silhouette(mask, name)
+    check_thickness(sil, name=name, purpose="a skeleton")
     c0, r0, c1, r1 = mask_box(sil)
     crop = np.pad(sil[r0 : r1 + 1, c0 : c1 + 1], 1)
     offset = np.array([c0 - 1, r0 - 1], np.float64)

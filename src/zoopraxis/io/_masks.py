@@ -16,8 +16,32 @@ from scipy import ndimage
 from zoopraxis.errors import ConfigError, MaskError
 
 
+#: A silhouette of fewer pixels than this gives no outline to work on (a stray dot).
+MIN_MASK_PIXELS = 16
+#: Half the thickness (px) below which a silhouette is a line: no skeleton, no outline with an inside.
+MIN_HALF_THICKNESS = 1.5
+
+
+def check_thickness(mask: np.ndarray, *, name: str, purpose: str) -> np.ndarray:
+    """Refuse a silhouette whose thickest part is under ``2 * MIN_HALF_THICKNESS`` pixels (a
+    line one or two pixels wide) or one that fills the whole picture, with a
+    :class:`MaskError` naming it: ``purpose`` says what needs more (``"a skeleton"``)."""
+    import cv2
+
+    m = np.asarray(mask, bool)
+    if m.size and m.all():
+        raise MaskError(f"{name}: the mask fills the whole picture ({m.shape[1]}x{m.shape[0]}); "
+                        f"{purpose} needs the animal's outline inside it")
+    if m.any():
+        half = float(cv2.distanceTransform(np.pad(m, 1).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE).max())
+        if half < MIN_HALF_THICKNESS:
+            raise MaskError(f"{name}: the silhouette is at most {max(1, round(2 * half - 1))} px thick; too thin "
+                            f"for {purpose} (at least {int(2 * MIN_HALF_THICKNESS)} px)")
+    return mask
+
+
 def check_mask(mask: np.ndarray, shape: tuple[int, ...] | None = None, *, name: str,
-               picture: str = "its picture") -> np.ndarray:
+               picture: str = "its picture", least: int = 1, full: bool = True) -> np.ndarray:
     """Check that a mask has its picture's size and is not empty.
 
     Parameters
@@ -31,6 +55,11 @@ def check_mask(mask: np.ndarray, shape: tuple[int, ...] | None = None, *, name: 
         How the message names the mask (a file, an option and its file, ``masks[3]``).
     picture : str, keyword-only
         How the message names the picture.
+    least : int, keyword-only
+        Fewest pixels set (:data:`MIN_MASK_PIXELS` for a snapshot's mask: a dot is no animal).
+    full : bool, keyword-only
+        Whether a mask with every pixel set is accepted (False for a snapshot's mask: the
+        animal cannot be the whole picture).
 
     Returns
     -------
@@ -57,6 +86,11 @@ def check_mask(mask: np.ndarray, shape: tuple[int, ...] | None = None, *, name: 
                         f"{shape[1]}x{shape[0]} (width x height); a mask must have its picture's size")
     if not mask.any():
         raise MaskError(f"{name}: the mask is empty (no pixel is set)")
+    count = int(np.count_nonzero(mask))
+    if count < least:
+        raise MaskError(f"{name}: the mask has only {count} pixel(s) set; an animal needs at least {least}")
+    if not full and count == mask.size:
+        raise MaskError(f"{name}: every pixel of the mask is set; the animal cannot fill its whole picture")
     return mask
 
 

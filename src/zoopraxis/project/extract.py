@@ -16,7 +16,7 @@ import os
 import re
 from pathlib import Path
 
-from zoopraxis.errors import MaskError
+from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.extract import EXTRACT_VERSION, ExtractConfig, ProposalConfig, extract, propose_boxes
 from zoopraxis.io import Project, SnapshotEntry
 from zoopraxis.project.files import extraction_files
@@ -133,6 +133,10 @@ class ProjectExtraction:
     rejected: tuple[str, ...] = ()
 
 
+#: Pictures narrower or lower than this are refused by extraction: GrabCut needs a background around the animal.
+MIN_PICTURE_SIDE = 16
+
+
 def extract_picture(source: str | os.PathLike, boxes, out: str | os.PathLike, *, fg=(), bg=(), brush: float = 4.0,
                     names=None) -> dict:
     """GrabCut on boxes of one picture, outside any project: ``out/masks/<id>.png`` and the
@@ -174,6 +178,9 @@ def extract_picture(source: str | os.PathLike, boxes, out: str | os.PathLike, *,
 
     source, out = Path(source), Path(out)
     picture = read_picture(source)
+    if min(picture.shape) < MIN_PICTURE_SIDE:
+        raise InputFileError(f"{source}: the picture is {picture.shape[1]}x{picture.shape[0]} pixels; too small to cut an "
+                             f"animal out of (at least {MIN_PICTURE_SIDE}x{MIN_PICTURE_SIDE})")
     names = list(names) if names is not None else [f"box {k}" for k in range(len(boxes))]
     checked = [check_box(b, picture.shape, name=n) for b, n in zip(boxes, names)]
     per_box = assign_strokes(checked, list(fg), list(bg))

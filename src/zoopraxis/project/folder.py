@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from zoopraxis.errors import InputFileError
+from zoopraxis.io._masks import MIN_MASK_PIXELS
 from zoopraxis.io import (MOTION_FILE, REFINED_DIR, REFINED_FILE, MotionFile, Project, RefinedFile, SnapshotEntry,
                           atomic_write_bytes, atomic_write_json, check_mask, load_project, read_json, read_mask,
                           read_motion, read_picture, read_refined, save_project, write_motion)
@@ -115,7 +116,7 @@ class ProjectFolder:
         image : str
             Its name, as ``project.json`` has it.
         """
-        return self.root / "images" / image
+        return self._inside(self.root / "images" / image)
 
     def mask_file(self, sid: str) -> Path:
         """A snapshot's mask file in ``masks/`` (it may not exist yet).
@@ -125,7 +126,17 @@ class ProjectFolder:
         sid : str
             The snapshot's id.
         """
-        return self.root / "masks" / f"{sid}.png"
+        return self._inside(self.root / "masks" / f"{sid}.png")
+
+    def _inside(self, path: Path) -> Path:
+        """``path``, refused when it is a link that leads outside the project folder (a project
+        holds its own files: copying or archiving it must not lose them or reach elsewhere)."""
+        if os.path.lexists(path):
+            real, root = Path(os.path.realpath(path)), Path(os.path.realpath(self.root))
+            if root not in real.parents:
+                raise InputFileError(f"{path}: a link that leads outside the project folder (to {real}); "
+                                     "copy the file into the project instead")
+        return path
 
     # project.json ----------------------------------------------------------------------
     def save(self, project: Project) -> None:
@@ -235,7 +246,7 @@ class ProjectFolder:
             path = self.mask_file(sid)
             mask = read_mask(path, data=data)
             self._masks[sid] = check_mask(mask, self.picture(entry.image).shape, name=f"{path} (snapshot {sid!r})",
-                                          picture=entry.image)
+                                          picture=entry.image, least=MIN_MASK_PIXELS, full=False)
         return self._masks[sid]
 
     def write_files(self, files: dict[Path, bytes], *, masks: dict[str, np.ndarray] | None = None) -> None:

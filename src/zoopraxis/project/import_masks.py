@@ -21,6 +21,7 @@ import numpy as np
 from zoopraxis.errors import ConfigError, InputFileError
 from zoopraxis.extract import Extraction
 from zoopraxis.io import SnapshotEntry, check_mask, is_snapshot_id, list_mask_files, mask_box, read_mask
+from zoopraxis.io._masks import MIN_MASK_PIXELS
 from zoopraxis.project.files import extraction_files
 from zoopraxis.project.fingerprints import import_key
 from zoopraxis.project.folder import ProjectFolder
@@ -118,7 +119,8 @@ def import_masks(
     for sid, path in files.items():
         picture = existing[sid].image if sid in existing else image
         rows, cols = folder.picture(picture).shape[:2]
-        mask = check_mask(read_mask(path), (rows, cols), name=str(path), picture=f"its picture {picture}")
+        mask = check_mask(read_mask(path), (rows, cols), name=str(path), picture=f"its picture {picture}",
+                          least=MIN_MASK_PIXELS, full=False)
         box = _box_of(mask, (rows, cols))
         if sid in existing:
             s = existing[sid]

@@ -58,6 +58,10 @@ def outline_pairs(src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, pair
     MaskError
         An empty silhouette, or one whose pieces look like two animals.
     """
+    from zoopraxis.io._masks import check_thickness
+
+    for p, n in zip((src, dst), names):  # a line's outline points lie on it: the spline would be degenerate
+        check_thickness(p[..., 3] > 127, name=n, purpose="a thin-plate-spline morph")
     contours = [mask_contour(p[..., 3] > 127, n_points=n_points, border="keep", one_animal=one_animal, name=n)
                 for p, n in zip((src, dst), names)]
     da, db = (describe(build_shape(c)) for c in contours)
