@@ -55,6 +55,8 @@ def load_image(path: Path, max_pixels: int, formats: tuple[str, ...] | None = No
                 return im.copy()
     except InputFileError:
         raise
+    except (Image.DecompressionBombWarning, Image.DecompressionBombError) as exc:  # a header that claims gigapixels
+        raise InputFileError(f"{path}: refused as a possible decompression bomb ({exc})") from None
     except (UnidentifiedImageError, OSError, SyntaxError, ValueError,
             Image.DecompressionBombWarning, Image.DecompressionBombError) as exc:
         raise InputFileError(f"{path}: not a readable image ({exc.__class__.__name__}: {exc})") from None
