@@ -50,7 +50,8 @@ def _about(path: Path) -> None:
 def _names_input(message: str) -> bool:
     """Whether a message starts with what it is about (``masks/03.png: ...``, ``--box: ...``)."""
     head, sep, _ = message.partition(": ")
-    return bool(sep) and " " not in head.strip()
+    first = head.strip().split(" ", 1)[0]
+    return bool(sep) and (" " not in head.strip() or "/" in first)  # "masks/a.png (snapshot 'a'): ..." too
 
 
 def _check(ok: bool, option: str, expected: str, value) -> None:
