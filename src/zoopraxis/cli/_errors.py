@@ -10,7 +10,7 @@ def _one_line(text: str) -> str:
 def os_error_line(exc: OSError) -> str:
     """``<path>: <problem>`` for an operating-system error about a path (the command's
     output under a file, a folder it may not write, a full disk)."""
-    path = exc.filename
+    path = exc.filename2 or exc.filename  # os.replace(tmp, target): the target
     if isinstance(exc, FileExistsError):
         why = "is a file, not a folder: nothing can be written inside it"
     elif isinstance(exc, NotADirectoryError):
