@@ -60,6 +60,22 @@ def _check(ok: bool, option: str, expected: str, value) -> None:
         raise typer.BadParameter(f"{option}: expected {expected}, got {value}")
 
 
+def _writable(path: Path | None, option: str, *, folder: bool = False) -> None:
+    """Refuse an output before any work when it cannot be written: ``path`` is a folder where
+    a file is wanted (or a file where a folder is, with ``folder``), or a file stands where
+    one of its folders should be. Missing folders are fine: the writes make them."""
+    if path is None:
+        return
+    p = Path(path)
+    if p.exists() and p.is_dir() != folder:
+        raise typer.BadParameter(f"{p}: {option}: is {'a file, not a folder' if folder else 'a folder, not a file'}")
+    for parent in p.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise typer.BadParameter(f"{parent}: is a file, not a folder: {option} {p} cannot be written")
+            break
+
+
 def _finite(v) -> bool:
     import math
 

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from zoopraxis.cli._app import _about, _check, _finite, _parse_head, _write_report, app
+from zoopraxis.cli._app import _about, _check, _finite, _parse_head, _writable, _write_report, app
 
 AXIS_HELP = ("The body axis: auto (body for a side view whose longest path runs into a hanging leg, else longest), "
              "longest (the paper's), thickest, or body (ends in the lowest quarter are feet, not the body's ends).")
@@ -29,6 +29,7 @@ def skeleton_cmd(
     """
     _about(mask)
     _check(points >= 2, "--points", "at least 2 skeleton points", points)
+    _writable(json_out, "--json")
     from zoopraxis.body import skeleton
     from zoopraxis.io import read_mask
 
@@ -64,6 +65,8 @@ def model3d(
     _check(points >= 2, "--points", "at least 2 skeleton points", points)
     _check(rings >= 3, "--rings", "at least 3 vertices on each section", rings)
     _check(_finite(scale) and scale > 0, "--scale", "metres per pixel > 0", scale)
+    _writable(out, "--out")
+    _writable(preview, "--preview")
     from zoopraxis.project.model3d import model_from_picture
 
     made = model_from_picture(image, out, background=background, mask=mask, n_points=points,
@@ -106,6 +109,10 @@ def synth(
     Example: zoopraxis synth snake --from worm/ --seconds 10 --out snake.glb --out snake.wrl --preview snake.gif
     """
     _about(source)
+    for path in out:
+        _writable(path, "--out")
+    _writable(json_out, "--json")
+    _writable(preview, "--preview")
     from zoopraxis.project.synth import synthesise
 
     made = synthesise(kind, source, out, seconds=seconds, json_out=json_out, preview=preview, fps=fps, seed=seed,

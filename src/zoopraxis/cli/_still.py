@@ -10,7 +10,7 @@ from typing import Optional
 import typer
 
 from zoopraxis.cli._app import (Cycle, Metric, Schedule, _about, _check, _finite, _formats, _progress, _read_aux,
-                                _write_report, app)
+                                _writable, _write_report, app)
 
 
 @app.command()
@@ -36,6 +36,8 @@ def order(
     """
     _about(source)
     _check(points >= 3, "--points", "at least 3 contour points", points)
+    _writable(json_out, "--json")
+    _writable(plot, "--plot")
     _check(max_border is None or (_finite(max_border) and 0 <= max_border <= 1), "--max-border", "a share in [0, 1]",
            max_border)
     from zoopraxis.project.order import order_folder
@@ -61,14 +63,13 @@ def order(
         from zoopraxis.viz import render_graph_png
 
         png = render_graph_png(result, masks)
+        atomic_write_bytes(plot, png)  # the extra first: when it cannot be written, motion.json is not either
     if folder is not None:  # with what it was made from, for zoopraxis animate
         from zoopraxis.project.order import project_document
 
         write_motion(json_out, project_document(folder, result))
     else:
         write_motion(json_out, result.to_json())
-    if png is not None:
-        atomic_write_bytes(plot, png)
     _summary(result, json_out, plot)
 
 
@@ -139,6 +140,7 @@ def extract(
     Example: zoopraxis extract myflock --auto --sheet sheet.png
     """
     _about(source)
+    _writable(sheet, "--sheet")
     from zoopraxis.io import atomic_write_bytes, encode_png, is_project
     from zoopraxis.project.files import contact_sheet
 
@@ -161,6 +163,7 @@ def extract(
         from zoopraxis.project.extract import extract_picture
 
         _check(_finite(brush) and brush > 0, "--brush", "a stroke radius > 0 pixels", brush)
+        _writable(out, "--out", folder=True)
         if not box or out is None:
             raise typer.BadParameter(f"{source}: a picture needs at least one --box and --out")
         boxes = []
@@ -248,6 +251,7 @@ def morph(
     if frames < 1:
         raise typer.BadParameter(f"--frames: expected at least 1, got {frames}")
     _check(points >= 3, "--points", "at least 3 outline points", points)
+    _writable(out, "--out", folder=True)
     pictures = []
     for path in (src, dst):
         pic = read_picture(path)
@@ -293,6 +297,7 @@ def refine(
     Example: zoopraxis refine examples/herd
     """
     _about(project)
+    _writable(json_out, "--json")
     from zoopraxis.project.refine import refine_project
     from zoopraxis.refine import RefineConfig
 
@@ -356,6 +361,7 @@ def render(
             wh = ()
         if len(wh) != 2 or min(wh) <= 0:
             raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}")
+    _writable(out, "--out", folder=True)
     config = RenderConfig(fps=fps, seconds=seconds, rate=rate, blur=blur, size=wh, loop=loop)
     with _progress("rendering") as progress:
         written = render_project(project, formats, config=config, out=out, progress=progress)
@@ -407,6 +413,7 @@ def demo(
 
     if not seconds > 0:
         raise typer.BadParameter(f"--seconds: expected more than 0, got {seconds}")
+    _writable(out, "--out", folder=True)
     t0 = time.perf_counter()
     made = run_demo(out, seconds=seconds)
     result = made["cycle"]

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from zoopraxis.cli._app import _about, _write_report, app
+from zoopraxis.cli._app import _about, _writable, _write_report, app
 
 WORLD_HELP = ("The world: jacksboro (matplotlib's Jacksboro fault DEM), topobathy (its Salish Sea grid), an .npz "
               "DEM, or a point cloud (.npy, .csv, .xyz: X, Y, Z per row, metres, +Y up).")
@@ -63,6 +63,8 @@ def plan_cmd(
     Example: zoopraxis plan jacksboro --waypoints "10,10;60,75;110,40" --animal-length 1 --json plan.json --plot plan.png
     """
     _about(Path(world))
+    _writable(json_out, "--json")
+    _writable(plot, "--plot")
     from zoopraxis.errors import ConfigError
     from zoopraxis.terrain import PlannerConfig, build_graph, load_world, plan_path, smooth_path
 
@@ -123,6 +125,7 @@ def demo3d_cmd(
 
     if seconds is not None and not seconds > 0:
         raise ConfigError(f"--seconds: expected a duration > 0, got {seconds!r}")
+    _writable(out, "--out", folder=True)
     made = run_demo3d(out, seconds=seconds)
     for name, a in made.report["animals"].items():
         c = a["curvature"]
