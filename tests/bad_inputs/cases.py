@@ -684,3 +684,66 @@ def _(d):
 def _(d):
     src = write(d / "mid.csv", b"frame,point,x\n1,2\n")
     return Case(["eval", "wave", str(src)], [str(src)], frozen=[d])
+
+
+# --- outputs that cannot be written ---------------------------------------------------------------
+
+@case("skeleton", "json-is-a-folder")
+def _(d):
+    src = write(d / "mask.png", mask_png(gallop_mask()))
+    (d / "adir").mkdir()
+    return Case(["skeleton", str(src), "--json", str(d / "adir")], [str(d / "adir"), "folder"], frozen=[d])
+
+
+@case("model3d", "out-in-a-folder-that-cannot-be-written")
+def _(d):
+    """/sys takes no new files, even from root (where a folder's mode would not stop a write)."""
+    img = write(d / "pic.png", (PACKAGE_DATA / "frames" / "00000.png").read_bytes())
+    src = write(d / "mask.png", mask_png(gallop_mask()))
+    return Case(["model3d", str(img), "--mask", str(src), "--out", "/sys/zoopraxis-model.glb"],
+                ["/sys/zoopraxis-model.glb"], frozen=[d])
+
+
+@case("order", "plot-in-a-folder-that-cannot-be-written")
+def _(d):
+    src = masks_folder(d / "m", [gallop_mask(f) for f in FRAMES])
+    return Case(["order", str(src), "--json", str(d / "motion.json"), "--plot", "/sys/zoopraxis-graph.png"],
+                ["/sys/zoopraxis-graph.png"], frozen=[src], absent=[d / "motion.json"])
+
+
+@case("render", "out-is-a-file")
+def _(d):
+    root = gallop_project(d)
+    blocker = write(d / "file", b"x")
+    return Case(["render", str(root), "--out", str(blocker)], [str(blocker)], frozen=[root])
+
+
+@case("synth", "json-is-a-folder")
+def _(d):
+    src = masks_folder(d / "m", [gallop_mask(f) for f in FRAMES])
+    (d / "adir").mkdir()
+    return Case(["synth", "snake", "--from", str(src), "--out", str(d / "s.glb"), "--json", str(d / "adir")],
+                [str(d / "adir"), "--json", "folder"], absent=[d / "s.glb"])
+
+
+@case("plan", "plot-under-a-file")
+def _(d):
+    w = _dem(d)
+    blocker = write(d / "file", b"x")
+    return Case(["plan", str(w), "--scale", "1", "--waypoints", "30,30;400,300", "--animal-length", "20", "--json",
+                 str(d / "p.json"), "--plot", str(blocker / "p.png")], [str(blocker), "--plot"], absent=[d / "p.json"])
+
+
+@case("refine", "json-under-a-file")
+def _(d):
+    root = gallop_project(d)
+    blocker = write(d / "file", b"x")
+    return Case(["refine", str(root), "--json", str(blocker / "r.json")], [str(blocker), "--json"], frozen=[root])
+
+
+@case("extract", "sheet-is-a-folder")
+def _(d):
+    src = write(d / "pic.png", good("PNG"))
+    (d / "adir").mkdir()
+    return Case(["extract", str(src), "--box", "10,10,70,50", "--out", str(d / "o"), "--sheet", str(d / "adir")],
+                [str(d / "adir"), "--sheet"], absent=[d / "o"])
