@@ -116,7 +116,13 @@ def learn_wave(seq: SkeletonSequence, *, n_coefficients: int = N_COEFFICIENTS,
     -------
     WaveModel
     """
-    fit = fit_wave(seq.points, n_coefficients=n_coefficients, extension=extension)
+    try:
+        fit = fit_wave(seq.points, n_coefficients=n_coefficients, extension=extension)
+    except ConfigError as exc:
+        if not str(exc).startswith("n_coefficients:") or not seq.source:
+            raise
+        raise ConfigError(f"{seq.source}: {seq.points.shape[1]} points a frame are too few for a body wave of "
+                          f"{n_coefficients} Fourier coefficients; give each frame more points") from None
     a, r = segment_angles(seq.points)
     shape = a - a.mean(axis=1, keepdims=True)
     dt = np.diff(seq.frames) / seq.fps
