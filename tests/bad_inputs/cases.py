@@ -587,7 +587,7 @@ def _synth_case(name, words, *extra, source=None):
     def _(d):
         src = source(d) if source else masks_folder(d / "m", [gallop_mask(f) for f in FRAMES])
         out = d / "snake.glb"
-        argv = ["synth", "snake", "--from", str(src), "--out", str(out), *extra]
+        argv = ["synth", "snake", "--from", str(src), "--out", str(out), "--source-fps", "10", *extra]
         return Case(argv, [w.format(src=src, d=d) for w in words], absent=[out])
 
 
@@ -597,7 +597,7 @@ _synth_case("fps-zero", ["--fps"], "--fps", "0")
 _synth_case("from-missing", ["{d}/nowhere"], source=lambda d: d / "nowhere")
 _synth_case("from-empty-masks", ["{src}"], source=lambda d: masks_folder(d / "m", [np.zeros((300, 400), bool)] * 4))
 _synth_case("from-csv-malformed", ["{src}"], source=lambda d: write(d / "mid.csv", b"frame,point,x\n1,2\n"))
-_synth_case("from-csv-nan", ["{src}"], source=lambda d: write(
+_synth_case("from-csv-five-points-a-frame", ["{src}", "too few"], source=lambda d: write(
     d / "mid.csv", b"frame,point,x,y\n" + b"".join(f"{f},{p},{'nan' if f == 1 else p},{f}\n".encode()
                                                    for f in range(4) for p in range(5))))
 
@@ -722,7 +722,8 @@ def _(d):
 def _(d):
     src = masks_folder(d / "m", [gallop_mask(f) for f in FRAMES])
     (d / "adir").mkdir()
-    return Case(["synth", "snake", "--from", str(src), "--out", str(d / "s.glb"), "--json", str(d / "adir")],
+    return Case(["synth", "snake", "--from", str(src), "--out", str(d / "s.glb"), "--source-fps", "10", "--json",
+                 str(d / "adir")],
                 [str(d / "adir"), "--json", "folder"], absent=[d / "s.glb"])
 
 

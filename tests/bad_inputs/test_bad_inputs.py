@@ -39,6 +39,8 @@ def test_refused_cleanly(cid, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     command, make = CASES[cid]
     c = make(tmp_path)
+    if any(a.startswith("/sys/") for a in c.argv) and not Path("/sys").is_dir():
+        pytest.skip("no /sys here: the folder that takes no new files")
     before = {str(f): tree_hash(f) for f in c.frozen}
     capsys.readouterr()
     code = main(c.argv)
