@@ -133,6 +133,29 @@ class Gait:
         }
 
 
+def moving_runs(row: np.ndarray) -> list[tuple[int, int]]:
+    """The runs of moving entries (1) of one leg's row of a leg-state table.
+
+    Parameters
+    ----------
+    row : (F,) int array_like
+        ``L_i(t)``: 0 static, 1 moving, -1 unknown.
+
+    Returns
+    -------
+    list of (first, last)
+        Column indices, both ends included, in order.
+
+    Examples
+    --------
+    >>> moving_runs([0, 1, 1, 0, -1, 1])
+    [(1, 2), (5, 5)]
+    """
+    r = np.asarray(row)
+    edges = np.diff(np.r_[0, (r == 1).astype(np.int8), 0])
+    return [(int(a), int(b) - 1) for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1))]
+
+
 def pattern_table(phases, duty: float, period: float, n: int, *, start: float = 0.0) -> np.ndarray:
     """The leg-state table of a regular gait: leg i is static for the first ``duty`` of each of
     its cycles and moving for the rest, its cycles lagging leg 1's by ``phases[i] * period``.
@@ -470,22 +493,14 @@ def gait_from_badja(path: str | os.PathLike, frames_dir: str | os.PathLike, mask
     for i, leg in enumerate(LEGS):
         r = table[i]
         swings[leg] = []
-        k = 0
-        while k < len(r):
-            if r[k] == 1:
-                e = k
-                while e + 1 < len(r) and r[e + 1] == 1:
-                    e += 1
-                a, b = k - 1, e + 1
-                full = a >= 0 and b < len(r) and r[a] == 0 and r[b] == 0
-                swings[leg].append({"frames": [int(t_tab[k]), int(t_tab[e])], "complete": bool(full)})
-                if full:
-                    d = float(np.linalg.norm(ground[i, b] - ground[i, a])) / body_px
-                    strides.append(d)
-                    swings[leg][-1]["stride_over_body"] = round(d, 4)
-                k = e + 1
-            else:
-                k += 1
+        for k, e in moving_runs(r):
+            a, b = k - 1, e + 1
+            full = a >= 0 and b < len(r) and r[a] == 0 and r[b] == 0
+            swings[leg].append({"frames": [int(t_tab[k]), int(t_tab[e])], "complete": bool(full)})
+            if full:
+                d = float(np.linalg.norm(ground[i, b] - ground[i, a])) / body_px
+                strides.append(d)
+                swings[leg][-1]["stride_over_body"] = round(d, 4)
     known = table >= 0
     duty = float(np.mean(table[known] == 0)) if known.any() else float("nan")
     # angle limits over the annotated frames

@@ -29,7 +29,7 @@ from zoopraxis.body._articulate import Articulation
 from zoopraxis.body._skeleton_graph import arc_lengths
 from zoopraxis.errors import ConfigError
 from zoopraxis.motion._body import BodyMotion, as_points3
-from zoopraxis.motion._gait import LEGS, Gait, default_gait, pattern_table, phase_rule_disagreement
+from zoopraxis.motion._gait import LEGS, Gait, default_gait, moving_runs, pattern_table, phase_rule_disagreement
 
 #: A limb is a leg if its tip reaches this fraction of the tallest limb's drop above the ground.
 LEG_REACH = 0.35
@@ -197,16 +197,8 @@ def _swing_progress(table: np.ndarray) -> np.ndarray:
     """For each moving entry of the table, how far through its swing it is, in (0, 1]."""
     q = np.zeros(table.shape)
     for i, r in enumerate(table):
-        t = 0
-        while t < len(r):
-            if r[t] == 1:
-                e = t
-                while e + 1 < len(r) and r[e + 1] == 1:
-                    e += 1
-                q[i, t : e + 1] = (np.arange(t, e + 1) - t + 1.0) / (e - t + 2.0)
-                t = e + 1
-            else:
-                t += 1
+        for t, e in moving_runs(r):
+            q[i, t : e + 1] = (np.arange(t, e + 1) - t + 1.0) / (e - t + 2.0)
     return q
 
 
