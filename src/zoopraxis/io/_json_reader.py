@@ -30,7 +30,8 @@ class JsonReader:
             self.fail(where, f"expected an object, got {type(value).__name__}")
         unknown = sorted(set(value) - required - set(optional))
         if unknown:
-            self.fail(f"{where}.{unknown[0]}" if where else unknown[0],
+            key = unknown[0] if str(unknown[0]).isidentifier() else repr(unknown[0])  # a "\n" key stays on one line
+            self.fail(f"{where}.{key}" if where else key,
                       f"unknown key (expected {', '.join(sorted(required | set(optional)))})")
         missing = sorted(required - set(value))
         if missing:
