@@ -74,7 +74,7 @@ def add_skinned(g, buf, doc: dict, rig, *, info: dict | None = None) -> list[int
         part_nodes.append(len(nodes))
         nodes.append(g.Node(name=part, mesh=mesh0 + i, skin=skin0))
     # glTF matrices are column-major: the transpose, row by row
-    ibm = buf.floats(np.linalg.inv(rig.bind).transpose(0, 2, 1), "MAT4")
+    ibm = buf.floats(rig.inverse_bind.transpose(0, 2, 1), "MAT4")
     doc["skins"].append(g.Skin(name=mesh.name, inverseBindMatrices=ibm, joints=list(range(first, first + n_joints)),
                                skeleton=arm))
     times = buf.floats(np.arange(rig.n_frames) / rig.fps, "SCALAR", bounds=True)

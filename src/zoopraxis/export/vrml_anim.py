@@ -38,7 +38,7 @@ def animated_scene(rig, *, prefix: str = "") -> Scene:
         The model, the clock, one interpolator per part, and the ROUTEs.
     """
     mesh = rig.mesh
-    frames = np.stack([rig.skinned(t) for t in range(rig.n_frames)])  # (T, V, 3)
+    frames = rig.skinned_frames(np.arange(rig.n_frames))  # (T, V, 3)
     t = rig.n_frames
     keys = np.linspace(0.0, 1.0, t) if t > 1 else np.zeros(1)
     shapes, movers, routes = [], [], []

@@ -20,6 +20,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from functools import cached_property
+
 import numpy as np
 
 from zoopraxis.body._mesh import DEFAULT_ECCENTRICITY, DEFAULT_RING_POINTS, Mesh, _vertex_normals
@@ -69,26 +71,35 @@ class Rig:
         """T."""
         return int(self.positions.shape[0])
 
-    def matrices(self, t: int) -> np.ndarray:
-        """``(J, 4, 4)`` world matrices of the joints in frame ``t``.
+    @cached_property
+    def inverse_bind(self) -> np.ndarray:
+        """``(J, 4, 4)`` inverses of :attr:`bind` (the skin's inverse bind matrices), computed once."""
+        return np.linalg.inv(self.bind)
+
+    def skinned_frames(self, frames) -> np.ndarray:
+        """``(F, V, 3)`` vertices of several frames at once (linear blend skinning, one joint
+        per vertex).
 
         Parameters
         ----------
-        t : int
-            Frame index.
+        frames : (F,) int array_like
+            Frame indices.
 
         Returns
         -------
-        (J, 4, 4) float64
+        (F, V, 3) float64
+            Metres, Y up.
         """
-        m = np.zeros((len(self.joint_part), 4, 4))
-        m[:, :3, :3] = quat_to_matrix(self.rotations[t])
-        m[:, :3, 3] = self.positions[t]
-        m[:, 3, 3] = 1.0
-        return m
+        f = np.asarray(frames, np.int64)
+        turn = quat_to_matrix(self.rotations[f])  # (F, J, 3, 3)
+        inv = self.inverse_bind
+        r = turn @ inv[None, :, :3, :3]
+        t = self.positions[f] + np.einsum("fjik,jk->fji", turn, inv[:, :3, 3])
+        j = self.vertex_joint
+        return np.einsum("fvik,vk->fvi", r[:, j], self.mesh.vertices) + t[:, j]
 
     def skinned(self, t: int) -> np.ndarray:
-        """``(V, 3)`` vertices of frame ``t`` (linear blend skinning, one joint per vertex).
+        """``(V, 3)`` vertices of frame ``t`` (:meth:`skinned_frames` of one frame).
 
         Parameters
         ----------
@@ -100,10 +111,7 @@ class Rig:
         (V, 3) float64
             Metres, Y up.
         """
-        skin = self.matrices(t) @ np.linalg.inv(self.bind)
-        m = skin[self.vertex_joint]
-        v = self.mesh.vertices
-        return np.einsum("vij,vj->vi", m[:, :3, :3], v) + m[:, :3, 3]
+        return self.skinned_frames([t])[0]
 
     def mesh_at(self, t: int) -> Mesh:
         """The body of frame ``t`` as a :class:`~zoopraxis.body.Mesh` (for the preview).

@@ -25,6 +25,8 @@ from zoopraxis.errors import ConfigError
 KINDS = ("snake", "water-snake", "lizard", "quadruped")
 #: The animated formats, by suffix.
 MOTION_SUFFIXES = (".glb", ".wrl")
+#: The preview clip's frame rate at most (a GIF's frames are 1/100 s ticks; 25 fps plays evenly).
+PREVIEW_FPS = 25.0
 #: A typical body length per kind, metres (``--length``'s default).
 LENGTHS = {"snake": 1.2, "water-snake": 0.8, "lizard": 0.3, "quadruped": 1.4}
 
@@ -190,20 +192,17 @@ def synthesise(kind: str, source: str | os.PathLike, out, *, seconds: float, jso
         from zoopraxis.io._animation import _resolve_format
 
         _resolve_format(Path(preview), None)  # refused before any work
-    for p in [*outs, *([Path(json_out)] if json_out else []), *([Path(preview)] if preview else [])]:
-        if not p.parent.is_dir():
-            raise ConfigError(f"{p}: its folder {p.parent} does not exist")
     motion = learn_motion(kind, source, seconds=seconds, fps=fps, seed=seed, length_m=length_m, n_points=n_points,
                           head=head, source_fps=source_fps, limit=limit, n_states=n_states, gait_from=gait_from)
     rig = make_rig(motion)
     files: dict[Path, bytes] = {}
     for p, s in zip(outs, suffixes):
         files[p] = encode_skinned_glb(rig, info=motion.info) if s == ".glb" else encode_animated_vrml(rig)
-    frames = None
+    frames, clip_fps = None, min(fps, PREVIEW_FPS)
     if preview is not None:
         from zoopraxis.viz import motion_frames
 
-        frames = motion_frames(rig, fps=min(fps, 25.0), view=motion.view)
+        frames = motion_frames(rig, fps=clip_fps, view=motion.view)
     for p, data in files.items():
         atomic_write_bytes(p, data)
     written = list(files)
@@ -213,6 +212,6 @@ def synthesise(kind: str, source: str | os.PathLike, out, *, seconds: float, jso
     if frames is not None:
         from zoopraxis.io import write_animation
 
-        write_animation(frames, preview, fps=min(fps, 25.0))
+        write_animation(frames, preview, fps=clip_fps)
         written.append(Path(preview))
     return Synthesis(motion, rig, tuple(written))

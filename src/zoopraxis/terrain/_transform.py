@@ -233,7 +233,7 @@ def fit_ground_plane(points: np.ndarray) -> np.ndarray:
 
 
 def skin_frames(rig: Rig, frames) -> np.ndarray:
-    """``(F, V, 3)`` skinned vertices of several frames at once (as :meth:`Rig.skinned`).
+    """``(F, V, 3)`` skinned vertices of several frames at once (:meth:`Rig.skinned_frames`).
 
     Parameters
     ----------
@@ -246,12 +246,7 @@ def skin_frames(rig: Rig, frames) -> np.ndarray:
     -------
     (F, V, 3) float64
     """
-    f = np.asarray(frames, np.int64)
-    inv = np.linalg.inv(rig.bind)  # (J, 4, 4)
-    r = quat_to_matrix(rig.rotations[f]) @ inv[None, :, :3, :3]  # (F, J, 3, 3)
-    t = rig.positions[f] + np.einsum("fjik,jk->fji", quat_to_matrix(rig.rotations[f]), inv[:, :3, 3])
-    j = rig.vertex_joint
-    return np.einsum("fvik,vk->fvi", r[:, j], rig.mesh.vertices) + t[:, j]
+    return rig.skinned_frames(frames)
 
 
 def body_curvature(rig: Rig, *, part: int = 0, quantile: float = 95.0) -> float:
