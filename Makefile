@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml
 	  apt-get update && apt-get install -y python3.11 python3.11-venv; }
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e '.[test,dask]'
 	@touch $(STAMP)
 
 demo: setup

@@ -11,6 +11,7 @@ import typer
 
 from zoopraxis.cli._app import (Cycle, Metric, Schedule, _about, _check, _finite, _formats, _progress, _read_aux,
                                 _writable, _write_report, app)
+from zoopraxis.cli._scale import SCHEDULER_HELP, WORKERS_HELP, cluster
 
 
 @app.command()
@@ -338,6 +339,8 @@ def render(
     loop: Optional[bool] = typer.Option(None, "--loop/--no-loop", help="Lengthen the clip to the first duration in which every animal plays whole cycles and comes round its track, so it loops seamlessly (default: the project's animation.loop)."),
     size: Optional[str] = typer.Option(None, help="Output size WxH (default: the picture's)."),
     out: Optional[Path] = typer.Option(None, help="Folder for the clips (default PROJECT/out)."),
+    scheduler: Optional[str] = typer.Option(None, help=SCHEDULER_HELP + " The frames are split into runs."),
+    workers: Optional[int] = typer.Option(None, help=WORKERS_HELP),
 ) -> None:
     """Animate every refined individual of the project's picture from where it stands, along
     its trajectory (project.json animation.individuals), over the picture with the animals
@@ -363,8 +366,8 @@ def render(
             raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}")
     _writable(out, "--out", folder=True)
     config = RenderConfig(fps=fps, seconds=seconds, rate=rate, blur=blur, size=wh, loop=loop)
-    with _progress("rendering") as progress:
-        written = render_project(project, formats, config=config, out=out, progress=progress)
+    with cluster(scheduler, workers) as client, _progress("rendering") as progress:
+        written = render_project(project, formats, config=config, out=out, progress=progress, client=client)
     for path in written:
         typer.echo(f"wrote: {path}")
 
@@ -373,6 +376,8 @@ def render(
 def animate(
     project: Path = typer.Argument(..., help="A project folder."),
     format: str = typer.Option("gif,mp4", "--format", help="Comma-separated: gif, mp4, webp, apng, png, sheet."),
+    scheduler: Optional[str] = typer.Option(None, help=SCHEDULER_HELP + " The render's frames are split into runs."),
+    workers: Optional[int] = typer.Option(None, help=WORKERS_HELP),
 ) -> None:
     """Run every stage of PROJECT that is out of date (extract, order, refine), then render.
 
@@ -385,8 +390,8 @@ def animate(
     from zoopraxis.project.animate import animate_project
 
     formats = _formats(format)  # before any stage runs
-    with _progress("rendering") as progress:
-        result = animate_project(project, formats, progress=progress)
+    with cluster(scheduler, workers) as client, _progress("rendering") as progress:
+        result = animate_project(project, formats, progress=progress, client=client)
     typer.echo(f"ran:        {' '.join(result.ran)}")
     typer.echo(f"up to date: {' '.join(result.fresh) or '-'}")
     for path in result.files:

@@ -13,7 +13,7 @@ import typer
 
 from zoopraxis.errors import ZoopraxisError
 
-from zoopraxis.cli import _body, _eval, _still, _studio, _terrain  # noqa: F401  (they register their commands)
+from zoopraxis.cli import _body, _eval, _scale, _still, _studio, _terrain  # noqa: F401  (they register their commands)
 from zoopraxis.cli._app import _INPUT, _names_input, app
 from zoopraxis.cli._errors import _one_line, os_error_line, usage_line
 

@@ -22,7 +22,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from zoopraxis.errors import ZoopraxisError
+from zoopraxis.errors import ConfigError, ZoopraxisError
 from zoopraxis.project.fingerprints import refine_inputs
 from zoopraxis.project.folder import ProjectFolder
 
@@ -37,11 +37,66 @@ class Animated:
     files: tuple[Path, ...]
 
 
-def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, config=None,
-                    progress=None) -> Animated:
-    """Run the stages of a project that are out of date (extract, order, refine), then
-    render. One :class:`ProjectFolder` goes through them all, so each picture and mask is
+#: The stages before the render, in the order they run.
+STAGES = ("extract", "order", "refine")
+
+
+def bring_up_to_date(root: str | os.PathLike | ProjectFolder, *, until: str = "refine") -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """Run the stages of a project up to ``until`` (:data:`STAGES`) that are out of date, in
+    order; one :class:`ProjectFolder` goes through them all, so each picture and mask is
     read once.
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project.
+    until : {"extract", "order", "refine"}, keyword-only
+        The last stage run.
+
+    Returns
+    -------
+    ran, fresh : tuple of str
+        The stages that ran, and those that were up to date.
+
+    Raises
+    ------
+    ConfigError
+        An unknown stage.
+    ZoopraxisError
+        What the stages raise.
+    """
+    from zoopraxis.project.extract import extract_project
+    from zoopraxis.project.order import current_motion
+    from zoopraxis.project.refine import refine_project
+
+    if until not in STAGES:
+        raise ConfigError(f"stage: expected one of {', '.join(STAGES)}, got {until!r}")
+    folder = ProjectFolder.of(root)
+    ran, fresh = [], []
+    done = extract_project(folder)
+    (ran if done.done else fresh).append("extract")
+    if until == "extract":
+        return tuple(ran), tuple(fresh)
+    motion, ordered = current_motion(folder)
+    (ran if ordered else fresh).append("order")
+    if until == "order":
+        return tuple(ran), tuple(fresh)
+    try:
+        refined = folder.read_refined()
+    except ZoopraxisError:  # not one this release reads: made again
+        refined = None
+    if refined is None or refined.inputs != refine_inputs(folder, motion):
+        refine_project(folder)  # records the same inputs
+        ran.append("refine")
+    else:
+        fresh.append("refine")
+    return tuple(ran), tuple(fresh)
+
+
+def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, config=None,
+                    progress=None, client=None) -> Animated:
+    """Run the stages of a project that are out of date (extract, order, refine:
+    :func:`bring_up_to_date`), then render.
 
     Parameters
     ----------
@@ -53,32 +108,17 @@ def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp
         Overrides of the project's ``animation``.
     progress : callable or None, keyword-only
         ``progress(done, total, message)`` after each rendered frame (:mod:`zoopraxis.progress`).
+    client : distributed.Client or None, keyword-only
+        Render the frames on a Dask cluster (:func:`zoopraxis.project.render.render_frames`).
 
     Raises
     ------
     ZoopraxisError
         What the stages raise.
     """
-    from zoopraxis.project.extract import extract_project
-    from zoopraxis.project.order import current_motion
-    from zoopraxis.project.refine import refine_project
     from zoopraxis.project.render import RenderConfig, render_project
 
     folder = ProjectFolder.of(root)
-    ran, fresh = [], []
-    done = extract_project(folder)
-    (ran if done.done else fresh).append("extract")
-    motion, ordered = current_motion(folder)
-    (ran if ordered else fresh).append("order")
-    try:
-        refined = folder.read_refined()
-    except ZoopraxisError:  # not one this release reads: made again
-        refined = None
-    if refined is None or refined.inputs != refine_inputs(folder, motion):
-        refine_project(folder)  # records the same inputs
-        ran.append("refine")
-    else:
-        fresh.append("refine")
-    files = render_project(folder, formats, config=config or RenderConfig(), progress=progress)
-    ran.append("render")
-    return Animated(tuple(ran), tuple(fresh), tuple(files))
+    ran, fresh = bring_up_to_date(folder)
+    files = render_project(folder, formats, config=config or RenderConfig(), progress=progress, client=client)
+    return Animated((*ran, "render"), fresh, tuple(files))

@@ -448,7 +448,8 @@ def backdrop_of(path: Path, shape: tuple[int, int]) -> tuple[np.ndarray, float]:
 
 
 def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, config: RenderConfig = RenderConfig(),
-                   out: str | os.PathLike | None = None, progress=None, sizes: dict | None = None) -> list[Path]:
+                   out: str | os.PathLike | None = None, progress=None, sizes: dict | None = None,
+                   client=None) -> list[Path]:
     """Render a project's picture (:func:`prepare_scene`) and write
     ``out/animation.<format>`` for each format.
 
@@ -468,6 +469,9 @@ def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4
     sizes : dict, optional, keyword-only
         A format's own ``(width, height)`` (e.g. a smaller GIF beside a full-size MP4); the
         frames are rendered once.
+    client : distributed.Client or None, keyword-only
+        Render the frames on a Dask cluster, split into runs of neighbouring frames
+        (:func:`render_frames`); the clips are the same bytes as without.
 
     Returns
     -------
@@ -488,13 +492,7 @@ def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4
     anim = scene.animation
     seconds = scene.loop_seconds(anim.seconds) if anim.loop else anim.seconds
     n = max(1, int(round(seconds * anim.fps)))
-    frames = []
-    for k in range(n):
-        frame = scene.frame(k / anim.fps)
-        if config.size is not None:
-            frame = cv2.resize(frame, config.size, interpolation=cv2.INTER_AREA)
-        frames.append(frame)
-        notify(progress, k + 1, n, f"frame {k + 1}")
+    frames = render_frames(scene, n, size=config.size, client=client, progress=progress)
     folder = Path(out) if out is not None else scene.root / "out"
     written = []
     for fmt in formats:
@@ -504,3 +502,68 @@ def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4
             clip = [cv2.resize(f, tuple(sizes[fmt]), interpolation=cv2.INTER_AREA) for f in frames]
         written.append(write_animation(clip, path, fps=anim.fps, format=fmt))
     return written
+
+
+def _frames_between(scene: Scene, span: tuple[int, int, tuple[int, int] | None]) -> list[np.ndarray]:
+    """Frames ``start`` to ``stop - 1`` of ``scene`` (a task of :func:`render_frames`)."""
+    start, stop, size = span
+    frames = []
+    for k in range(start, stop):
+        frame = scene.frame(k / scene.animation.fps)
+        frames.append(frame if size is None else cv2.resize(frame, size, interpolation=cv2.INTER_AREA))
+    return frames
+
+
+def render_frames(scene: Scene, n: int, *, size: tuple[int, int] | None = None, client=None, progress=None,
+                  runs_per_worker: int = 3) -> list[np.ndarray]:
+    """The first ``n`` frames of ``scene`` (frame ``k`` at ``k / fps`` seconds), RGB ``uint8``
+    ``[row, col]``.
+
+    On a Dask cluster the clip is cut into runs of neighbouring frames, ``runs_per_worker``
+    per worker, each a task; the scene is sent to every worker once and each worker keeps
+    its in-betweens' morphs, so a pair of neighbouring snapshots is prepared once per
+    worker, not once per frame. Every frame depends only on its time, so the frames are
+    identical to the serial ones.
+
+    Parameters
+    ----------
+    scene : Scene
+        :func:`prepare_scene`'s.
+    n : int
+        How many frames.
+    size : (int, int) or None, keyword-only
+        Each frame resized to ``(width, height)``.
+    client : distributed.Client or None, keyword-only
+        None: every frame here, in order.
+    progress : callable or None, keyword-only
+        ``progress(done, total, message)``: after each frame (serial) or each run.
+    runs_per_worker : int, keyword-only
+        Runs per worker (more balance the load, fewer prepare fewer morphs twice).
+
+    Returns
+    -------
+    list of (H, W, 3) uint8
+    """
+    from zoopraxis.cluster import map_ordered
+
+    if client is None:
+        frames = []
+        for k in range(n):
+            frames.extend(_frames_between(scene, (k, k + 1, size)))
+            notify(progress, k + 1, n, f"frame {k + 1}")
+        return frames
+    workers = max(1, len(client.scheduler_info().get("workers", {})))
+    runs = max(1, min(n, workers * runs_per_worker))
+    edges = np.linspace(0, n, runs + 1).round().astype(int)
+    spans = [(int(a), int(b), size) for a, b in zip(edges[:-1], edges[1:]) if b > a]
+    rendered = 0
+
+    def describe(span, part) -> str:  # called as each run comes back, before the relay below
+        nonlocal rendered
+        rendered += len(part)
+        return f"frames {span[0] + 1}-{span[1]}"
+
+    relay = None if progress is None else (lambda _done, _total, message: notify(progress, rendered, n, message))
+    parts = map_ordered(_frames_between, spans, client=client, broadcast=[scene], progress=relay, describe=describe)
+    return [frame for part in parts for frame in part]
+
