@@ -18,7 +18,7 @@ from zoopraxis.io._json_reader import JsonReader, read_json
 
 def check_auxiliary(r: JsonReader, value, where: str = "", *, ids: Collection[str] | None = None) -> dict:
     """``value`` if it is of the form ``{snapshot id: [{"label": str, "xy": [[x, y], ...]}]}``
-    (at least 2 points a contour), else an :class:`InputFileError` naming the entry (under
+    (at least 2 points a contour, a label that is not empty nor ``"outline"``), else an :class:`InputFileError` naming the entry (under
     ``where``, the key of the whole in its document; ``""`` for a document of its own).
     With ``ids``, every snapshot id must be one of them."""
     prefix = f"{where}." if where else ""
@@ -29,7 +29,9 @@ def check_auxiliary(r: JsonReader, value, where: str = "", *, ids: Collection[st
             r.fail(at, "no snapshot has this id")
         for i, item in enumerate(r.typed(items, at, list, "a list of contours")):
             r.obj(item, f"{at}[{i}]", {"label", "xy"})
-            r.typed(item["label"], f"{at}[{i}].label", str, "a string")
+            label = r.typed(item["label"], f"{at}[{i}].label", str, "a string")
+            if not label or label == "outline":  # shape.OUTLINE labels the silhouette's own points
+                r.fail(f"{at}[{i}].label", f"expected a non-empty name other than 'outline', got {label!r}")
             if len(r.points(item["xy"], f"{at}[{i}].xy")) < 2:
                 r.fail(f"{at}[{i}].xy", "expected at least 2 points")
     return aux

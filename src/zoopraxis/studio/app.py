@@ -21,6 +21,9 @@ Routes (JSON unless said):
   ``extraction`` (``id``, ``seconds``, ``pixels``) and the new state;
 - ``PUT /api/snapshots/<id>/motion``: its trajectory, speed and the rest of
   ``animation.individuals.<id>``; ``PUT /api/settings``: ``cycle``, ``seed``, ``animation``;
+- ``PUT /api/refine`` (any of ``stable_region``, ``appearance_regions``, ``auxiliary``:
+  :func:`zoopraxis.studio.marks.edit_marks`); ``GET /api/outline/<id>``: the outline points
+  the refinement tracks on a snapshot;
 - ``PUT /api/upload/masks/<id>`` (a PNG body): a mask made elsewhere, imported;
 - ``POST /api/extract`` (every changed snapshot), ``POST /api/propose`` (box proposals);
 - ``POST /api/order``: ``order``, ``outliers``, ``extremes``, ``energy``, the graph's URL;
@@ -33,6 +36,10 @@ Status codes: 400 a bad path or request, 403 a foreign Host or Origin or a path 
 project, 404 nothing there, 409 busy (a render is running), 413 a body over its limit, 415
 not JSON, 422 a body the schema or the project layer refuses (``{"detail": "<one line>"}``
 naming the key and the reason).
+
+Boxes, strokes, regions and auxiliary contours must lie inside their picture (the page clamps
+and clips what it draws); a trajectory may leave it by up to one picture size (an animal
+walks out of the frame).
 
 Conventions: boxes, strokes and trajectories are ``(x, y)`` pixels of the snapshot's source
 picture (origin at the centre of the top-left pixel, y down).
@@ -55,10 +62,11 @@ from starlette.concurrency import run_in_threadpool
 from zoopraxis.errors import ZoopraxisError
 from zoopraxis.io import encode_png, is_snapshot_id
 from zoopraxis.project.folder import ProjectFolder
-from zoopraxis.studio.checks import check_inside, render_request
+from zoopraxis.studio.checks import check_inside, check_points_inside, render_request
 from zoopraxis.studio.edits import add_snapshot, edit_motion, edit_settings, edit_snapshot, remove_snapshot
 from zoopraxis.studio.history import History
 from zoopraxis.studio.jobs import Jobs
+from zoopraxis.studio.marks import edit_marks, outline_points
 from zoopraxis.studio.security import Guard, Refused, own_hosts, project_path
 
 STATIC = Path(__file__).resolve().parent / "static"
@@ -67,6 +75,8 @@ _TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".we
           ".tif": "image/tiff", ".tiff": "image/tiff", ".glb": "model/gltf-binary", ".wrl": "model/vrml",
           ".js": "text/javascript", ".css": "text/css", ".html": "text/html; charset=utf-8"}
 _EXTRACTING = frozenset({"box", "fg", "bg", "brush"})
+#: How far outside its picture a trajectory may lead, as a share of the picture's size.
+TRAJECTORY_MARGIN = 1.0
 
 
 def _version(path: Path) -> str:
@@ -173,12 +183,39 @@ class Studio:
         entry = None if sid is None else project.snapshot(sid)
         if entry is not None and entry.box is not None and "box" in changed:
             check_inside(entry.box, folder.picture(entry.image).shape, name=f"body.box (snapshot {sid!r})")
+        for kind in ("fg", "bg"):
+            if entry is not None and kind in changed:
+                for k, line in enumerate(getattr(entry, kind)):
+                    check_points_inside(line, folder.picture(entry.image).shape, name=f"body.{kind}[{k}]")
         if entry is not None and entry.box is not None and not entry.excluded and _EXTRACTING & set(changed):
             extraction = self.extract(folder, project, sid)
         else:
             extraction = None
             self.save(folder, project)
         return {"extraction": extraction, **self.state()}
+
+    def motion(self, project, sid: str) -> dict:
+        """Save ``project`` with the edited motion of ``sid`` once its trajectory stays within
+        :data:`TRAJECTORY_MARGIN` picture sizes of its picture."""
+        folder = self.folder()
+        m = project.animation.individuals.get(sid)
+        if m is not None and m.trajectory is not None:
+            check_points_inside(m.trajectory, folder.picture(project.snapshot(sid).image).shape,
+                                name="body.trajectory", margin=TRAJECTORY_MARGIN)
+        return self.apply(project, None, ())
+
+    def marks(self, body) -> dict:
+        """Save the refinement's marks (:func:`zoopraxis.studio.marks.edit_marks`)."""
+        folder = self.folder()
+        project = edit_marks(folder.project, body, lambda image: folder.picture(image).shape)
+        return self.apply(project, None, ())
+
+    def outline(self, sid: str) -> dict:
+        """The outline points the refinement tracks on snapshot ``sid`` (from its mask)."""
+        folder = self.folder()
+        folder.snapshot(sid)
+        xy = outline_points(folder.mask(sid), name=f"snapshot {sid!r}")
+        return {"id": sid, "points": np.round(xy, 2).tolist()}
 
     def order(self) -> dict:
         """Order the project (:func:`zoopraxis.project.order.order_folder`), write
@@ -423,7 +460,7 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
             body = await body_of(request)
         except Refused as exc:
             return refusal(exc)
-        return await run(lambda: studio.apply(edit_motion(studio.folder().project, sid, body), None, ()))
+        return await run(lambda: studio.motion(edit_motion(studio.folder().project, sid, body), sid))
 
     @api.put("/api/settings")
     async def settings_edit(request: Request):
@@ -432,6 +469,22 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
         except Refused as exc:
             return refusal(exc)
         return await run(lambda: studio.apply(edit_settings(studio.folder().project, body), None, ()))
+
+    @api.put("/api/refine")
+    async def marks_edit(request: Request):
+        try:
+            body = await body_of(request)
+        except Refused as exc:
+            return refusal(exc)
+        return await run(studio.marks, body)
+
+    @api.get("/api/outline/{sid}")
+    async def outline(sid: str):
+        try:
+            check_sid(sid)
+        except Refused as exc:
+            return refusal(exc)
+        return await run(studio.outline, sid, lock=False)
 
     @api.put("/api/upload/masks/{sid}")
     async def mask_upload(sid: str, request: Request):

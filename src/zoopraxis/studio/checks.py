@@ -1,5 +1,6 @@
-"""Checks of the studio's request bodies beyond the project schema: a box wholly inside its
-picture, and a render request's formats and settings.
+"""Checks of the studio's request bodies beyond the project schema: a box, strokes, regions
+and contours wholly inside their picture, a trajectory near it, and a render request's
+formats and settings.
 
 Conventions: boxes are ``(x0, y0, x1, y1)`` pixels of the picture, ``x`` the column (origin at
 the centre of the top-left pixel, y down).
@@ -8,6 +9,8 @@ the centre of the top-left pixel, y down).
 from __future__ import annotations
 
 import json
+
+import numpy as np
 
 from zoopraxis.errors import ConfigError
 
@@ -37,6 +40,37 @@ def check_inside(box, shape, *, name: str = "box") -> None:
     if not (-0.5 <= x0 and -0.5 <= y0 and x1 <= cols - 0.5 and y1 <= rows - 0.5):
         raise ConfigError(f"{name}: {[float(v) for v in box]} is not inside the picture "
                           f"(x in [-0.5, {cols - 0.5}], y in [-0.5, {rows - 0.5}])")
+
+
+def check_points_inside(xy, shape, *, name: str, margin: float = 0.0) -> None:
+    """Refuse points outside their picture, or farther outside it than ``margin`` times its
+    size (a trajectory may lead an animal out of the frame, not a mile away).
+
+    Parameters
+    ----------
+    xy : (n, 2) array-like
+        ``(x, y)`` pixels (origin at the centre of the top-left pixel, y down).
+    shape : (int, int)
+        The picture's ``(rows, cols)``.
+    name : str, keyword-only
+        How the error names the points (``body.fg[0]``).
+    margin : float, keyword-only
+        How far outside they may lie, as a share of the picture's width and height.
+
+    Raises
+    ------
+    ConfigError
+        The first point outside, by its number.
+    """
+    rows, cols = shape[:2]
+    lo = np.array([-0.5 - margin * cols, -0.5 - margin * rows])
+    hi = np.array([cols - 0.5 + margin * cols, rows - 0.5 + margin * rows])
+    pts = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    bad = np.flatnonzero(((pts < lo) | (pts > hi)).any(axis=1))
+    if len(bad):
+        where = "inside the picture" if margin == 0 else f"within {margin:g} picture sizes of the picture"
+        raise ConfigError(f"{name}[{bad[0]}]: {pts[bad[0]].tolist()} is not {where} "
+                          f"(x in [{lo[0]:g}, {hi[0]:g}], y in [{lo[1]:g}, {hi[1]:g}])")
 
 
 def render_request(body) -> tuple[list[str], object]:
