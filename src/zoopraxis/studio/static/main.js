@@ -2,6 +2,9 @@
 import { api, follow } from "./api.js";
 import { Editor, colourOf } from "./editor.js";
 import { Preview } from "./preview.js";
+import { clipToBox } from "./geometry.js";
+import { Individuals } from "./individuals.js";
+import { MARK_HINTS, Marks } from "./marks.js";
 
 const $ = (id) => document.getElementById(id);
 const state = { data: null, picture: null, selected: null, newSnapshot: false, busy: false };
@@ -11,6 +14,7 @@ const HINTS = {
   fg: "Paint over the animal where the mask misses it (a click is a dot).",
   bg: "Paint over what is not the animal but is in the mask (a click is a dot).",
   trajectory: "Click points of the selected individual's path; double-click or Finish trajectory to save it.",
+  ...MARK_HINTS,
 };
 
 function say(text, error = false) {
@@ -55,7 +59,9 @@ const editor = new Editor($("canvas"), {
   stroke: (kind, points) => act("Extracting", async () => {
     const sel = selected();
     if (!sel || sel.image !== state.picture) throw new Error("select a snapshot of this picture first");
-    const data = await api.editSnapshot(sel.id, { [kind]: [...sel[kind], points], brush: editor.brush });
+    const inside = sel.box ? clipToBox(points, sel.box) : [points];  // a stroke dragged past the box keeps its part inside
+    if (!inside.length) throw new Error(`the ${kind} stroke is outside ${sel.id}'s box`);
+    const data = await api.editSnapshot(sel.id, { [kind]: [...sel[kind], ...inside], brush: editor.brush });
     update(data);
     const x = data.extraction;
     say(x ? `${x.id}: mask of ${x.pixels} px in ${x.seconds.toFixed(2)} s` : "Saved");
@@ -65,6 +71,9 @@ const editor = new Editor($("canvas"), {
   finishTrajectory: () => finishTrajectory(),
 });
 const preview = new Preview($("preview-canvas"), $("play"), $("timeline"), $("frame-label"));
+const page = { act, say, update: (data) => update(data), state, selected: () => selected() };
+const marks = new Marks($("canvas"), $("refinement"), page);
+const individuals = new Individuals($("individuals"), page);
 
 function selected() {
   return state.data?.snapshots.find((s) => s.id === state.selected) || null;
@@ -87,6 +96,8 @@ function update(data) {
   renderEditor();
   renderOrder();
   renderOutputs();
+  marks.render();
+  individuals.render(data);
 }
 
 function renderList() {
