@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from test_api import client, folder_hash, horse_box, one, one_line  # noqa: F401  (the fixture `one`)
+from test_api import client, folder_hash, horse_box, one, one_line  # noqa: F401  (`one` is a fixture)
 from zoopraxis.cli.main import main
 from zoopraxis.io import Region, read_mask
 from zoopraxis.project.folder import ProjectFolder
@@ -138,6 +138,12 @@ def test_strokes_leaving_the_picture_are_refused_and_trajectories_far_from_it(on
     r = c.put(f"/api/snapshots/{sid}/motion", json={"trajectory": [[10, 150], [900, 150]]})
     assert r.status_code == 422 and "body.trajectory[1]" in one_line(r) and folder_hash(one) == before
     assert ProjectFolder(one).project.animation.individuals[sid].trajectory[1] == (700.0, 150.0)
+    # with a box, a stroke inside the picture but leaving the box is refused by the extraction
+    box = horse_box()
+    assert c.put(f"/api/snapshots/{sid}", json={"box": box}).status_code == 200
+    before = folder_hash(one)
+    r = c.put(f"/api/snapshots/{sid}", json={"fg": [[[box[0] + 20, 150], [box[0] - 5, 150]]]})
+    assert r.status_code == 422 and "a fg stroke leaves the box" in one_line(r) and folder_hash(one) == before
 
 
 def test_per_animal_rate_speed_scale_and_offset(gallop):
