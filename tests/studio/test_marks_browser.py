@@ -95,11 +95,22 @@ def test_stable_points_an_auxiliary_contour_and_a_rate_in_the_page(browser, serv
     # the count the page shows is that of an independent test of the same outline against the saved polygon
     inside = int(Polygon(poly).contains_points(outline_points(folder.mask("h00000"))).sum())
     assert inside >= 3
-    assert f"({inside} outline point(s) in the circle)" in said
+    assert f"({inside} outline point(s) in it)" in said
     assert page.locator("#canvas ~ #marks-canvas").get_attribute("data-stable-points") == str(inside)
     assert f"Reference: h00000 (the regions are marked on it); stable: {inside} of 100 outline points" \
         in page.locator("#marks-info").text_content()
     assert "stable 1 on h00000" in page.locator("#marks-list").text_content()
+
+    # an appearance region clicked as a polygon (the first corner again closes it)
+    page.click("input[value=appearance]")
+    corners = [(x0 + 0.3 * (x1 - x0), y0 + 0.3 * (y1 - y0)), (x0 + 0.55 * (x1 - x0), y0 + 0.3 * (y1 - y0)),
+               (x0 + 0.55 * (x1 - x0), y0 + 0.5 * (y1 - y0)), (x0 + 0.3 * (x1 - x0), y0 + 0.5 * (y1 - y0))]
+    for q in corners + corners[:1]:
+        page.mouse.click(*at(*q))
+    wait_status("h00000: appearance region saved")
+    appearance = project()["appearance_regions"]
+    assert appearance["snapshot"] == "h00000" and np.allclose(appearance["polygons"], [corners], atol=0.6)
+    assert "appearance 1 on h00000" in page.locator("#marks-list").text_content()
     page.screenshot(path=str(shots / "marks-2-stable.png"))
 
     # an auxiliary contour, right side, on another snapshot (another picture)

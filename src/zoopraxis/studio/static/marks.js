@@ -1,6 +1,6 @@
 // The refinement's marks (paper sections 3.1, 4.1, 4.3, Fig. 5), drawn on a canvas laid over
-// the picture editor's: on the reference snapshot the user drags circles round the stable
-// outline points and round the appearance regions; on any snapshot draws labelled auxiliary
+// the picture editor's: on the reference snapshot the user drags circles (or clicks polygons)
+// round the stable outline points and round the appearance regions; on any snapshot draws labelled auxiliary
 // contours, one colour a side. Each is saved at once through PUT /api/refine (so undo and
 // redo take it back); the panel lists them, each with a delete button.
 // Points are [x, y] pixels of the picture, origin at the centre of the top-left pixel, y
@@ -9,8 +9,8 @@ import { api } from "./api.js";
 import { circlePolygon, inPolygon } from "./geometry.js";
 
 export const MARK_HINTS = {
-  stable: "Drag from a stable part of the reference's outline (head, tail) outwards: the outline points inside the circle decide each snapshot's pose.",
-  appearance: "Drag a circle round a part of the reference whose appearance every other snapshot should take.",
+  stable: "Drag a circle out from a stable part of the reference's outline (head, tail), or click a polygon's corners: the points inside fix each pose.",
+  appearance: "Drag a circle, or click a polygon's corners (Esc drops it), round a part of the reference whose look every snapshot takes.",
   auxiliary: "Draw a contour along a leg of the selected snapshot, labelled with its side (left / right): matching keeps the sides apart.",
 };
 const TOOLS = new Set(Object.keys(MARK_HINTS));
@@ -39,6 +39,10 @@ export class Marks {
     this.canvas.addEventListener("pointerdown", (e) => this.down(e));
     this.canvas.addEventListener("pointermove", (e) => this.move(e));
     this.canvas.addEventListener("pointerup", () => this.up());
+    this.canvas.addEventListener("dblclick", () => this.closePolygon());
+    document.addEventListener("keydown", (e) => {
+      if (e.key === "Escape" && this.polygon) { this.polygon = null; this.draw(); }
+    });
     document.querySelectorAll("input[name=tool]").forEach((input) =>
       input.addEventListener("change", () => this.use(TOOLS.has(input.value) ? input.value : null)));
     this.buildPanel(panel);
@@ -80,6 +84,7 @@ export class Marks {
   use(tool) {
     this.tool = tool;
     this.draft = null;
+    this.polygon = null;  // the corners clicked so far: {tool, id, points}
     this.canvas.classList.toggle("active", !!tool);
     this.draw();
   }
@@ -226,13 +231,36 @@ export class Marks {
       this.save({ auxiliary: { [d.id]: contours } }, `${d.id}: auxiliary contour '${label}' saved`);
       return;
     }
-    if (d.radius < 3) { this.page.say("Drag outwards from the centre: that circle is too small", true); this.draw(); return; }
+    if (d.radius < 3) { this.corner(d); return; }  // a click: a polygon's corner
+    if (this.polygon) { this.page.say("Finish the polygon first (click its first corner), or press Esc", true); this.draw(); return; }
+    this.saveRegion(d.tool, d.id, circlePolygon(d.centre[0], d.centre[1], d.radius, this.canvas.width, this.canvas.height));
+  }
+
+  corner(d) {
+    const scale = this.canvas.width / (this.canvas.getBoundingClientRect().width || this.canvas.width);
+    const poly = this.polygon?.tool === d.tool ? this.polygon : (this.polygon = { tool: d.tool, id: d.id, points: [] });
+    const [first, last] = [poly.points[0], poly.points[poly.points.length - 1]];
+    const near = (q) => q && Math.hypot(q[0] - d.centre[0], q[1] - d.centre[1]) < 8 * scale;
+    if (poly.points.length >= 3 && near(first)) this.closePolygon();
+    else if (!near(last)) poly.points.push(d.centre);
+    this.draw();
+  }
+
+  closePolygon() {
+    const poly = this.polygon;
+    if (!poly || poly.points.length < 3) return;
+    this.polygon = null;
+    this.saveRegion(poly.tool, poly.id, poly.points);
+  }
+
+  saveRegion(tool, id, poly) {
+    const p = this.project();
+    const d = { tool, id };
     const key = d.tool === "stable" ? "stable_region" : "appearance_regions";
-    const poly = circlePolygon(d.centre[0], d.centre[1], d.radius, this.canvas.width, this.canvas.height);
     const polygons = [...(p[key]?.snapshot === d.id ? p[key].polygons : []), poly];
     const inside = this.stableCount([poly]);
     this.save({ [key]: { snapshot: d.id, polygons } }, d.tool === "stable"
-      ? `${d.id}: stable region saved (${inside} outline point(s) in the circle)` : `${d.id}: appearance region saved`);
+      ? `${d.id}: stable region saved (${inside} outline point(s) in it)` : `${d.id}: appearance region saved`);
   }
 
   draw() {
@@ -264,6 +292,19 @@ export class Marks {
       });
       if (key === "stable_region") regions.push(...p[key].polygons);
     }
+    if (this.polygon && onHere(this.polygon.id)) {  // the polygon being clicked
+      const colour = this.polygon.tool === "stable" ? STABLE : APPEARANCE;
+      path(this.polygon.points, false);
+      ctx.strokeStyle = DRAFT;
+      ctx.lineWidth = lw;
+      ctx.stroke();
+      this.polygon.points.forEach((q, k) => {
+        ctx.beginPath();
+        ctx.arc(...at(q), (k ? 3 : 5) * scale, 0, 2 * Math.PI);
+        ctx.fillStyle = k ? DRAFT : colour;
+        ctx.fill();
+      });
+    }
     const d = this.draft;
     const circle = d && d.tool !== "auxiliary" && d.radius > 0
       ? circlePolygon(d.centre[0], d.centre[1], d.radius, this.canvas.width, this.canvas.height, 48) : null;
@@ -275,12 +316,14 @@ export class Marks {
       ctx.stroke();
       ctx.setLineDash([]);
     }
-    // the reference's outline points: those in a stable region green, those in the circle being drawn yellow
+    // the reference's outline points: those in a stable region green, those in the one being drawn yellow
+    const drafting = circle && d.tool === "stable" ? circle
+      : this.polygon?.tool === "stable" && this.polygon.points.length >= 3 ? this.polygon.points : null;
     const showOutline = this.outline.points.length && onHere(this.outline.id) && (this.tool || regions.length);
     if (showOutline) {
       for (const q of this.outline.points) {
         const [x, y] = at(q);
-        const drafted = circle && d.tool === "stable" && inPolygon(q, circle);
+        const drafted = drafting && inPolygon(q, drafting);
         const stable = regions.some((poly) => inPolygon(q, poly));
         ctx.beginPath();
         ctx.arc(x, y, (drafted || stable ? 3.2 : 1.8) * scale, 0, 2 * Math.PI);
