@@ -6,7 +6,9 @@ Its keys are a contract (DESIGN.md "motion.json"): ``cycle``, ``order``, ``outli
 ``extremes``, ``filled``, ``seed``, ``snapshots``, ``tree`` and ``sequences`` always;
 ``energy``, ``converged`` and ``settings`` from an ordering; ``cycle_decision`` when the cycle
 type was decided from the data; ``trivial`` for the one motion two snapshots have; ``inputs``
-(the fingerprint of what ordering read) in a project. Every read validates the whole
+(the fingerprint of what ordering read) in a project; ``override`` (true) when the path is
+the user's, not the optimiser's (:func:`zoopraxis.project.override.override_motion`: its
+energy is that path's, with the ordering's distances, and no ``converged``). Every read validates the whole
 document; a key that is missing, unknown or of the wrong type is refused in one line that
 names the file and the key.
 
@@ -30,7 +32,7 @@ MOTION_FILE = Path("out") / "motion.json"
 #: The cycle types a motion path can have.
 MOTION_CYCLES = ("half", "full")
 _REQUIRED = {"cycle", "order", "outliers", "extremes", "filled", "seed", "snapshots", "tree", "sequences"}
-_OPTIONAL = ("energy", "converged", "settings", "cycle_decision", "trivial", "inputs")
+_OPTIONAL = ("energy", "converged", "settings", "cycle_decision", "trivial", "inputs", "override")
 _REMEDY = "; delete it to order again"
 
 
@@ -81,6 +83,8 @@ class MotionFile:
         True for the motion of exactly two snapshots (no ordering ran).
     inputs : str or None
         Fingerprint of what ordering read (a project's ``out/motion.json``).
+    override : bool or None
+        True when ``order`` is the user's path (the studio's override), not the optimiser's.
     """
 
     cycle: str
@@ -98,6 +102,7 @@ class MotionFile:
     cycle_decision: dict | None = None
     trivial: bool | None = None
     inputs: str | None = None
+    override: bool | None = None
 
     @classmethod
     def from_json(cls, doc: Mapping, *, name: str = "motion.json") -> "MotionFile":
@@ -184,6 +189,7 @@ def _parse(doc, name: str, remedy: str) -> MotionFile:
                                                                           dict, "an object"),
         trivial=None if get("trivial") is None else r.typed(doc["trivial"], "trivial", bool, "true or false"),
         inputs=None if get("inputs") is None else r.typed(doc["inputs"], "inputs", str, "a fingerprint string"),
+        override=None if get("override") is None else r.typed(doc["override"], "override", bool, "true or false"),
     )
 
 

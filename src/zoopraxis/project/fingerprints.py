@@ -15,6 +15,8 @@ copied project keeps what it made, and a changed picture does not).
   kept until its box or strokes change, or ``--force``.
 - ordering: the masks that take part, the cycle type, the seed, the auxiliary contours, the
   border share and the one-animal flags (``inputs`` in ``out/motion.json``);
+- the snapshot graph: the same less the cycle type and the seed, with the shape settings
+  (``key`` in ``out/graph.json``, the distances kept for the path override);
 - refinement: the motion path and tree, the regions, and per snapshot its mask and its
   picture (``inputs`` in ``out/refined/refined.json``).
 """
@@ -125,6 +127,25 @@ def order_inputs(folder: ProjectFolder) -> str:
     """
     p = folder.project
     parts = [p.cycle, p.seed, p.auxiliary, p.max_border]
+    for s in sorted(p.snapshots, key=lambda s: s.id):
+        data = None if s.excluded else folder.mask_bytes(s.id)
+        if data is not None:
+            parts += [s.id, s.one_animal, data]
+    return fingerprint(*parts)
+
+
+def graph_inputs(folder: ProjectFolder, settings) -> str:
+    """Fingerprint of what the snapshot graph (the Eq. 1 distances) reads: the masks of the
+    snapshots that take part and their one-animal flags, the auxiliary contours, the border
+    share and ``settings`` (the shape settings and the outlier threshold).
+
+    Parameters
+    ----------
+    folder : ProjectFolder
+    settings : JSON-able
+    """
+    p = folder.project
+    parts = ["graph", p.auxiliary, p.max_border, settings]
     for s in sorted(p.snapshots, key=lambda s: s.id):
         data = None if s.excluded else folder.mask_bytes(s.id)
         if data is not None:

@@ -13,6 +13,7 @@ Conventions: masks are ``bool`` arrays indexed ``[row, col]``, keyed by snapshot
 from __future__ import annotations
 
 import dataclasses
+import logging
 import os
 from collections.abc import Collection, Mapping, Sequence
 
@@ -31,6 +32,8 @@ from zoopraxis.shape import (
     describe_silhouettes,
     distance_matrix,
 )
+
+log = logging.getLogger(__name__)
 
 
 def order_masks(
@@ -104,17 +107,15 @@ def order_masks(
     """
     if len(masks) < 3:
         raise SnapshotSetError(f"expected at least 3 snapshots to order, got {len(masks)}")
-    descs, contours = describe_silhouettes(
-        masks, n_points=n_points, auxiliary=auxiliary, names=names, max_border=max_border, one_animal=one_animal,
-        config=ShapeContextConfig(rotation_invariant=rotation_invariant),
-    )
-    d = distance_matrix(list(descs.values()), metric=metric, trim=trim)
+    ids, d, contours = snapshot_distances(
+        masks, n_points=n_points, rotation_invariant=rotation_invariant, auxiliary=auxiliary, metric=metric,
+        trim=trim, names=names, max_border=max_border, one_animal=one_animal)
     if d.max() <= 1e-6:  # histogram distances are O(0.1); round-off leaves ~1e-9
         raise SnapshotSetError(
             "all snapshots have the same shape (every distance is 0); a motion needs different poses"
         )
     config = OrderConfig(cycle=cycle, fill=fill, **({"schedule": PAPER_SCHEDULE} if paper_schedule else {}))
-    result = order_snapshots(d, list(descs), config=config, seed=seed)
+    result = order_snapshots(d, ids, config=config, seed=seed)
     shape_settings = {
         "n_points": n_points, "metric": metric, "trim": trim,
         "rotation_invariant": rotation_invariant,
@@ -122,6 +123,54 @@ def order_masks(
         "silhouettes": {sid: c.note() for sid, c in contours.items() if c.note()},
     }
     return dataclasses.replace(result, settings={**result.settings, **shape_settings})
+
+
+def snapshot_distances(
+    masks: Mapping[str, np.ndarray],
+    *,
+    n_points: int = 100,
+    rotation_invariant: bool = False,
+    auxiliary: Mapping[str, Sequence[AuxiliaryContour | Mapping]] | None = None,
+    metric: str = DEFAULT_METRIC,
+    trim: float = DEFAULT_TRIM,
+    names: Mapping[str, str] | None = None,
+    max_border: float | None = None,
+    one_animal: bool | Collection[str] = False,
+) -> tuple[list[str], np.ndarray, dict]:
+    """The snapshot graph of a set of masks: contours, shape contexts and Eq. 1 distances
+    (what :func:`order_masks` orders; its keywords mean the same).
+
+    Conventions: masks are ``bool`` arrays indexed ``[row, col]``, keyed by snapshot id.
+
+    Returns
+    -------
+    ids : list of str
+        The snapshots, in the order of the matrix's rows.
+    distances : (n, n) float64
+        Eq. 1 distances.
+    contours : dict
+        ``{id: contour}`` (:func:`zoopraxis.shape.describe_silhouettes`).
+    """
+    descs, contours = describe_silhouettes(
+        masks, n_points=n_points, auxiliary=auxiliary, names=names, max_border=max_border, one_animal=one_animal,
+        config=ShapeContextConfig(rotation_invariant=rotation_invariant),
+    )
+    return list(descs), distance_matrix(list(descs.values()), metric=metric, trim=trim), contours
+
+
+def project_options(folder: ProjectFolder, options: dict) -> dict:
+    """``options`` of :func:`order_masks` completed with a project's own: its auxiliary
+    contours, one-animal flags and border share (each unless given)."""
+    project = folder.project
+    options = dict(options)
+    usable = set(folder.usable())
+    aux = {sid: items for sid, items in project.auxiliary.items() if sid in usable}
+    options.setdefault("auxiliary", aux or None)
+    if options.get("one_animal") is not True:  # the snapshots flagged in project.json
+        options["one_animal"] = {s.id for s in project.snapshots if s.one_animal}
+    if options.get("max_border") is None:
+        options["max_border"] = project.max_border
+    return options
 
 
 def project_masks(folder: ProjectFolder) -> tuple[dict[str, np.ndarray], dict[str, str]]:
@@ -176,12 +225,7 @@ def order_folder(
         folder = ProjectFolder.of(source)
         project = folder.project
         masks, names = project_masks(folder)
-        aux = {sid: items for sid, items in project.auxiliary.items() if sid in masks}
-        options.setdefault("auxiliary", aux or None)
-        if options.get("one_animal") is not True:  # the snapshots flagged in project.json
-            options["one_animal"] = {s.id for s in project.snapshots if s.one_animal}
-        if options.get("max_border") is None:
-            options["max_border"] = project.max_border
+        options = project_options(folder, options)
         result = order_masks(masks, names=names, cycle=cycle or project.cycle,
                              seed=project.seed if seed is None else seed, **options)
         return result, masks
@@ -227,7 +271,10 @@ def project_motion(root: str | os.PathLike | ProjectFolder) -> MotionFile:
                           seed=folder.project.seed, snapshots=(a, b), tree={},
                           sequences={a: SnapshotSequence((), (a, b)), b: SnapshotSequence((), (b, a))}, trivial=True,
                           inputs=order_inputs(folder))
+    from zoopraxis.project.graph import record_graph
+
     result, _ = order_folder(folder)
+    record_graph(folder, result)  # the distances, for a path override
     return project_document(folder, result)
 
 
@@ -235,6 +282,12 @@ def current_motion(root: str | os.PathLike | ProjectFolder) -> tuple[MotionFile,
     """The project's motion path: ``out/motion.json`` while it fits the project (its
     recorded ``inputs`` match what ordering reads now, and it names only snapshots that take
     part), else ordered now and written.
+
+    A path override (``"override": true``, :mod:`zoopraxis.project.override`) is kept while
+    every snapshot on it takes part: when the inputs changed it is rebuilt (energy, tree and
+    sequences for the project as it is) with its own order and cycle. When a snapshot on it
+    was removed or excluded it is dropped, with a warning naming them, and the project is
+    ordered again.
 
     Parameters
     ----------
@@ -253,7 +306,21 @@ def current_motion(root: str | os.PathLike | ProjectFolder) -> tuple[MotionFile,
     """
     folder = ProjectFolder.of(root)
     motion = folder.read_motion()
-    if (motion is not None and motion.order and set(motion.order) <= set(folder.usable())
+    usable = set(folder.usable())
+    if motion is not None and motion.override:
+        gone = [sid for sid in motion.order if sid not in usable or not folder.has_mask(sid)]
+        if not gone:
+            if motion.inputs == order_inputs(folder):
+                return motion, False
+            from zoopraxis.project.override import override_motion
+
+            motion = override_motion(folder, motion.order, motion.cycle)
+            folder.write_motion(motion)
+            return motion, True
+        log.warning("%s: the path override is dropped: %s on it no longer take%s part (removed, excluded or "
+                    "without a mask); ordering again", folder.motion_file, ", ".join(map(repr, gone)),
+                    "s" if len(gone) == 1 else "")
+    elif (motion is not None and motion.order and set(motion.order) <= usable
             and motion.inputs == order_inputs(folder)):
         return motion, False
     motion = project_motion(folder)
