@@ -24,6 +24,8 @@ Routes (JSON unless said):
 - ``PUT /api/upload/masks/<id>`` (a PNG body): a mask made elsewhere, imported;
 - ``POST /api/extract`` (every changed snapshot), ``POST /api/propose`` (box proposals);
 - ``POST /api/order``: ``order``, ``outliers``, ``extremes``, ``energy``, the graph's URL;
+  ``POST /api/order/energy`` and ``PUT /api/order`` (``{"order", "cycle"}``): a path
+  override's energy, and the override saved (:mod:`zoopraxis.studio.ordering`);
 - ``POST /api/render`` (``{"formats": [gif, mp4, webp, apng, png], "fps", "seconds", ...}``):
   202 and a job; ``GET /api/jobs/<id>`` its state, ``GET /api/jobs/<id>/events`` its
   progress as Server-Sent Events;
@@ -184,6 +186,7 @@ class Studio:
         """Order the project (:func:`zoopraxis.project.order.order_folder`), write
         ``out/motion.json`` and ``out/graph.png``."""
         from zoopraxis.io import atomic_write_bytes
+        from zoopraxis.project.graph import record_graph
         from zoopraxis.project.order import order_folder, project_document
         from zoopraxis.viz import render_graph_png
 
@@ -200,6 +203,7 @@ class Studio:
                     "seconds": round(time.perf_counter() - t0, 3)}
         result, masks = order_folder(folder)
         png = render_graph_png(result, masks)
+        record_graph(folder, result)  # the distances, for a path override
         folder.write_motion(project_document(folder, result))
         atomic_write_bytes(self.root / "out" / "graph.png", png)
         e = result.energy
@@ -473,6 +477,26 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
     @api.post("/api/order")
     async def order():
         return await run(studio.order)
+
+    @api.post("/api/order/energy")
+    async def order_energy(request: Request):
+        from zoopraxis.studio.ordering import order_energy as energy
+
+        try:
+            body = await body_of(request)
+        except Refused as exc:
+            return refusal(exc)
+        return await run(lambda: energy(studio.folder(), body), lock=False)
+
+    @api.put("/api/order")
+    async def order_save(request: Request):
+        from zoopraxis.studio.ordering import save_order
+
+        try:
+            body = await body_of(request)
+        except Refused as exc:
+            return refusal(exc)
+        return await run(lambda: {**save_order(studio.folder(), body), **studio.state()})
 
     @api.post("/api/render")
     async def render(request: Request):
