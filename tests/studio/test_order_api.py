@@ -88,6 +88,12 @@ def test_saving_a_path_writes_motion_json_and_run_ordering_puts_the_optimisers_b
     assert got["energy"] == saved.energy and saved.energy["total"] > optimiser.energy["total"]
     assert set(saved.tree) == set(optimiser.snapshots) - set(user)
     assert got["history"]["steps"] == steps  # motion.json is not in the history (project.json is)
+    png = root / "out" / "graph.png"  # the graph drawn with the user's path
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and "graph.png" in got["files"]
+    from PIL import Image
+
+    with Image.open(png) as im:
+        assert im.size[0] > 400
     r = c.post("/api/order")
     assert r.status_code == 200, r.text
     back = read_motion(root / "out" / "motion.json")

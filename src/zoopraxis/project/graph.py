@@ -137,10 +137,11 @@ def _write(folder: ProjectFolder, graph: ProjectGraph) -> Path:
     return atomic_write_json(folder.root / GRAPH_FILE, doc)
 
 
-def _read(folder: ProjectFolder, settings: dict) -> ProjectGraph | None:
+def _read(folder: ProjectFolder, settings: dict | None) -> ProjectGraph | None:
     try:
         doc = json.loads((folder.root / GRAPH_FILE).read_bytes())
-        if doc["key"] != graph_inputs(folder, settings) or doc["settings"] != settings:
+        settings = graph_settings(doc["settings"]) if settings is None else settings
+        if doc["settings"] != settings or doc["key"] != graph_inputs(folder, settings):
             return None
         ids = tuple(str(s) for s in doc["ids"])
         d = np.asarray(doc["distances"], np.float64)
@@ -162,8 +163,8 @@ def project_graph(root, *, settings: Mapping | None = None) -> ProjectGraph:
     root : path-like or ProjectFolder
         The project.
     settings : mapping, optional, keyword-only
-        The ordering's settings (default: those of ``out/motion.json``, else
-        :data:`GRAPH_SETTINGS`).
+        The ordering's settings (default: those ``graph.json`` was recorded with while it
+        fits; else those of ``out/motion.json``, else :data:`GRAPH_SETTINGS`).
 
     Returns
     -------
@@ -180,6 +181,9 @@ def project_graph(root, *, settings: Mapping | None = None) -> ProjectGraph:
     from zoopraxis.project.order import project_masks, project_options, snapshot_distances
 
     folder = ProjectFolder.of(root)
+    graph = _read(folder, None if settings is None else graph_settings(settings))
+    if graph is not None:  # recorded with these settings (by default: the last ordering's)
+        return graph
     if settings is None:
         try:
             motion = folder.read_motion()
@@ -187,9 +191,6 @@ def project_graph(root, *, settings: Mapping | None = None) -> ProjectGraph:
             motion = None
         settings = None if motion is None else motion.settings
     settings = graph_settings(settings)
-    graph = _read(folder, settings)
-    if graph is not None:
-        return graph
     masks, names = project_masks(folder)
     options = project_options(folder, {key: settings[key] for key in _SHAPE})
     ids, d, _ = snapshot_distances(masks, names=names, **options)

@@ -70,7 +70,7 @@ def check_path(folder: ProjectFolder, order, cycle) -> tuple[tuple[str, ...], st
             raise ConfigError(f"{where}: {sid!r} is not a snapshot of {folder.file}")
         if known[sid].excluded:
             raise ConfigError(f"{where}: snapshot {sid!r} is excluded; include it first")
-        if not folder.has_mask(sid):
+        if folder.mask_bytes(sid) is None:  # read once: the graph's fingerprint reads it again
             raise ConfigError(f"{where}: snapshot {sid!r} has no mask yet; extract it first")
         if sid in seen:
             raise ConfigError(f"{where}: {sid!r} is already order[{seen[sid]}]; a path visits a snapshot once")
@@ -153,3 +153,35 @@ def override_motion(root: str | os.PathLike | ProjectFolder, order, cycle: str) 
         energy={k: round(v, 6) for k, v in energy.to_dict().items()}, settings=dict(sorted(graph.settings.items())),
         inputs=order_inputs(folder), override=True,
     )
+
+
+def override_graph_png(root: str | os.PathLike | ProjectFolder, motion: MotionFile) -> bytes:
+    """The snapshot graph drawn with a user's path (:func:`zoopraxis.viz.render_graph_png`:
+    the path, its spanning tree, the extremes and outliers, the silhouettes as nodes).
+
+    Parameters
+    ----------
+    root : path-like or ProjectFolder
+        The project.
+    motion : MotionFile
+        Its override (:func:`override_motion`).
+
+    Returns
+    -------
+    bytes
+        A PNG.
+    """
+    from zoopraxis.cycle import MotionCycle
+    from zoopraxis.project.order import project_masks
+    from zoopraxis.viz import render_graph_png
+
+    folder = ProjectFolder.of(root)
+    graph = project_graph(folder)
+    masks, _ = project_masks(folder)
+    energy = Energy(**motion.energy)
+    drawn = MotionCycle(ids=graph.ids, distances=graph.distances, cycle=motion.cycle, decision=None,
+                        order=motion.order, outliers=motion.outliers, extremes=motion.extremes, energy=energy,
+                        converged=True, seed=motion.seed, parent=dict(motion.tree))
+    title = (f"your {motion.cycle} cycle: {len(motion.order)} of {len(graph.ids)} snapshots on the motion path, "
+             f"energy {energy.total:.3f}")
+    return render_graph_png(drawn, masks, title=title)

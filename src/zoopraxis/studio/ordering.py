@@ -6,7 +6,8 @@
   where the last ordering recorded them, the time taken; nothing written but the distance
   cache (``out/graph.json``) when it had to be made again;
 - ``PUT /api/order`` (the same body): ``out/motion.json`` of that path, written atomically
-  (:func:`zoopraxis.project.override.override_motion`), and the studio's state.
+  (:func:`zoopraxis.project.override.override_motion`), ``out/graph.png`` drawn with it,
+  and the studio's state.
 
 ``motion.json`` is not in the edit history (which holds ``project.json``): an override is
 undone by saving another path or by "reset" (the optimiser's path) or "Run ordering".
@@ -69,10 +70,14 @@ def order_energy(folder, body) -> dict:
 
 
 def save_order(folder, body) -> dict:
-    """Write the override of ``PUT /api/order``; the answer's ``energy`` is its terms."""
-    from zoopraxis.project.override import override_motion
+    """Write the override of ``PUT /api/order`` (``out/motion.json``, then ``out/graph.png``
+    drawn with it); the answer's ``energy`` is its terms."""
+    from zoopraxis.io import atomic_write_bytes
+    from zoopraxis.project.override import override_graph_png, override_motion
 
     order, cycle = order_request(body)
     motion = override_motion(folder, order, cycle)
+    png = override_graph_png(folder, motion)  # before anything is written
     folder.write_motion(motion)
+    atomic_write_bytes(folder.root / "out" / "graph.png", png)
     return {"energy": motion.energy}

@@ -2,6 +2,7 @@
 import { api, follow } from "./api.js";
 import { Editor, colourOf } from "./editor.js";
 import { Preview } from "./preview.js";
+import { PathEditor } from "./order.js";
 
 const $ = (id) => document.getElementById(id);
 const state = { data: null, picture: null, selected: null, newSnapshot: false, busy: false };
@@ -65,6 +66,7 @@ const editor = new Editor($("canvas"), {
   finishTrajectory: () => finishTrajectory(),
 });
 const preview = new Preview($("preview-canvas"), $("play"), $("timeline"), $("frame-label"));
+const pathEditor = new PathEditor($("path-editor"), { energy: api.orderEnergy, save: api.saveOrder, act, update, say });
 
 function selected() {
   return state.data?.snapshots.find((s) => s.id === state.selected) || null;
@@ -173,6 +175,7 @@ function renderOrder() {
   const motion = state.data.motion;
   const box = $("order-result");
   box.replaceChildren();
+  pathEditor.show(state.data);
   const graph = state.data.files["graph.png"];
   $("graph").hidden = !graph;
   $("graph-link").hidden = !graph;
@@ -188,7 +191,8 @@ function renderOrder() {
   const e = motion.energy;
   head.textContent = `${motion.cycle} cycle of ${motion.order.length} snapshot(s)`
     + (e ? `; energy ${e.total.toFixed(4)} (local ${e.local.toFixed(3)}, uniformity ${e.uniformity.toFixed(3)}, distinction ${e.distinction.toFixed(3)})` : "")
-    + (motion.trivial ? " (two snapshots: the only motion there is)" : "");
+    + (motion.trivial ? " (two snapshots: the only motion there is)" : "")
+    + (motion.override ? " (your path)" : "");
   const list = document.createElement("ol");
   for (const id of motion.order) {
     const li = document.createElement("li");
