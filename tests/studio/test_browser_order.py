@@ -107,6 +107,7 @@ def test_drag_a_snapshot_see_the_energy_change_and_save_the_path(browser, served
     page.locator(f"#path-row li[data-id='{off}'] .remove").click()
     page.wait_for_selector(f"#path-off button[data-id='{off}']")
     assert off not in row() and len(row()) == 12
+    page.locator("#ordering").screenshot(path=str(shots / "order-3b-one-off.png"))
     page.locator(f"#path-off button[data-id='{off}']").click()
     assert row() == expected[:4] + expected[5:] + [off]
     page.locator(f"#path-row li[data-id='{off}']").hover()

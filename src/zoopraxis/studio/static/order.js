@@ -71,7 +71,8 @@ export class PathEditor {
       if (asked !== this.asked) return;
       this.energy = answer.energy;
       this.error = null;
-      if (answer.optimised) this.optimised = answer.optimised;
+      // the last ordering's path, recorded with the distances: the optimiser's beside a saved override
+      if (answer.optimised && this.data.motion?.override) this.optimised = answer.optimised;
     } catch (e) {
       if (asked !== this.asked) return;
       this.energy = null;
