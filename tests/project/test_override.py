@@ -210,3 +210,17 @@ def test_current_motion_drops_an_override_when_a_snapshot_on_it_is_excluded(proj
     assert ran and not motion.override and "00006" not in motion.snapshots
     assert len(motion.order) >= 3 and motion.converged is not None
     assert any("override is dropped" in r.getMessage() and "'00006'" in r.getMessage() for r in caplog.records)
+
+
+def test_motion_json_reads_the_override_key_and_refuses_one_of_the_wrong_type(tmp_path):
+    from zoopraxis.errors import InputFileError
+    from zoopraxis.io import MotionFile, SnapshotSequence, write_motion
+
+    m = MotionFile(cycle="half", order=("a", "b"), outliers=(), extremes=("a", "b"), filled=(), seed=0,
+                   snapshots=("a", "b"), tree={}, sequences={"a": SnapshotSequence((), ("a", "b")),
+                                                             "b": SnapshotSequence((), ("b", "a"))}, override=True)
+    path = write_motion(tmp_path / "motion.json", m)
+    assert json.loads(path.read_text())["override"] is True and read_motion(path) == m
+    doc = {**m.to_json(), "override": "yes"}
+    with pytest.raises(InputFileError, match="override: expected true or false"):
+        MotionFile.from_json(doc)

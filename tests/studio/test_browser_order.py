@@ -118,6 +118,11 @@ def test_drag_a_snapshot_see_the_energy_change_and_save_the_path(browser, served
     page.mouse.move(b["x"] + b["width"] / 2, b["y"] + b["height"] / 2, steps=12)
     page.mouse.up()
     assert row() == expected
+    page.locator("#path-row li").nth(0).focus()  # the keyboard: an arrow moves the focused one
+    page.keyboard.press("ArrowRight")
+    assert row()[:3] == [expected[1], expected[0], expected[2]]
+    page.keyboard.press("ArrowLeft")
+    assert row() == expected
 
     page.click("#path-save")
     page.wait_for_function("() => document.getElementById('status').textContent.includes('Saved a full path')")

@@ -41,6 +41,7 @@ export class PathEditor {
   show(data) {
     this.data = data;
     const motion = data.motion;
+    const usable = new Set(data.snapshots.filter((s) => !s.excluded && s.has_mask).map((s) => s.id));
     const key = motion ? JSON.stringify([motion.order, motion.cycle, !!motion.override]) : null;
     if (key !== this.loaded) {
       this.loaded = key;
@@ -48,8 +49,13 @@ export class PathEditor {
       this.optimised = motion && !motion.override && motion.energy
         ? { order: [...motion.order], cycle: motion.cycle, energy: motion.energy } : this.optimised;
       this.energy = null;
-      if (this.draft) this.refresh();
     }
+    this.left = [];
+    if (this.draft) {  // a snapshot deleted or excluded since: off the edited path, said
+      this.left = this.draft.order.filter((id) => !usable.has(id));
+      this.draft.order = this.draft.order.filter((id) => usable.has(id));
+    }
+    if (this.draft && (this.energy === null || this.left.length)) this.refresh();
     this.render();
   }
 
@@ -108,7 +114,7 @@ export class PathEditor {
     this.energyBox = el("div", { id: "path-energy", className: "path-energy", role: "status" });
     this.box.append(
       el("h3", { textContent: "Edit the path" }),
-      el("p", { className: "hint", textContent: "Drag a snapshot to reorder; \u00d7 takes it off the path; + puts one back." }),
+      el("p", { className: "hint", textContent: "Drag a snapshot (or arrow keys) to reorder; \u00d7 (or Delete) takes it off the path; + puts one back." }),
       el("div", { className: "row" }, el("label", {}, "Cycle ", cycle), save, reset),
       this.row, this.off, this.energyBox);
     this.renderRow();
@@ -133,7 +139,9 @@ export class PathEditor {
       const li = el("li", { dataset: { id }, className: outliers.has(id) ? "outlier" : "", title: id },
         this.thumb(id), el("span", { className: "pos", textContent: String(k + 1) }),
         el("span", { className: "id", textContent: id }), remove);
+      li.tabIndex = 0;
       li.addEventListener("pointerdown", (e) => this.startDrag(e, li));
+      li.addEventListener("keydown", (e) => this.key(e, id));
       return li;
     }));
     const on = new Set(this.draft.order);
@@ -166,6 +174,7 @@ export class PathEditor {
     box.append(table);
     const notes = [];
     if (this.error) notes.push(this.error);
+    if (this.left?.length) notes.push(`${this.left.join(", ")} no longer take(s) part: off the path`);
     if (this.dirty) notes.push("unsaved");
     else if (this.data.motion?.override) notes.push("saved: your path (render and animate use it)");
     if (notes.length) box.append(el("p", { className: this.error ? "hint error" : "hint", textContent: notes.join("; ") }));
@@ -191,6 +200,24 @@ export class PathEditor {
     this.row.addEventListener("pointermove", move);
     this.row.addEventListener("pointerup", end);
     this.row.addEventListener("pointercancel", end);
+  }
+
+  // The keyboard: arrow keys move the focused snapshot, Delete takes it off the path.
+  key(e, id) {
+    const from = this.draft.order.indexOf(id);
+    const step = { ArrowLeft: -1, ArrowUp: -1, ArrowRight: 1, ArrowDown: 1 }[e.key];
+    if (step && from + step >= 0 && from + step < this.draft.order.length) {
+      e.preventDefault();
+      const order = [...this.draft.order];
+      [order[from], order[from + step]] = [order[from + step], order[from]];
+      this.draft.order = order;
+      this.changed();
+      this.row.children[from + step].focus();
+    } else if (e.key === "Delete" || e.key === "Backspace") {
+      e.preventDefault();
+      this.draft.order = this.draft.order.filter((s) => s !== id);
+      this.changed();
+    }
   }
 
   moveDrag(e) {
