@@ -5,6 +5,7 @@ import { Preview } from "./preview.js";
 import { clipToBox } from "./geometry.js";
 import { Individuals } from "./individuals.js";
 import { MARK_HINTS, Marks } from "./marks.js";
+import { PathEditor } from "./order.js";
 
 const $ = (id) => document.getElementById(id);
 const state = { data: null, picture: null, selected: null, newSnapshot: false, busy: false };
@@ -74,6 +75,7 @@ const preview = new Preview($("preview-canvas"), $("play"), $("timeline"), $("fr
 const page = { act, say, update: (data) => update(data), state, selected: () => selected() };
 const marks = new Marks($("canvas"), $("refinement"), page);
 const individuals = new Individuals($("individuals"), page);
+const pathEditor = new PathEditor($("path-editor"), { energy: api.orderEnergy, save: api.saveOrder, act, update, say });
 
 function selected() {
   return state.data?.snapshots.find((s) => s.id === state.selected) || null;
@@ -184,6 +186,7 @@ function renderOrder() {
   const motion = state.data.motion;
   const box = $("order-result");
   box.replaceChildren();
+  pathEditor.show(state.data);
   const graph = state.data.files["graph.png"];
   $("graph").hidden = !graph;
   $("graph-link").hidden = !graph;
@@ -199,7 +202,8 @@ function renderOrder() {
   const e = motion.energy;
   head.textContent = `${motion.cycle} cycle of ${motion.order.length} snapshot(s)`
     + (e ? `; energy ${e.total.toFixed(4)} (local ${e.local.toFixed(3)}, uniformity ${e.uniformity.toFixed(3)}, distinction ${e.distinction.toFixed(3)})` : "")
-    + (motion.trivial ? " (two snapshots: the only motion there is)" : "");
+    + (motion.trivial ? " (two snapshots: the only motion there is)" : "")
+    + (motion.override ? " (your path)" : "");
   const list = document.createElement("ol");
   for (const id of motion.order) {
     const li = document.createElement("li");
