@@ -148,3 +148,29 @@ def test_help_shows_an_example(args, capsys):
     out = capsys.readouterr().out
     assert "Example: zoopraxis " in " ".join(out.split()), out  # (rich may wrap the line)
     assert "Usage: zoopraxis" in out
+
+
+def test_order_of_a_project_uses_its_own_auxiliary_contours(gallop, monkeypatch):
+    # without --aux, `zoopraxis order PROJECT` passed auxiliary=None explicitly, and the
+    # project's own contours (project.json "auxiliary") were never used
+    from zoopraxis.io import load_project, save_project
+    from zoopraxis.project import order as order_module
+
+    project = load_project(gallop)
+    sid = project.snapshots[0].id
+    x0, y0, x1, y1 = project.snapshots[0].box
+    doc = project.to_json()
+    doc["auxiliary"] = {sid: [{"label": "left", "xy": [[x0 + 5, y1 - 5], [x0 + 15, y1 - 20]]}]}
+    from zoopraxis.io import parse_project
+
+    save_project(parse_project(doc, gallop))
+    seen = {}
+    real = order_module.order_masks
+
+    def spy(masks, **options):
+        seen.update(options)
+        return real(masks, **options)
+
+    monkeypatch.setattr(order_module, "order_masks", spy)
+    assert main(["order", str(gallop)]) == 0
+    assert set(seen["auxiliary"]) == {sid} and seen["auxiliary"][sid][0]["label"] == "left"

@@ -165,7 +165,8 @@ def project_options(folder: ProjectFolder, options: dict) -> dict:
     options = dict(options)
     usable = set(folder.usable())
     aux = {sid: items for sid, items in project.auxiliary.items() if sid in usable}
-    options.setdefault("auxiliary", aux or None)
+    if options.get("auxiliary") is None:  # the command line passes None when --aux is not given
+        options["auxiliary"] = aux or None
     if options.get("one_animal") is not True:  # the snapshots flagged in project.json
         options["one_animal"] = {s.id for s in project.snapshots if s.one_animal}
     if options.get("max_border") is None:
