@@ -222,3 +222,18 @@ def lamprey(data_dir):
     from zoopraxis.motion import read_midlines
 
     return read_midlines(data_dir / "undulation/fishmechr/lamprey_midline_50fps.csv")
+
+
+@pytest.fixture(scope="session")
+def dask_client():
+    """A ``LocalCluster`` of 2 processes (:func:`zoopraxis.cluster.dask_client`), shared by
+    the tests that compare a run on Dask with the serial one."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        skip_or_fail("dask.distributed is not installed (pip install -e '.[dask]'; make setup does)")
+    from zoopraxis.cluster import dask_client as open_client
+
+    with open_client(workers=2) as client:
+        yield client
+

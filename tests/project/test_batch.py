@@ -10,22 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import skip_or_fail
 from zoopraxis.cli.main import main
 
 HERD = Path(__file__).resolve().parents[2] / "examples" / "herd"
-
-
-@pytest.fixture(scope="module")
-def client():
-    try:
-        import distributed  # noqa: F401
-    except ImportError:
-        skip_or_fail("dask.distributed is not installed (pip install -e '.[dask]'; make setup does)")
-    from zoopraxis.cluster import dask_client
-
-    with dask_client(workers=2) as c:
-        yield c
 
 
 @pytest.fixture(scope="module")
@@ -77,11 +64,11 @@ def _files(root: Path) -> dict[str, object]:
     return out
 
 
-def test_batch_on_two_workers_writes_what_the_serial_run_writes(client, demo_project, data_dir, tmp_path):
+def test_batch_on_two_workers_writes_what_the_serial_run_writes(dask_client, demo_project, data_dir, tmp_path):
     from zoopraxis.project.batch import batch_projects
 
     runs = {}
-    for name, c in (("serial", None), ("dask", client)):
+    for name, c in (("serial", None), ("dask", dask_client)):
         base = tmp_path / name
         projects = [_stale_copy(demo_project, base / "demo-a"), _broken(demo_project, base / "broken"),
                     _stale_copy(demo_project, base / "demo-b")]
@@ -108,14 +95,14 @@ def test_batch_on_two_workers_writes_what_the_serial_run_writes(client, demo_pro
             assert mine[key] == theirs[key], f"{project}/{key}"
 
 
-def test_a_render_split_across_workers_is_the_serial_render(client, demo_project, tmp_path):
+def test_a_render_split_across_workers_is_the_serial_render(dask_client, demo_project, tmp_path):
     from zoopraxis.project.render import RenderConfig, prepare_scene, render_frames, render_project
 
     scene = prepare_scene(demo_project)
     n = 13  # not a multiple of the 6 runs: the runs are of unequal length
     serial = render_frames(scene, n)
     seen = []
-    split = render_frames(prepare_scene(demo_project), n, client=client,
+    split = render_frames(prepare_scene(demo_project), n, client=dask_client,
                           progress=lambda done, total, message: seen.append((done, total)))
     assert len(split) == n
     for k, (a, b) in enumerate(zip(serial, split)):
@@ -126,7 +113,7 @@ def test_a_render_split_across_workers_is_the_serial_render(client, demo_project
     # the clips written are the same bytes
     config = RenderConfig(seconds=1.5, size=(240, 136))
     here = render_project(demo_project, ("gif", "mp4", "png"), config=config, out=tmp_path / "serial")
-    there = render_project(demo_project, ("gif", "mp4", "png"), config=config, out=tmp_path / "dask", client=client)
+    there = render_project(demo_project, ("gif", "mp4", "png"), config=config, out=tmp_path / "dask", client=dask_client)
     for a, b in zip(here, there):
         if a.is_dir():
             names = sorted(p.name for p in a.iterdir())

@@ -8,6 +8,7 @@ from typing import Optional
 import typer
 
 from zoopraxis.cli._app import _about, _sequences, _write_report, eval_app
+from zoopraxis.cli._scale import SCHEDULER_HELP, WORKERS_HELP, cluster
 
 
 def _say(done: int, total: int, message: str) -> None:
@@ -24,6 +25,8 @@ def eval_order(
     frames: Optional[str] = typer.Option(None, help="FIRST-LAST: draw from these frames instead of cycle.json's periodic ranges; scores a sequence cycle.json calls not usable too (reported, not in the mean)."),
     occlude: bool = typer.Option(False, help="Put a post and a rope, still in the picture, in front of every mask first (animals cut into pieces)."),
     largest_piece: bool = typer.Option(False, help="Trace each mask's largest piece alone, not every piece (for comparison)."),
+    scheduler: Optional[str] = typer.Option(None, help=SCHEDULER_HELP + " Each draw is a task; the same figures."),
+    workers: Optional[int] = typer.Option(None, help=WORKERS_HELP),
 ) -> None:
     """Score our ordering and every baseline on sequences with a known cycle (DESIGN.md protocol).
 
@@ -40,7 +43,8 @@ def eval_order(
 
             raise ConfigError(f"--frames: expected FIRST-LAST frame numbers, FIRST <= LAST, got {frames!r}")
         options["ranges"] = [(int(first), int(last))]
-    report = evaluate_order(dirs, draws=draws, seed=seed, progress=_say, **options)
+    with cluster(scheduler, workers) as client:
+        report = evaluate_order(dirs, draws=draws, seed=seed, progress=_say, client=client, **options)
     typer.echo(format_table(report))
     _write_report(json_out, report)
 
@@ -51,6 +55,8 @@ def eval_extract(
     step: int = typer.Option(10, help="Use every STEP-th frame."),
     strokes: int = typer.Option(10, help="Simulated corrective strokes at most (NoC@85 is capped here)."),
     json_out: Optional[Path] = typer.Option(None, "--json", help="Write every score to this JSON file."),
+    scheduler: Optional[str] = typer.Option(None, help=SCHEDULER_HELP + " Each frame is a task; the same figures."),
+    workers: Optional[int] = typer.Option(None, help=WORKERS_HELP),
 ) -> None:
     """Interactive segmentation protocol: IoU from the box, after each simulated stroke, NoC@85.
 
@@ -59,8 +65,8 @@ def eval_extract(
     from zoopraxis.eval.extract import evaluate_extract, format_extract
 
     dirs = _sequences(dirs, "frames")
-    report = evaluate_extract(dirs, step=step, max_strokes=strokes,
-                              progress=_say)
+    with cluster(scheduler, workers) as client:
+        report = evaluate_extract(dirs, step=step, max_strokes=strokes, progress=_say, client=client)
     typer.echo(format_extract(report))
     _write_report(json_out, report)
 

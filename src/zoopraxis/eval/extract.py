@@ -21,7 +21,7 @@ import cv2
 import numpy as np
 from scipy import ndimage
 
-from zoopraxis.errors import InputFileError, MaskError
+from zoopraxis.errors import ConfigError, InputFileError, MaskError
 from zoopraxis.eval.metrics import mask_iou
 from zoopraxis.extract import extract
 from zoopraxis.io import largest_piece, mask_box, read_mask, read_picture, to_uint8
@@ -189,6 +189,7 @@ def evaluate_extract(
     max_strokes: int = 10,
     methods: Sequence[str] = ("ours", "grabcut"),
     progress: Progress | None = None,
+    client=None,
 ) -> dict:
     """Run the protocol on every ``step``-th frame of each sequence folder (``frames/*.jpg``
     with ``masks/*.png``).
@@ -205,40 +206,69 @@ def evaluate_extract(
         Methods to score.
     progress : callable, keyword-only
         ``progress(done, total, message)`` (:mod:`zoopraxis.progress`) after each sequence.
+    client : distributed.Client or None, keyword-only
+        Score the frames as tasks on a Dask cluster (:mod:`zoopraxis.cluster`): the same
+        figures, the seconds aside.
 
     Returns
     -------
     dict
         The ``protocol`` and, per sequence, each method's clicks and IoU (JSON-ready).
     """
+    from zoopraxis.cluster import map_ordered
+
+    unknown = sorted(set(methods) - set(METHODS))
+    if unknown:
+        raise ConfigError(f"methods: unknown {unknown[0]!r} (expected {', '.join(METHODS)})")
     report = {"protocol": {"step": step, "max_strokes": max_strokes, "pad": 0.1, "target": TARGET_IOU,
                            "methods": list(methods)},
               "sequences": []}
+    tasks = []
     for folder in map(Path, folders):
         frames = sorted((folder / "frames").glob("*.jpg"))[::step]
         if not frames:
             raise InputFileError(f"{folder}: no frames/*.jpg found")
-        seq = {"name": folder.name, "frames": [], "summary": {}}
-        for f in frames:
-            gt = read_mask(folder / "masks" / f"{f.stem}.png")
-            if not gt.any():
-                continue
-            rgb = read_picture(f).rgb
-            seq["frames"].append({"frame": f.stem, **{m: run_clicks(METHODS[m], rgb, gt, max_strokes=max_strokes)
-                                                      for m in methods}})
+        tasks += [(str(f), str(folder / "masks" / f"{f.stem}.png"), tuple(methods), max_strokes) for f in frames]
+    scored: dict[str, list] = {}
+    left = {str(Path(f)): sum(Path(t[0]).parent.parent == Path(f) for t in tasks) for f in folders}
+
+    def sequence_done(task, row) -> str:  # as each frame comes back: say when its sequence is whole
+        folder = str(Path(task[0]).parent.parent)
+        scored.setdefault(folder, []).append(row)
+        left[folder] -= 1
+        if left[folder] == 0:
+            done = [r for r in scored[folder] if r is not None]
+            notify(progress, sum(v == 0 for v in left.values()), len(folders), f"{Path(folder).name}: {len(done)} frames, "
+                   + ", ".join(f"{m} {np.mean([r[m]['iou'][0] for r in done]):.3f}" for m in methods))
+        return ""
+
+    rows = map_ordered(_score_frame, tasks, client=client, describe=sequence_done)
+    for folder in map(Path, folders):
+        seq = {"name": folder.name, "frames": [r for t, r in zip(tasks, rows)
+                                              if r is not None and Path(t[0]).parent.parent == folder],
+               "summary": {}}
         for m in methods:
-            rows = [fr[m] for fr in seq["frames"]]
-            ious = np.array([r["iou"] for r in rows])
+            frame_rows = [fr[m] for fr in seq["frames"]]
+            ious = np.array([r["iou"] for r in frame_rows])
             seq["summary"][m] = {
                 "iou": [float(v) for v in ious.mean(axis=0)],
-                "noc85": float(np.mean([r["noc85"] for r in rows])),
-                "seconds": float(np.mean([r["seconds"] for r in rows])),
+                "noc85": float(np.mean([r["noc85"] for r in frame_rows])),
+                "seconds": float(np.mean([r["seconds"] for r in frame_rows])),
             }
         report["sequences"].append(seq)
-        notify(progress, len(report["sequences"]), len(folders), f"{folder.name}: {len(seq['frames'])} frames, "
-               + ", ".join(f"{m} {seq['summary'][m]['iou'][0]:.3f}" for m in methods))
     report["mean"] = mean_summary(report, [s["name"] for s in report["sequences"]])
     return report
+
+
+def _score_frame(task: tuple[str, str, tuple[str, ...], int]) -> dict | None:
+    """One frame of the protocol (a task of :func:`evaluate_extract`): each method's clicks,
+    or None when the frame has no animal."""
+    frame, mask, methods, max_strokes = task
+    gt = read_mask(mask)
+    if not gt.any():
+        return None
+    rgb = read_picture(frame).rgb
+    return {"frame": Path(frame).stem, **{m: run_clicks(METHODS[m], rgb, gt, max_strokes=max_strokes) for m in methods}}
 
 
 def format_extract(report: dict, *, tuned_on: Sequence[str] | None = None) -> str:

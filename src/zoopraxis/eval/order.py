@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
@@ -45,6 +46,7 @@ from zoopraxis.eval.metrics import (
 )
 from zoopraxis.io import list_mask_files, mask_box, read_mask
 from zoopraxis.shape import DEFAULT_METRIC, describe_masks, distance_matrix
+from zoopraxis.cluster import map_ordered
 from zoopraxis.progress import Progress, notify
 
 METHODS = ("ours", "ours-eq5", "ours-auto", "spectral", "spectral-bbox", "shortest", "tour", "random")
@@ -167,6 +169,7 @@ def evaluate_sequence(
     ranges: Sequence[tuple[int, int]] | None = None,
     occlude: bool = False,
     pieces: str = "all",
+    client=None,
 ) -> dict:
     """Run the protocol on one sequence folder (``masks/`` and ``cycle.json``).
 
@@ -188,6 +191,9 @@ def evaluate_sequence(
     period_key : str, optional
         Which period of ``cycle.json`` to score against; default ``silhouette_period_frames``
         when present (the silhouettes repeat then), else ``period_frames``.
+    client : distributed.Client or None, keyword-only
+        Score the draws as tasks on a Dask cluster (:mod:`zoopraxis.cluster`): every draw's
+        frames and seed are drawn here first, so the figures are the serial run's.
 
     Returns
     -------
@@ -219,46 +225,13 @@ def evaluate_sequence(
     describe_s = time.perf_counter() - t0
     phase_all = true_phase(in_range, period, anchors)
     rng = np.random.default_rng(seed)
-    rows = []
+    plans = []  # every draw's size, frames and seed first, in the order the serial loop drew them
     for k in range(draws):
         n = int(min(len(in_range), rng.integers(n_range[0], n_range[1] + 1)))
         pick = rng.permutation(len(in_range))[:n]  # shuffled: row order carries no time
-        d = d_all[np.ix_(pick, pick)]
-        ph = phase_all[pick]
-        input_gap = largest_gap(ph)
-        ids = [f"s{j:02d}" for j in range(n)]
-        draw_seed = int(rng.integers(2**31))
-        t = time.perf_counter()
-        ours = order_snapshots(d, ids, config=OrderConfig(cycle=info["cycle"]), seed=draw_seed)
-        ours_s = time.perf_counter() - t
-        auto = order_snapshots(d, ids, config=OrderConfig(cycle="auto"), seed=draw_seed)
-        eq5 = order_snapshots(d, ids, config=OrderConfig(cycle=info["cycle"], fill=False), seed=draw_seed)
-        back = {s: j for j, s in enumerate(ids)}
-        out = find_outliers(d)
-        nodes = np.flatnonzero(~out)
-        a, b = extremal_pair(d, inliers=~out)
-        db = d_box[np.ix_(pick, pick)]
-        orders = {
-            "ours": [back[s] for s in ours.order],
-            "ours-eq5": [back[s] for s in eq5.order],
-            "ours-auto": [back[s] for s in auto.order],
-            "spectral": list(spectral_order(d, closed=closed, nodes=nodes).path),
-            "spectral-bbox": list(spectral_order(db, closed=closed, nodes=nodes).path),
-            "shortest": list(shortest_path_order(d, a, b, closed=closed, nodes=nodes).path),
-            "tour": list(tour_order(d, a, b, closed=closed, nodes=nodes).path),
-            "random": list(random_order(d, a, b, closed=closed, nodes=nodes, seed=draw_seed).path),
-        }
-        row = {"n": n, "frames": [in_range[i] for i in pick], "input_gap": input_gap,
-               "seconds_ours": ours_s, "converged": bool(ours.converged),
-               "auto_cycle": auto.cycle, "auto_confidence": auto.decision.confidence,
-               "auto_statistic": auto.decision.statistic, "methods": {}}
-        for m, o in orders.items():
-            closed_m = closed if m != "ours-auto" else auto.closed
-            e = _entry(o, ph, closed_m, input_gap)
-            if m == "ours-auto" and closed_m != closed:
-                e["score"] = _nan_to_none(_score(ph[np.asarray(o)], closed))  # as the truth says
-            row["methods"][m] = e
-        rows.append(row)
+        plans.append((pick, int(rng.integers(2**31))))
+    context = _Sequence(d_all, d_box, phase_all, tuple(in_range), info["cycle"])
+    rows = map_ordered(_score_draw, plans, client=client, broadcast=[context])
     summary = {}
     for m in METHODS:
         sc = np.array([np.nan if r["methods"][m]["score"] is None else r["methods"][m]["score"]
@@ -284,12 +257,67 @@ def evaluate_sequence(
     }
 
 
+@dataclass(frozen=True)
+class _Sequence:
+    """What every draw of one sequence reads (sent to each worker once)."""
+
+    d_all: np.ndarray
+    d_box: np.ndarray
+    phase: np.ndarray
+    frames: tuple[int, ...]
+    cycle: str
+
+
+def _score_draw(seq: _Sequence, plan: tuple[np.ndarray, int]) -> dict:
+    """One draw of the protocol (a task of :func:`evaluate_sequence`): every method's order
+    of the frames ``plan[0]``, scored."""
+    pick, draw_seed = plan
+    closed = seq.cycle == "full"
+    n = len(pick)
+    d = seq.d_all[np.ix_(pick, pick)]
+    ph = seq.phase[pick]
+    input_gap = largest_gap(ph)
+    ids = [f"s{j:02d}" for j in range(n)]
+    t = time.perf_counter()
+    ours = order_snapshots(d, ids, config=OrderConfig(cycle=seq.cycle), seed=draw_seed)
+    ours_s = time.perf_counter() - t
+    auto = order_snapshots(d, ids, config=OrderConfig(cycle="auto"), seed=draw_seed)
+    eq5 = order_snapshots(d, ids, config=OrderConfig(cycle=seq.cycle, fill=False), seed=draw_seed)
+    back = {s: j for j, s in enumerate(ids)}
+    out = find_outliers(d)
+    nodes = np.flatnonzero(~out)
+    a, b = extremal_pair(d, inliers=~out)
+    db = seq.d_box[np.ix_(pick, pick)]
+    orders = {
+        "ours": [back[s] for s in ours.order],
+        "ours-eq5": [back[s] for s in eq5.order],
+        "ours-auto": [back[s] for s in auto.order],
+        "spectral": list(spectral_order(d, closed=closed, nodes=nodes).path),
+        "spectral-bbox": list(spectral_order(db, closed=closed, nodes=nodes).path),
+        "shortest": list(shortest_path_order(d, a, b, closed=closed, nodes=nodes).path),
+        "tour": list(tour_order(d, a, b, closed=closed, nodes=nodes).path),
+        "random": list(random_order(d, a, b, closed=closed, nodes=nodes, seed=draw_seed).path),
+    }
+    row = {"n": n, "frames": [seq.frames[i] for i in pick], "input_gap": input_gap,
+           "seconds_ours": ours_s, "converged": bool(ours.converged),
+           "auto_cycle": auto.cycle, "auto_confidence": auto.decision.confidence,
+           "auto_statistic": auto.decision.statistic, "methods": {}}
+    for m, o in orders.items():
+        closed_m = closed if m != "ours-auto" else auto.closed
+        e = _entry(o, ph, closed_m, input_gap)
+        if m == "ours-auto" and closed_m != closed:
+            e["score"] = _nan_to_none(_score(ph[np.asarray(o)], closed))  # as the truth says
+        row["methods"][m] = e
+    return row
+
+
 def evaluate_order(
     folders: Sequence[str | Path],
     *,
     draws: int = 200,
     seed: int = 0,
     progress: Progress | None = None,
+    client=None,
     **options,
 ) -> dict:
     """:func:`evaluate_sequence` on every folder, plus each method's mean over the usable ones.
@@ -307,6 +335,8 @@ def evaluate_order(
         Seeds the draws.
     progress : callable, keyword-only
         ``progress(done, total, message)`` (:mod:`zoopraxis.progress`) after each sequence.
+    client : distributed.Client or None, keyword-only
+        Score the draws as tasks on a Dask cluster (the same figures).
     **options
         Keyword-only options of :func:`evaluate_sequence`.
 
@@ -317,13 +347,13 @@ def evaluate_order(
     """
     seqs = []
     for done, f in enumerate(map(Path, folders), start=1):
-        r = evaluate_sequence(f, draws=draws, seed=seed, **options)
+        r = evaluate_sequence(f, draws=draws, seed=seed, client=client, **options)
         seqs.append(r)
         notify(progress, done, len(folders), f"{r['name']}: " + (
             f"skipped ({r['skipped']})" if "skipped" in r else
             f"{len(r['draws'])} draws, ours {r['summary']['ours']['score']:.3f}"))
         if "skipped" not in r and r["period_key"] == "silhouette_period_frames":
-            g = evaluate_sequence(f, draws=draws, seed=seed, period_key="period_frames", **options)
+            g = evaluate_sequence(f, draws=draws, seed=seed, period_key="period_frames", client=client, **options)
             g["name"] = f"{r['name']}@gait"
             g["reported_only"] = True
             seqs.append(g)
