@@ -319,8 +319,10 @@ def test_the_page_and_its_modules_are_served(one):
     import re
 
     static = Path(__file__).parents[2] / "src" / "zoopraxis" / "studio" / "static"
-    for path in static.iterdir():  # nothing fetched from elsewhere at run time
-        assert not re.search(r"(https?:)?//[a-z0-9.-]+\.[a-z]{2,}/", path.read_text()), path
+    for path in static.rglob("*"):  # nothing fetched from elsewhere at run time
+        if path.is_file():  # three.js names the XHTML namespace, which is not a fetch
+            text = path.read_text().replace("http://www.w3.org/1999/xhtml", "")
+            assert not re.search(r"(https?:)?//[a-z0-9.-]+\.[a-z]{2,}/", text), path
 
 
 def test_the_studio_command(tmp_path, monkeypatch, capsys):
@@ -378,3 +380,51 @@ def test_the_history_keeps_its_last_steps(one):
     for _ in range(4):
         h.undo()
     assert not h.can_undo and json.loads((one / "project.json").read_text())["seed"] == 4
+
+
+def test_the_vendored_three_js_is_served_and_allowed(one):
+    """three.js under /static/vendor/ (and nothing beside or above it), and the page's import
+    map allowed by the Content-Security-Policy's hash of it."""
+    import base64
+    import re
+
+    c = client(one)
+    static = Path(__file__).parents[2] / "src" / "zoopraxis" / "studio" / "static"
+    for name in ("vendor/three/three.module.js", "vendor/three/three.core.js", "vendor/three/LICENSE",
+                 "vendor/three/addons/loaders/GLTFLoader.js", "vendor/three/addons/controls/OrbitControls.js",
+                 "viewer3d.js"):
+        r = c.get(f"/static/{name}")
+        assert r.status_code == 200 and r.content == (static / name).read_bytes(), name
+    assert c.get("/static/vendor/three/three.module.js").headers["content-type"].startswith("text/javascript")
+    for path in ("/static/vendor/..%2F..%2Fapp.py", "/static/vendor%2F..%2Fapp.py", "/static/vendor/three/%2E%2E/../app.py",
+                 "/static/vendor/.hidden", "/static/vendor/three/none.js", "/static/vendor", "/static/editor.js%2F",
+                 "/static/edits.py", "/static/..%2Fapp.py"):
+        r = c.get(path)
+        assert r.status_code == 404, (path, r.status_code)
+        one_line(r)
+    page = c.get("/").text
+    imports = re.search(r'<script type="importmap">(.*?)</script>', page, re.S).group(1)
+    assert json.loads(imports)["imports"]["three"] == "/static/vendor/three/three.module.js"
+    digest = base64.b64encode(hashlib.sha256(imports.encode()).digest()).decode()
+    csp = re.search(r'http-equiv="Content-Security-Policy" content="([^"]*)"', page).group(1)
+    assert f"'sha256-{digest}'" in csp.split("script-src")[1].split(";")[0]
+    # every module the viewer imports is there: its relative imports resolve to vendored files
+    for js in (static / "vendor" / "three").rglob("*.js"):
+        for target in re.findall(r'from"(\.[^"]+)"', js.read_text()):
+            assert (js.parent / target).resolve().is_file(), (js, target)
+
+
+def test_the_models_are_listed(one, tmp_path):
+    """``GET /api/models``: every ``out/**/*.glb`` with its URL and size, none through a symlink
+    that leaves the folder; each URL serves the file."""
+    (one / "out" / "synth").mkdir(parents=True)
+    (one / "out" / "synth" / "a.glb").write_bytes(b"glTF-a")
+    (one / "out" / "b.glb").write_bytes(b"glTF-bb")
+    (one / "out" / "b.gltf").write_text("{}")
+    (tmp_path / "elsewhere.glb").write_bytes(b"secret")
+    os.symlink(tmp_path / "elsewhere.glb", one / "out" / "link.glb")
+    c = client(one)
+    models = c.get("/api/models").json()["models"]
+    assert [(m["name"], m["bytes"]) for m in models] == [("out/b.glb", 7), ("out/synth/a.glb", 6)]
+    assert c.get(models[1]["url"]).content == b"glTF-a"
+    assert c.get(models[1]["url"]).headers["content-type"] == "model/gltf-binary"

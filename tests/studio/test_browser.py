@@ -163,3 +163,81 @@ def test_the_studio_end_to_end(browser, served, tmp_path):
     assert page.locator("#redo").is_enabled()
     page.screenshot(path=str(shots / "7-undone.png"))
     assert not errors, errors
+
+
+GALLOP = Path(__file__).resolve().parents[2] / "src" / "zoopraxis" / "data" / "horse_gallop"
+
+
+def test_the_3d_viewer(browser, served, tmp_path):
+    """The project's GLBs listed and opened in the page (three.js, vendored): a file it cannot
+    open says so in one line; ``synth``'s skinned model is drawn in its parts' colours and its
+    animation time advances, stops on pause; ``model3d``'s still model has no animation. No
+    request leaves the server."""
+    import numpy as np
+    from PIL import Image
+
+    from zoopraxis.project.model3d import model_from_picture
+    from zoopraxis.project.synth import synthesise
+
+    root, url = served
+    shots = Path(os.environ.get("STUDIO_SCREENSHOTS") or tmp_path / "shots")
+    shots.mkdir(parents=True, exist_ok=True)
+    out = root / "out"
+    made = synthesise("quadruped", GALLOP / "masks" / "00000.png", out / "synth" / "horse.glb", seconds=1.0, fps=20.0)
+    model_from_picture(GALLOP / "frames" / "00000.png", out / "model3d" / "horse.glb", mask=GALLOP / "masks" / "00000.png")
+    (out / "broken.glb").write_bytes(b"glTF, but only in name")
+    page = browser.new_page(viewport={"width": 1500, "height": 1200})
+    errors, requests = [], []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("request", lambda r: requests.append(r.url))
+    canvas = page.locator("#model-canvas")
+
+    def state(name: str, want: str = "shown") -> None:
+        page.wait_for_function("([n, w]) => { const d = document.getElementById('model-canvas').dataset;"
+                               " return d.state === w && (w === 'error' || d.model === n); }",
+                               arg=[name, want], timeout=60_000)
+
+    def model_time() -> float:
+        return float(canvas.get_attribute("data-time"))
+
+    page.goto(url)
+    names = page.locator("#model-list option").evaluate_all("os => os.map(o => o.dataset.name)")
+    assert names == ["out/broken.glb", "out/model3d/horse.glb", "out/synth/horse.glb"]
+    state("out/broken.glb", "error")  # the first one is opened at once
+    message = page.locator("#model-status").text_content()
+    assert message.startswith("out/broken.glb: cannot open it") and "\n" not in message
+    page.locator("#viewer3d").screenshot(path=str(shots / "8-model-error.png"))
+
+    page.select_option("#model-list", label=page.locator("#model-list option").nth(2).text_content())
+    state("out/synth/horse.glb")
+    last_key = (made.motion.n_frames - 1) / made.motion.fps  # the clip's length: its last key's time
+    assert f"1 animation(s) of {last_key:.2f} s" in page.locator("#model-status").text_content()
+    t0 = model_time()
+    page.wait_for_timeout(600)
+    t1 = model_time()
+    assert t1 > t0 + 0.2, (t0, t1)  # playing (about 0.6 s later, less on a slow machine)
+    page.locator("#viewer3d").screenshot(path=str(shots / "9-model-synth.png"))
+    picture = np.asarray(Image.open(canvas.screenshot(path=str(tmp_path / "canvas.png")) and tmp_path / "canvas.png")
+                         .convert("RGB")).astype(int)
+    r, g, b = picture[..., 0], picture[..., 1], picture[..., 2]
+    # the body is part 0, tab10's blue (0x1f77b4: blue well above red); the background 0x1d2127
+    # and the grid are grey (every channel within 12 of the others)
+    blue = (b > r + 40) & (b > 60)
+    grey = (np.ptp(picture, axis=2) <= 12)
+    assert blue.mean() > 0.01, blue.mean()
+    assert grey.mean() > 0.3 and not grey.all()
+    page.click("#model-play")  # pause
+    assert "Play" in page.locator("#model-play").text_content()
+    page.wait_for_timeout(100)
+    t2 = model_time()
+    page.wait_for_timeout(400)
+    assert model_time() == t2
+
+    page.select_option("#model-list", label=page.locator("#model-list option").nth(1).text_content())
+    state("out/model3d/horse.glb")
+    assert page.locator("#model-time").text_content() == "no animation" and page.locator("#model-play").is_disabled()
+    assert page.locator("#model-status").text_content().endswith("still")
+    page.locator("#viewer3d").screenshot(path=str(shots / "10-model-still.png"))
+    assert all(u.startswith(url) or u.startswith("data:") for u in requests), [u for u in requests if not u.startswith(url)]
+    assert any("/static/vendor/three/three.core.js" in u for u in requests)
+    assert not errors, errors

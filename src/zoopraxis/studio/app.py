@@ -8,11 +8,13 @@ each atomically; ``project.json`` goes into the edit history
 
 Routes (JSON unless said):
 
-- ``GET /``, ``GET /static/<file>``: the page and its modules;
+- ``GET /``, ``GET /static/<file>``: the page and its modules (``static/vendor/``: three.js);
 - ``GET /api/project``: ``project.json`` as parsed, each snapshot with its files (mask,
   overlay, cut-out URLs; ``fresh``: its mask was made from its box and strokes as they are),
   the pictures and their sizes, the outputs there are, ``motion.json``, the PNG frames, the
   history;
+- ``GET /api/models``: the project's GLB models (``out/**/*.glb``), each ``name``, ``url``,
+  ``bytes``, for the 3D viewer;
 - ``GET /api/files/<images|masks|out>/...``: a file of the project (path-checked);
   ``GET /api/overlays/<id>.png``: a mask as a translucent overlay;
 - ``POST /api/snapshots`` (``{"image", "box", ...}``), ``PUT /api/snapshots/<id>`` (any of
@@ -67,6 +69,27 @@ _TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".we
           ".tif": "image/tiff", ".tiff": "image/tiff", ".glb": "model/gltf-binary", ".wrl": "model/vrml",
           ".js": "text/javascript", ".css": "text/css", ".html": "text/html; charset=utf-8"}
 _EXTRACTING = frozenset({"box", "fg", "bg", "brush"})
+
+
+def static_file(name: str) -> Path | None:
+    """The file of the page named ``name`` (``main.js``, ``vendor/three/three.module.js``), or
+    None: a top-level file, or one under ``vendor/``, with no hidden, empty or ``..`` part and
+    no symlink out of the page's folder (:func:`~zoopraxis.studio.security.project_path`).
+
+    Parameters
+    ----------
+    name : str
+        A POSIX path relative to the page's folder.
+    """
+    if "/" not in name:
+        path = STATIC / name
+        return path if name and not name.startswith(".") and "\\" not in name and path.is_file() else None
+    if any(part.startswith(".") for part in name.split("/")):
+        return None
+    try:
+        return project_path(STATIC, name, folders=("vendor",))
+    except Refused:
+        return None
 
 
 def _version(path: Path) -> str:
@@ -221,6 +244,21 @@ class Studio:
                           for p in result.files if Path(p).is_file()],
                 "frames": self.frames(), "seconds": round(time.perf_counter() - t0, 3)}
 
+    def models(self) -> dict:
+        """The 3D models of the project: every ``out/**/*.glb`` (what ``zoopraxis model3d`` and
+        ``zoopraxis synth`` write), by path, with its URL and size; none that leads out of
+        the folder."""
+        found = []
+        out = self.root / "out"
+        for path in sorted(out.rglob("*.glb")) if out.is_dir() else ():
+            relative = path.relative_to(self.root).as_posix()
+            try:
+                real = project_path(self.root, relative)
+            except Refused:
+                continue
+            found.append({"name": relative, "url": self.url(relative), "bytes": real.stat().st_size})
+        return {"models": found}
+
     def import_mask(self, sid: str, data: bytes) -> dict:
         """A mask PNG uploaded for snapshot ``sid`` (:func:`zoopraxis.project.import_masks.import_masks`)."""
         from zoopraxis.project.import_masks import import_masks
@@ -334,10 +372,10 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
     async def page():
         return file_response(STATIC / "index.html")
 
-    @api.get("/static/{name}")
+    @api.get("/static/{name:path}")
     async def static(name: str):
-        path = STATIC / name
-        if "/" in name or name.startswith(".") or not path.is_file():
+        path = static_file(name)
+        if path is None:
             return refusal(Refused(404, f"{name!r}: no such file of the page"))
         return file_response(path)
 
@@ -351,6 +389,10 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
         def read():
             return file_response(project_path(studio.root, relative))
         return await run(read, lock=False)
+
+    @api.get("/api/models")
+    async def models():
+        return await run(studio.models, lock=False)
 
     @api.get("/api/overlays/{name}")
     async def overlay(name: str):
