@@ -428,3 +428,47 @@ def test_the_models_are_listed(one, tmp_path):
     assert [(m["name"], m["bytes"]) for m in models] == [("out/b.glb", 7), ("out/synth/a.glb", 6)]
     assert c.get(models[1]["url"]).content == b"glTF-a"
     assert c.get(models[1]["url"]).headers["content-type"] == "model/gltf-binary"
+
+
+def test_a_render_of_a_fresh_project_names_every_stage_in_order(tmp_path):
+    """Two plates with a box each and nothing made: the render job runs extract, order,
+    refine and render, and its events name each stage, in that order, with its own counts."""
+    from zoopraxis.project.animate import STAGES
+
+    plates = ("00000", "00006")
+    root = create_project(tmp_path / "two", [GALLOP / "frames" / f"{p}.png" for p in plates]).root
+    doc = json.loads((root / "project.json").read_text())
+    boxes = {}
+    for p in plates:
+        rows, cols = np.nonzero(read_mask(GALLOP / "masks" / f"{p}.png"))
+        boxes[p] = [float(max(0, cols.min() - 8)), float(max(0, rows.min() - 8)),
+                    float(min(399, cols.max() + 8)), float(min(299, rows.max() + 8))]
+    doc["snapshots"] = [{"id": p, "image": f"{p}.png", "box": boxes[p]} for p in plates]
+    atomic_write_json(root / "project.json", doc)
+    c = client(root)
+    r = c.post("/api/render", json={"formats": ["png"], "fps": 5, "seconds": 0.6, "blur": 1})
+    assert r.status_code == 202, r.text
+    events = []
+    with c.stream("GET", f"/api/jobs/{r.json()['job']}/events") as stream:
+        for line in stream.iter_lines():
+            if line.startswith("data: "):
+                events.append(json.loads(line[6:]))
+    last = events[-1]
+    assert last["state"] == "done", last
+    assert last["result"]["ran"] == list(STAGES) == ["extract", "order", "refine", "render"]
+    assert [s["stage"] for s in last["stages"]] == list(STAGES)
+    assert [(s["done"], s["total"]) for s in last["stages"]] == [(2, 2), (1, 1), (1, 1), (3, 3)]
+    began = [s["started"] for s in last["stages"]]
+    assert began == sorted(began) and began[-1] < last["seconds"]
+    named = [e for e in events if e["stage"]]
+    seen = [STAGES.index(e["stage"]) for e in named]
+    assert seen == sorted(seen) and named[-1]["stage"] == "render"  # never back to an earlier stage
+    # the stream sends the state of the moment (20 times a second at most): the ordering of two
+    # snapshots takes a millisecond and may pass unseen, GrabCut, refining and rendering do not
+    assert {"extract", "refine", "render"} <= {e["stage"] for e in named}
+    for e in named:
+        assert 0 <= e["done"] <= e["total"] or e["total"] == 0, e
+        assert [s["stage"] for s in e["stages"]] == list(STAGES[: len(e["stages"])]) and e["stages"][-1]["stage"] == e["stage"]
+        if e["stage"] == "extract" and e["done"]:
+            assert e["message"] in (*plates, "2 mask(s) written") and e["total"] == 2
+    assert len(list((root / "out" / "frames").glob("frame-*.png"))) == 3

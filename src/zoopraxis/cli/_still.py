@@ -385,8 +385,9 @@ def animate(
     from zoopraxis.project.animate import animate_project
 
     formats = _formats(format)  # before any stage runs
-    with _progress("rendering") as progress:
-        result = animate_project(project, formats, progress=progress)
+    with _progress("rendering") as progress:  # the render's frames: a stage refusing its input says only that
+        result = animate_project(project, formats, progress=lambda d, t, m: progress(d, t, m)
+                                 if d and m.startswith("render:") else None)
     typer.echo(f"ran:        {' '.join(result.ran)}")
     typer.echo(f"up to date: {' '.join(result.fresh) or '-'}")
     for path in result.files:

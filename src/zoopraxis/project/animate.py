@@ -25,6 +25,11 @@ from pathlib import Path
 from zoopraxis.errors import ZoopraxisError
 from zoopraxis.project.fingerprints import refine_inputs
 from zoopraxis.project.folder import ProjectFolder
+from zoopraxis.progress import notify
+
+
+#: The stages of :func:`animate_project`, in the order they run.
+STAGES = ("extract", "order", "refine", "render")
 
 
 @dataclass(frozen=True)
@@ -52,7 +57,13 @@ def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp
     config : RenderConfig or None, keyword-only
         Overrides of the project's ``animation``.
     progress : callable or None, keyword-only
-        ``progress(done, total, message)`` after each rendered frame (:mod:`zoopraxis.progress`).
+        ``progress(done, total, message)`` (:mod:`zoopraxis.progress`) through every stage,
+        in :data:`STAGES` order, each counting its own steps, ``message`` starting with the
+        stage's name (``"extract: herd-00"``, ``"order: 13 snapshot(s)"``, ``"render: frame
+        12"``). Each stage reports at its start (none of its steps done: what it starts on),
+        then extract after each snapshot it extracts and once the masks are written, order and refine
+        when done (1 of 1, ``up to date`` when they did not run), render after each frame and
+        each format written.
 
     Raises
     ------
@@ -66,19 +77,49 @@ def animate_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp
 
     folder = ProjectFolder.of(root)
     ran, fresh = [], []
-    done = extract_project(folder)
+    step = stage_progress(progress, "extract")
+    notify(step, 0, 0, "checking the masks")
+    done = extract_project(folder, progress=step)
     (ran if done.done else fresh).append("extract")
+    step = stage_progress(progress, "order")
+    notify(step, 0, 1, f"{len(folder.usable())} snapshot(s)")
     motion, ordered = current_motion(folder)
     (ran if ordered else fresh).append("order")
+    notify(step, 1, 1, f"{len(motion.order)} snapshot(s) on the path" if ordered else "up to date")
+    step = stage_progress(progress, "refine")
     try:
         refined = folder.read_refined()
     except ZoopraxisError:  # not one this release reads: made again
         refined = None
     if refined is None or refined.inputs != refine_inputs(folder, motion):
+        notify(step, 0, 1, f"{len(motion.order)} snapshot(s)")
         refine_project(folder)  # records the same inputs
         ran.append("refine")
+        notify(step, 1, 1, "refined")
     else:
         fresh.append("refine")
-    files = render_project(folder, formats, config=config or RenderConfig(), progress=progress)
+        notify(step, 1, 1, "up to date")
+    step = stage_progress(progress, "render")
+    notify(step, 0, 0, "preparing the scene")
+    files = render_project(folder, formats, config=config or RenderConfig(), progress=step)
     ran.append("render")
     return Animated(tuple(ran), tuple(fresh), tuple(files))
+
+
+def stage_progress(progress, stage: str):
+    """``progress`` for one stage of :func:`animate_project`: its messages start with the
+    stage's name (``"render: frame 3"``); None stays None.
+
+    Parameters
+    ----------
+    progress : callable or None
+        ``progress(done, total, message)``.
+    stage : str
+        One of :data:`STAGES`.
+
+    >>> stage_progress(lambda d, t, m: print(d, t, m), "order")(0, 1, "13 snapshot(s)")
+    0 1 order: 13 snapshot(s)
+    """
+    if progress is None:
+        return None
+    return lambda done, total, message="": progress(done, total, f"{stage}: {message}" if message else stage)

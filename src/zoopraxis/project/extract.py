@@ -19,6 +19,7 @@ from pathlib import Path
 from zoopraxis.errors import InputFileError, MaskError
 from zoopraxis.extract import EXTRACT_VERSION, ExtractConfig, ProposalConfig, extract, propose_boxes
 from zoopraxis.io import Project, SnapshotEntry
+from zoopraxis.progress import notify
 from zoopraxis.project.files import extraction_files
 from zoopraxis.project.fingerprints import extract_key, up_to_date
 from zoopraxis.project.folder import ProjectFolder
@@ -203,7 +204,7 @@ def extraction_settings(config: ExtractConfig = ExtractConfig()) -> dict:
 
 def extract_project(
     root: str | os.PathLike | ProjectFolder, *, force: bool = False, propose: ProposalConfig | None = None,
-    only=None,
+    only=None, progress=None,
 ) -> ProjectExtraction:
     """Extract every snapshot of a project that has a box, honouring its strokes.
 
@@ -225,6 +226,10 @@ def extract_project(
     only : collection of str, optional, keyword-only
         Extract only these snapshots (the studio, after one box or stroke changed); the
         others' masks and recorded keys are left as they are.
+    progress : callable or None, keyword-only
+        ``progress(done, total, message)`` after each snapshot extracted (``total``: those
+        out of date; ``message`` names it), and once more (``total`` of ``total``) when the
+        masks are written (:mod:`zoopraxis.progress`).
 
     Raises
     ------
@@ -242,7 +247,7 @@ def extract_project(
     new = {s.id for s in proposals.added} if proposals else set()
     cache = folder.read_extract_cache()
     settings = extraction_settings()
-    done, skipped, keys, rejected = {}, [], {}, []
+    done, skipped, keys, rejected, todo = {}, [], {}, [], []
     for s in project.snapshots:
         if only is not None and s.id not in only:
             if s.id in cache:
@@ -253,7 +258,9 @@ def extract_project(
         if not force and up_to_date(cache.get(s.id), folder, s, settings) and folder.has_mask(s.id):
             keys[s.id] = cache[s.id]
             skipped.append(s.id)
-            continue
+        else:
+            todo.append(s)
+    for k, s in enumerate(todo, 1):
         try:
             done[s.id] = extract(folder.picture(s.image), s.box, fg=s.fg, bg=s.bg, brush=s.brush,
                                  name=f"{project.file}: snapshot {s.id}")
@@ -261,8 +268,10 @@ def extract_project(
             if s.id not in new:
                 raise
             rejected.append(s.id)
+            notify(progress, k, len(todo), f"{s.id} (GrabCut found nothing)")
             continue
         keys[s.id] = extract_key(folder, s, settings)
+        notify(progress, k, len(todo), s.id)
     if proposals is not None:
         project = project.with_snapshots([s for s in project.snapshots if s.id not in rejected])
         proposals = dataclasses.replace(proposals, project=project, added=tuple(
@@ -272,4 +281,5 @@ def extract_project(
     files = extraction_files(folder.root / "masks", folder.cutouts_dir, {sid: folder.picture(project.snapshot(sid).image) for sid in done}, done)
     folder.write_files(files, masks={sid: r.mask for sid, r in done.items()})
     folder.write_extract_cache(keys)
+    notify(progress, len(todo), len(todo), f"{len(done)} mask(s) written" if todo else "nothing to extract")
     return ProjectExtraction(project, done, tuple(skipped), proposals, tuple(rejected))

@@ -464,7 +464,8 @@ def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4
     out : path-like or None, keyword-only
         The folder written (None: the project's ``out/``).
     progress : callable or None, keyword-only
-        ``progress(done, total, message)`` after each frame is rendered (:mod:`zoopraxis.progress`).
+        ``progress(done, total, message)`` after each frame is rendered, and once more for
+        each format written (``total`` of ``total``; :mod:`zoopraxis.progress`).
     sizes : dict, optional, keyword-only
         A format's own ``(width, height)`` (e.g. a smaller GIF beside a full-size MP4); the
         frames are rendered once.
@@ -503,4 +504,5 @@ def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4
         if sizes and fmt in sizes:
             clip = [cv2.resize(f, tuple(sizes[fmt]), interpolation=cv2.INTER_AREA) for f in frames]
         written.append(write_animation(clip, path, fps=anim.fps, format=fmt))
+        notify(progress, n, n, f"wrote {path.name}")
     return written

@@ -28,7 +28,8 @@ Routes (JSON unless said):
 - ``POST /api/order``: ``order``, ``outliers``, ``extremes``, ``energy``, the graph's URL;
 - ``POST /api/render`` (``{"formats": [gif, mp4, webp, apng, png], "fps", "seconds", ...}``):
   202 and a job; ``GET /api/jobs/<id>`` its state, ``GET /api/jobs/<id>/events`` its
-  progress as Server-Sent Events;
+  progress as Server-Sent Events (``stage``: extract, order, refine, render; ``done`` of
+  ``total`` of it; ``message``);
 - ``POST /api/undo``, ``POST /api/redo``.
 
 Status codes: 400 a bad path or request, 403 a foreign Host or Origin or a path leaving the
@@ -233,12 +234,20 @@ class Studio:
                 "graph": self.url("out/graph.png"), "seconds": round(time.perf_counter() - t0, 3)}
 
     def render(self, body, progress) -> dict:
-        """Every stage that is out of date, then the render in the asked formats."""
-        from zoopraxis.project.animate import animate_project
+        """Every stage that is out of date, then the render in the asked formats; ``progress``
+        (a job's) is told each stage's name and counts."""
+        from zoopraxis.project.animate import STAGES, animate_project
+
+        def staged(done, total, message=""):  # "order: 13 snapshot(s)" -> stage "order"
+            stage, _, what = message.partition(": ")
+            if stage in STAGES:
+                progress(done, total, what, stage=stage)
+            else:
+                progress(done, total, message)
 
         formats, config = render_request(body)
         t0 = time.perf_counter()
-        result = animate_project(self.folder(), formats, config=config, progress=progress)
+        result = animate_project(self.folder(), formats, config=config, progress=staged)
         return {"ran": list(result.ran), "fresh": list(result.fresh),
                 "files": [self.url(str(Path(p).resolve().relative_to(self.root)))
                           for p in result.files if Path(p).is_file()],

@@ -1,8 +1,10 @@
 """Long work of the studio (render, animate) in a thread, with its progress.
 
 A :class:`Job` runs one call of the project layer that takes ``progress(done, total,
-message)`` (:mod:`zoopraxis.progress`); the page polls ``GET /api/jobs/<id>`` or listens to
-``GET /api/jobs/<id>/events`` (Server-Sent Events) and shows a bar.
+message)`` (:mod:`zoopraxis.progress`); work of several stages (a render: extract, order,
+refine, render) also names the ``stage`` the counts are of. The page polls ``GET
+/api/jobs/<id>`` or listens to ``GET /api/jobs/<id>/events`` (Server-Sent Events) and shows a
+bar with the stage's name.
 """
 
 from __future__ import annotations
@@ -29,7 +31,9 @@ class Job:
     kind : str
         What it does (``"render"``).
     work : callable
-        ``work(progress) -> dict``: the result the page gets.
+        ``work(progress) -> dict``: the result the page gets; ``progress(done, total,
+        message, *, stage=None)``, ``done`` of ``total`` steps of ``stage`` (kept until
+        another is named).
     lock : threading.Lock
         Held while it runs (the project folder is the studio's one shared state).
     """
@@ -37,7 +41,8 @@ class Job:
     def __init__(self, jid: str, kind: str, work: Callable[[Callable], dict], lock: threading.Lock):
         self.id, self.kind = jid, kind
         self.state = "queued"
-        self.done, self.total, self.message = 0, 0, ""
+        self.done, self.total, self.message, self.stage = 0, 0, "", ""
+        self.stages: list[dict] = []  # each stage named so far: its counts now, when it began
         self.result: dict | None = None
         self.error: str | None = None
         self.started = time.monotonic()
@@ -46,9 +51,14 @@ class Job:
         self._changed = threading.Condition()
         self._version = 0
 
-    def _progress(self, done: int, total: int, message: str = "") -> None:
+    def _progress(self, done: int, total: int, message: str = "", *, stage: str | None = None) -> None:
         with self._changed:
             self.done, self.total, self.message = int(done), int(total), str(message)
+            if stage is not None and (not self.stages or self.stages[-1]["stage"] != str(stage)):
+                self.stage = str(stage)
+                self.stages.append({"stage": self.stage, "started": round(time.monotonic() - self.started, 3)})
+            if stage is not None:
+                self.stages[-1].update(done=self.done, total=self.total)
             self._version += 1
             self._changed.notify_all()
 
@@ -69,9 +79,13 @@ class Job:
             self._progress(self.done, self.total, self.message)
 
     def to_json(self) -> dict:
-        """What the page shows: state, progress, result or error."""
-        return {"id": self.id, "kind": self.kind, "state": self.state, "done": self.done, "total": self.total,
-                "message": self.message, "result": self.result, "error": self.error,
+        """What the page shows: state, progress (``stage``, ``done`` of ``total``,
+        ``message``; ``stages``: each stage so far, in order, with its last counts and when
+        it began, in seconds), result or error."""
+        with self._changed:  # the counts of one moment
+            stages = [dict(s) for s in self.stages]
+        return {"id": self.id, "kind": self.kind, "state": self.state, "stage": self.stage, "done": self.done,
+                "total": self.total, "message": self.message, "stages": stages, "result": self.result, "error": self.error,
                 "seconds": round(self.seconds or time.monotonic() - self.started, 3)}
 
     def wait(self, version: int, timeout: float) -> int:

@@ -2,6 +2,7 @@
 import { api, follow } from "./api.js";
 import { Editor, colourOf } from "./editor.js";
 import { Preview } from "./preview.js";
+import { showProgress } from "./progress.js";
 
 const $ = (id) => document.getElementById(id);
 const state = { data: null, picture: null, selected: null, newSnapshot: false, busy: false };
@@ -243,10 +244,7 @@ async function render(formats) {
     const bar = $("progress");
     bar.hidden = false;
     bar.value = 0;
-    const last = await follow(job, (s) => {
-      if (s.total) bar.value = s.done / s.total;
-      $("progress-text").textContent = s.total ? `${s.message} (${s.done} of ${s.total})` : s.message;
-    });
+    const last = await follow(job, (s) => showProgress(bar, $("progress-text"), s));
     bar.hidden = true;
     if (last.state === "failed") throw new Error(last.error);
     $("progress-text").textContent = `rendered in ${last.result.seconds.toFixed(1)} s (ran: ${last.result.ran.join(", ")})`;
