@@ -141,7 +141,7 @@ def test_the_studio_end_to_end(browser, served, tmp_path):
     page.wait_for_function("() => document.getElementById('progress').dataset.stage === 'refine'", timeout=400_000)
     page.wait_for_function("() => document.getElementById('progress').dataset.stage === 'render'", timeout=400_000)
     line = page.locator("#progress-text").text_content()
-    assert line.startswith("extract 2/2 \u00b7 order 1/1 \u00b7 refine 1/1 \u00b7 render: "), line
+    assert line.startswith("extract \u2713 \u00b7 order \u2713 \u00b7 refine \u2713 \u00b7 render: "), line
     page.screenshot(path=str(shots / "5a-render-progress.png"))
     wait_status("Rendered gif, png", timeout=400_000)
     assert len(list((root / "out" / "frames").glob("frame-*.png"))) == 6

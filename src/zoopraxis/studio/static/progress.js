@@ -1,6 +1,6 @@
 // A job's progress (GET /api/jobs/<id>/events): the bar counts the steps of the stage it is
 // in (a render: extract, order, refine, render) and the line under it names that stage,
-// after the stages already done: "extract 2/2 · order 1/1 · refine: 2 snapshot(s) (0 of 1)".
+// after the stages already done: "extract ✓ · order ✓ · refine: 2 snapshot(s) (0 of 1)".
 
 export function showProgress(bar, line, s) {
   bar.hidden = false;
@@ -8,7 +8,7 @@ export function showProgress(bar, line, s) {
   else bar.removeAttribute("value");  // steps not known yet: an indeterminate bar
   bar.dataset.stage = s.stage || "";
   bar.title = s.stage ? `${s.stage}: ${s.done} of ${s.total}` : "";
-  const before = (s.stages || []).slice(0, -1).map((t) => `${t.stage} ${t.done}/${t.total}`);
+  const before = (s.stages || []).slice(0, -1).map((t) => `${t.stage} \u2713`);
   const now = s.stage ? `${s.stage}: ${s.message}` : s.message;
   line.textContent = [...before, s.total ? `${now} (${s.done} of ${s.total})` : now].join(" \u00b7 ");
 }
