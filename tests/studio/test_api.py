@@ -472,3 +472,39 @@ def test_a_render_of_a_fresh_project_names_every_stage_in_order(tmp_path):
         if e["stage"] == "extract" and e["done"]:
             assert e["message"] in (*plates, "2 mask(s) written") and e["total"] == 2
     assert len(list((root / "out" / "frames").glob("frame-*.png"))) == 3
+
+
+def test_a_model_is_made_from_a_snapshot_as_a_job(one):
+    """``POST /api/models``: ``model3d`` of a snapshot's picture and mask, as a job, written to
+    ``out/model3d/<id>.glb`` and listed; bad requests refused in one line with nothing written."""
+    import struct
+
+    c = client(one)
+    sid = c.post("/api/snapshots", json={"image": "00000.png", "box": horse_box()}).json()["id"]
+    before = folder_hash(one)
+    for body, words in (({"kind": "obj", "snapshot": sid}, "body.kind"), ({"kind": "model3d", "snapshot": "none"}, "no snapshot"),
+                        ({"kind": "synth", "snapshot": sid, "seconds": 0}, "body.seconds"),
+                        ({"kind": "synth", "snapshot": sid, "seconds": 1e9}, "body.seconds"),
+                        ({"kind": "model3d", "snapshot": sid, "head": "up"}, "body.head"),
+                        ({"kind": "model3d", "snapshot": sid, "x": 1}, "unknown key 'x'")):
+        r = c.post("/api/models", json=body)
+        assert r.status_code == 422 and words in one_line(r), (body, r.text)
+    assert folder_hash(one) == before and c.get("/api/models").json() == {"models": []}
+    r = c.post("/api/models", json={"kind": "model3d", "snapshot": sid})
+    assert r.status_code == 202, r.text
+    for _ in range(600):
+        state = c.get(f"/api/jobs/{r.json()['job']}").json()
+        if state["state"] in ("done", "failed"):
+            break
+        time.sleep(0.1)
+    assert state["state"] == "done", state
+    assert state["stages"] == [{"stage": "model3d", "started": state["stages"][0]["started"], "done": 1, "total": 1}]
+    glb = (one / "out" / "model3d" / f"{sid}.glb").read_bytes()
+    magic, version, length = struct.unpack("<4sII", glb[:12])
+    chunk, kind = struct.unpack("<I4s", glb[12:20])
+    doc = json.loads(glb[20:20 + chunk])
+    assert (magic, version, length, kind) == (b"glTF", 2, len(glb), b"JSON")
+    assert {m["name"] for m in doc["meshes"]} >= {"body", "head"}  # the parts of a horse
+    models = c.get("/api/models").json()["models"]
+    assert [m["name"] for m in models] == [f"out/model3d/{sid}.glb"] == [state["result"]["name"]]
+    assert c.get(models[0]["url"]).content == glb

@@ -192,6 +192,13 @@ def test_the_3d_viewer(browser, served, tmp_path):
     made = synthesise("quadruped", GALLOP / "masks" / "00000.png", out / "synth" / "horse.glb", seconds=1.0, fps=20.0)
     model_from_picture(GALLOP / "frames" / "00000.png", out / "model3d" / "horse.glb", mask=GALLOP / "masks" / "00000.png")
     (out / "broken.glb").write_bytes(b"glTF, but only in name")
+    from zoopraxis.io import SnapshotEntry
+    from zoopraxis.project.extract import extract_project
+    from zoopraxis.project.folder import ProjectFolder
+
+    folder = ProjectFolder(root)  # a snapshot with a mask, to make a model of from the page
+    folder.save(folder.project.with_snapshots([SnapshotEntry("grey", "darknet_horses.jpg", GREY_RIGHT)]))
+    extract_project(folder)
     page = browser.new_page(viewport={"width": 1500, "height": 1200})
     errors, requests = [], []
     page.on("pageerror", lambda e: errors.append(str(e)))
@@ -218,10 +225,11 @@ def test_the_3d_viewer(browser, served, tmp_path):
     state("out/synth/horse.glb")
     last_key = (made.motion.n_frames - 1) / made.motion.fps  # the clip's length: its last key's time
     assert f"1 animation(s) of {last_key:.2f} s" in page.locator("#model-status").text_content()
-    t0 = model_time()
-    page.wait_for_timeout(600)
-    t1 = model_time()
-    assert t1 > t0 + 0.2, (t0, t1)  # playing (about 0.6 s later, less on a slow machine)
+    def advances(seconds: float) -> None:  # the animation time passes (by the frames drawn: slow ones on a busy machine)
+        page.wait_for_function("t => Number(document.getElementById('model-canvas').dataset.time) > t",
+                               arg=model_time() + seconds, timeout=20_000)
+
+    advances(0.3)
     page.locator("#viewer3d").screenshot(path=str(shots / "9-model-synth.png"))
     picture = np.asarray(Image.open(canvas.screenshot(path=str(tmp_path / "canvas.png")) and tmp_path / "canvas.png")
                          .convert("RGB")).astype(int)
@@ -244,6 +252,18 @@ def test_the_3d_viewer(browser, served, tmp_path):
     assert page.locator("#model-time").text_content() == "no animation" and page.locator("#model-play").is_disabled()
     assert page.locator("#model-status").text_content().endswith("still")
     page.locator("#viewer3d").screenshot(path=str(shots / "10-model-still.png"))
+
+    # a walk made from the page (zoopraxis synth quadruped on the grey horse's mask), then shown
+    assert page.locator("#model-snapshot").input_value() == "grey"
+    page.select_option("#model-head", "right")
+    page.click("#model-make button[data-kind=synth]")
+    state("out/synth/grey.glb")
+    assert (out / "synth" / "grey.glb").read_bytes()[:4] == b"glTF"
+    assert page.locator("#model-status").text_content().startswith("out/synth/grey.glb: ")
+    assert "1 animation(s) of 1.97 s" in page.locator("#model-status").text_content()  # 2 s at 30 fps: 59 steps
+    assert page.locator("#model-list option").count() == 4 and page.locator("#model-progress").is_hidden()
+    advances(0.3)
+    page.locator("#viewer3d").screenshot(path=str(shots / "11-model-made-walk.png"))
     assert all(u.startswith(url) or u.startswith("data:") for u in requests), [u for u in requests if not u.startswith(url)]
     assert any("/static/vendor/three/three.core.js" in u for u in requests)
     assert not errors, errors

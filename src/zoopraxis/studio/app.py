@@ -14,7 +14,9 @@ Routes (JSON unless said):
   the pictures and their sizes, the outputs there are, ``motion.json``, the PNG frames, the
   history;
 - ``GET /api/models``: the project's GLB models (``out/**/*.glb``), each ``name``, ``url``,
-  ``bytes``, for the 3D viewer;
+  ``bytes``, for the 3D viewer; ``POST /api/models`` (``{"kind": "model3d" | "synth",
+  "snapshot", "head", "seconds"}``): 202 and a job making ``out/<kind>/<id>.glb`` from a
+  snapshot's mask (:mod:`zoopraxis.studio.models3d`);
 - ``GET /api/files/<images|masks|out>/...``: a file of the project (path-checked);
   ``GET /api/overlays/<id>.png``: a mask as a translucent overlay;
 - ``POST /api/snapshots`` (``{"image", "box", ...}``), ``PUT /api/snapshots/<id>`` (any of
@@ -62,6 +64,7 @@ from zoopraxis.studio.checks import check_inside, render_request
 from zoopraxis.studio.edits import add_snapshot, edit_motion, edit_settings, edit_snapshot, remove_snapshot
 from zoopraxis.studio.history import History
 from zoopraxis.studio.jobs import Jobs
+from zoopraxis.studio.models3d import list_models, make_model, model_request
 from zoopraxis.studio.security import Guard, Refused, own_hosts, project_path
 
 STATIC = Path(__file__).resolve().parent / "static"
@@ -254,19 +257,16 @@ class Studio:
                 "frames": self.frames(), "seconds": round(time.perf_counter() - t0, 3)}
 
     def models(self) -> dict:
-        """The 3D models of the project: every ``out/**/*.glb`` (what ``zoopraxis model3d`` and
-        ``zoopraxis synth`` write), by path, with its URL and size; none that leads out of
-        the folder."""
-        found = []
-        out = self.root / "out"
-        for path in sorted(out.rglob("*.glb")) if out.is_dir() else ():
-            relative = path.relative_to(self.root).as_posix()
-            try:
-                real = project_path(self.root, relative)
-            except Refused:
-                continue
-            found.append({"name": relative, "url": self.url(relative), "bytes": real.stat().st_size})
-        return {"models": found}
+        """The 3D models of the project (:func:`~zoopraxis.studio.models3d.list_models`), each
+        with its URL."""
+        return {"models": [{**m, "url": self.url(m["name"])} for m in list_models(self.root)]}
+
+    def make_model(self, request, progress) -> dict:
+        """A model of a snapshot (:func:`~zoopraxis.studio.models3d.make_model`), as a job."""
+        t0 = time.perf_counter()
+        path = make_model(self.folder(), request, lambda d, t, m="": progress(d, t, m, stage=request.kind))
+        name = path.relative_to(self.root).as_posix()
+        return {"name": name, "url": self.url(name), "seconds": round(time.perf_counter() - t0, 3)}
 
     def import_mask(self, sid: str, data: bytes) -> dict:
         """A mask PNG uploaded for snapshot ``sid`` (:func:`zoopraxis.project.import_masks.import_masks`)."""
@@ -402,6 +402,19 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
     @api.get("/api/models")
     async def models():
         return await run(studio.models, lock=False)
+
+    @api.post("/api/models")
+    async def model_make(request: Request):
+        try:
+            body = await body_of(request)
+            asked = model_request(studio.folder(), body)  # refused now, not in the job
+        except (Refused, ZoopraxisError) as exc:
+            return refusal(exc)
+        if studio.jobs.running() is not None:
+            return refusal(Refused(409, f"busy: {studio.jobs.running().id} is running"))
+        j = studio.jobs.start(asked.kind, lambda progress: studio.make_model(asked, progress))
+        return JSONResponse({"job": j.id, "events": f"/api/jobs/{j.id}/events", "status": f"/api/jobs/{j.id}"},
+                            status_code=202)
 
     @api.get("/api/overlays/{name}")
     async def overlay(name: str):

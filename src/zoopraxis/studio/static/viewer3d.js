@@ -3,7 +3,10 @@
 // page's import map; nothing is fetched from elsewhere), with orbit controls, a ground grid,
 // lights, and the model's animation played (synth's skinned GLBs) with play/pause.
 // three.js is imported on the first model opened, so the rest of the page never waits on it.
-// Conventions: glTF's, right-handed, Y up, metres; the grid lies on y = 0.
+// A model can be made from a snapshot's mask (POST /api/models: model3d or a synth walk), as
+// a job with its progress. Conventions: glTF's, right-handed, Y up, metres; the grid lies on y = 0.
+import { api, follow } from "./api.js";
+import { showProgress } from "./progress.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -23,6 +26,48 @@ class Viewer {
     this.play.addEventListener("click", () => this.toggle());
     $("model-refresh").addEventListener("click", () => this.refresh());
     this.list.addEventListener("change", () => this.open(this.list.value));
+    for (const button of document.querySelectorAll("#model-make button")) {
+      button.addEventListener("click", () => this.make(button.dataset.kind));
+    }
+    let pending = null;  // the page redraws its list of snapshots after every change: look again then
+    new MutationObserver(() => {
+      clearTimeout(pending);
+      pending = setTimeout(() => this.snapshots(), 300);
+    }).observe($("pictures"), { childList: true });
+  }
+
+  async make(kind) {
+    const buttons = document.querySelectorAll("#model-make button");
+    const bar = $("model-progress");
+    buttons.forEach((b) => { b.disabled = true; });
+    try {
+      const response = await fetch("/api/models", { method: "POST", headers: { "Content-Type": "application/json" },
+        body: JSON.stringify({ kind, snapshot: $("model-snapshot").value, head: $("model-head").value }) });
+      const data = await response.json();
+      if (!response.ok) throw new Error(data.detail || response.statusText);
+      const last = await follow(data.job, (s) => showProgress(bar, this.status, s));
+      if (last.state === "failed") throw new Error(last.error);
+      this.say(`${last.result.name}: made in ${last.result.seconds.toFixed(1)} s`);
+      await this.refresh(last.result.name);
+    } catch (e) {
+      this.say(`${kind}: ${e.message}`, true);
+    } finally {
+      bar.hidden = true;
+      buttons.forEach((b) => { b.disabled = false; });
+    }
+  }
+
+  async snapshots() {  // those with a mask, for making a model
+    let data;
+    try {
+      data = await api.project();
+    } catch (e) {
+      return;
+    }
+    const keep = $("model-snapshot").value;
+    const usable = data.snapshots.filter((s) => s.has_mask);
+    $("model-snapshot").replaceChildren(...usable.map((s) => new Option(s.id, s.id, false, s.id === keep)));
+    $("model-make").hidden = !usable.length;
   }
 
   say(text, error = false) {
@@ -31,7 +76,8 @@ class Viewer {
     this.status.classList.toggle("error", error);
   }
 
-  async refresh() {
+  async refresh(show = null) {
+    this.snapshots();
     let models;
     try {
       const response = await fetch("/api/models");
@@ -57,9 +103,10 @@ class Viewer {
       this.say("No GLB in out/ yet: zoopraxis model3d or synth with --out PROJECT/out/NAME.glb");
       return;
     }
-    const again = models.find((m) => m.url.split("?")[0] === keep.split("?")[0]);
+    const wanted = show && models.find((m) => m.name === show);
+    const again = wanted || models.find((m) => m.url.split("?")[0] === keep.split("?")[0]);
     this.list.value = (again || models[0]).url;
-    if (!again || again.url !== keep) await this.open(this.list.value);
+    if (wanted || !again || again.url !== keep) await this.open(this.list.value);
   }
 
   async setup() {
