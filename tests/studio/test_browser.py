@@ -94,6 +94,7 @@ def test_the_studio_end_to_end(browser, served, tmp_path):
     wait_status("Opened")
     assert "no snapshots yet" in page.locator("#pictures").text_content()
     assert page.locator("#undo").is_disabled() and page.locator("#redo").is_disabled()
+    assert page.locator("#model-make").is_hidden()  # no snapshot with a mask to make a 3D model of
     page.screenshot(path=str(shots / "1-opened.png"))
 
     drag(GREY_RIGHT)
@@ -214,6 +215,7 @@ def test_the_3d_viewer(browser, served, tmp_path):
         return float(canvas.get_attribute("data-time"))
 
     page.goto(url)
+    page.wait_for_function("() => !document.getElementById('model-make').hidden")  # a snapshot with a mask
     names = page.locator("#model-list option").evaluate_all("os => os.map(o => o.dataset.name)")
     assert names == ["out/broken.glb", "out/model3d/horse.glb", "out/synth/horse.glb"]
     state("out/broken.glb", "error")  # the first one is opened at once

@@ -100,7 +100,7 @@ class Viewer {
     $("viewer3d").classList.toggle("empty", !models.length);
     if (!models.length) {
       if (this.three) this.clear();
-      this.say("No GLB in out/ yet: zoopraxis model3d or synth with --out PROJECT/out/NAME.glb");
+      this.say("No GLB in out/ yet: make one below from a snapshot's mask, or run zoopraxis model3d or synth with --out PROJECT/out/NAME.glb");
       return;
     }
     const wanted = show && models.find((m) => m.name === show);
