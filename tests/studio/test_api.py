@@ -319,8 +319,10 @@ def test_the_page_and_its_modules_are_served(one):
     import re
 
     static = Path(__file__).parents[2] / "src" / "zoopraxis" / "studio" / "static"
-    for path in static.iterdir():  # nothing fetched from elsewhere at run time
-        assert not re.search(r"(https?:)?//[a-z0-9.-]+\.[a-z]{2,}/", path.read_text()), path
+    for path in static.rglob("*"):  # nothing fetched from elsewhere at run time
+        if path.is_file():  # three.js names the XHTML namespace, which is not a fetch
+            text = path.read_text().replace("http://www.w3.org/1999/xhtml", "")
+            assert not re.search(r"(https?:)?//[a-z0-9.-]+\.[a-z]{2,}/", text), path
 
 
 def test_the_studio_command(tmp_path, monkeypatch, capsys):
@@ -378,3 +380,131 @@ def test_the_history_keeps_its_last_steps(one):
     for _ in range(4):
         h.undo()
     assert not h.can_undo and json.loads((one / "project.json").read_text())["seed"] == 4
+
+
+def test_the_vendored_three_js_is_served_and_allowed(one):
+    """three.js under /static/vendor/ (and nothing beside or above it), and the page's import
+    map allowed by the Content-Security-Policy's hash of it."""
+    import base64
+    import re
+
+    c = client(one)
+    static = Path(__file__).parents[2] / "src" / "zoopraxis" / "studio" / "static"
+    for name in ("vendor/three/three.module.js", "vendor/three/three.core.js", "vendor/three/LICENSE",
+                 "vendor/three/addons/loaders/GLTFLoader.js", "vendor/three/addons/controls/OrbitControls.js",
+                 "viewer3d.js"):
+        r = c.get(f"/static/{name}")
+        assert r.status_code == 200 and r.content == (static / name).read_bytes(), name
+    assert c.get("/static/vendor/three/three.module.js").headers["content-type"].startswith("text/javascript")
+    for path in ("/static/vendor/..%2F..%2Fapp.py", "/static/vendor%2F..%2Fapp.py", "/static/vendor/three/%2E%2E/../app.py",
+                 "/static/vendor/.hidden", "/static/vendor/three/none.js", "/static/vendor", "/static/editor.js%2F",
+                 "/static/edits.py", "/static/..%2Fapp.py"):
+        r = c.get(path)
+        assert r.status_code == 404, (path, r.status_code)
+        one_line(r)
+    page = c.get("/").text
+    imports = re.search(r'<script type="importmap">(.*?)</script>', page, re.S).group(1)
+    assert json.loads(imports)["imports"]["three"] == "/static/vendor/three/three.module.js"
+    digest = base64.b64encode(hashlib.sha256(imports.encode()).digest()).decode()
+    csp = re.search(r'http-equiv="Content-Security-Policy" content="([^"]*)"', page).group(1)
+    assert f"'sha256-{digest}'" in csp.split("script-src")[1].split(";")[0]
+    # every module the viewer imports is there: its relative imports resolve to vendored files
+    for js in (static / "vendor" / "three").rglob("*.js"):
+        for target in re.findall(r'from"(\.[^"]+)"', js.read_text()):
+            assert (js.parent / target).resolve().is_file(), (js, target)
+
+
+def test_the_models_are_listed(one, tmp_path):
+    """``GET /api/models``: every ``out/**/*.glb`` with its URL and size, none through a symlink
+    that leaves the folder; each URL serves the file."""
+    (one / "out" / "synth").mkdir(parents=True)
+    (one / "out" / "synth" / "a.glb").write_bytes(b"glTF-a")
+    (one / "out" / "b.glb").write_bytes(b"glTF-bb")
+    (one / "out" / "b.gltf").write_text("{}")
+    (tmp_path / "elsewhere.glb").write_bytes(b"secret")
+    os.symlink(tmp_path / "elsewhere.glb", one / "out" / "link.glb")
+    c = client(one)
+    models = c.get("/api/models").json()["models"]
+    assert [(m["name"], m["bytes"]) for m in models] == [("out/b.glb", 7), ("out/synth/a.glb", 6)]
+    assert c.get(models[1]["url"]).content == b"glTF-a"
+    assert c.get(models[1]["url"]).headers["content-type"] == "model/gltf-binary"
+
+
+def test_a_render_of_a_fresh_project_names_every_stage_in_order(tmp_path):
+    """Two plates with a box each and nothing made: the render job runs extract, order,
+    refine and render, and its events name each stage, in that order, with its own counts."""
+    from zoopraxis.project.animate import STAGES
+
+    plates = ("00000", "00006")
+    root = create_project(tmp_path / "two", [GALLOP / "frames" / f"{p}.png" for p in plates]).root
+    doc = json.loads((root / "project.json").read_text())
+    boxes = {}
+    for p in plates:
+        rows, cols = np.nonzero(read_mask(GALLOP / "masks" / f"{p}.png"))
+        boxes[p] = [float(max(0, cols.min() - 8)), float(max(0, rows.min() - 8)),
+                    float(min(399, cols.max() + 8)), float(min(299, rows.max() + 8))]
+    doc["snapshots"] = [{"id": p, "image": f"{p}.png", "box": boxes[p]} for p in plates]
+    atomic_write_json(root / "project.json", doc)
+    c = client(root)
+    r = c.post("/api/render", json={"formats": ["png"], "fps": 5, "seconds": 0.6, "blur": 1})
+    assert r.status_code == 202, r.text
+    events = []
+    with c.stream("GET", f"/api/jobs/{r.json()['job']}/events") as stream:
+        for line in stream.iter_lines():
+            if line.startswith("data: "):
+                events.append(json.loads(line[6:]))
+    last = events[-1]
+    assert last["state"] == "done", last
+    assert last["result"]["ran"] == list(STAGES) == ["extract", "order", "refine", "render"]
+    assert [s["stage"] for s in last["stages"]] == list(STAGES)
+    assert [(s["done"], s["total"]) for s in last["stages"]] == [(2, 2), (1, 1), (1, 1), (3, 3)]
+    began = [s["started"] for s in last["stages"]]
+    assert began == sorted(began) and began[-1] < last["seconds"]
+    named = [e for e in events if e["stage"]]
+    seen = [STAGES.index(e["stage"]) for e in named]
+    assert seen == sorted(seen) and named[-1]["stage"] == "render"  # never back to an earlier stage
+    # the stream sends the state of the moment (20 times a second at most): the ordering of two
+    # snapshots takes a millisecond and may pass unseen, GrabCut, refining and rendering do not
+    assert {"extract", "refine", "render"} <= {e["stage"] for e in named}
+    for e in named:
+        assert 0 <= e["done"] <= e["total"] or e["total"] == 0, e
+        assert [s["stage"] for s in e["stages"]] == list(STAGES[: len(e["stages"])]) and e["stages"][-1]["stage"] == e["stage"]
+        if e["stage"] == "extract" and e["done"]:
+            assert e["message"] in (*plates, "2 mask(s) written") and e["total"] == 2
+    assert len(list((root / "out" / "frames").glob("frame-*.png"))) == 3
+
+
+def test_a_model_is_made_from_a_snapshot_as_a_job(one):
+    """``POST /api/models``: ``model3d`` of a snapshot's picture and mask, as a job, written to
+    ``out/model3d/<id>.glb`` and listed; bad requests refused in one line with nothing written."""
+    import struct
+
+    c = client(one)
+    sid = c.post("/api/snapshots", json={"image": "00000.png", "box": horse_box()}).json()["id"]
+    before = folder_hash(one)
+    for body, words in (({"kind": "obj", "snapshot": sid}, "body.kind"), ({"kind": "model3d", "snapshot": "none"}, "no snapshot"),
+                        ({"kind": "synth", "snapshot": sid, "seconds": 0}, "body.seconds"),
+                        ({"kind": "synth", "snapshot": sid, "seconds": 1e9}, "body.seconds"),
+                        ({"kind": "model3d", "snapshot": sid, "head": "up"}, "body.head"),
+                        ({"kind": "model3d", "snapshot": sid, "x": 1}, "unknown key 'x'")):
+        r = c.post("/api/models", json=body)
+        assert r.status_code == 422 and words in one_line(r), (body, r.text)
+    assert folder_hash(one) == before and c.get("/api/models").json() == {"models": []}
+    r = c.post("/api/models", json={"kind": "model3d", "snapshot": sid})
+    assert r.status_code == 202, r.text
+    for _ in range(600):
+        state = c.get(f"/api/jobs/{r.json()['job']}").json()
+        if state["state"] in ("done", "failed"):
+            break
+        time.sleep(0.1)
+    assert state["state"] == "done", state
+    assert state["stages"] == [{"stage": "model3d", "started": state["stages"][0]["started"], "done": 1, "total": 1}]
+    glb = (one / "out" / "model3d" / f"{sid}.glb").read_bytes()
+    magic, version, length = struct.unpack("<4sII", glb[:12])
+    chunk, kind = struct.unpack("<I4s", glb[12:20])
+    doc = json.loads(glb[20:20 + chunk])
+    assert (magic, version, length, kind) == (b"glTF", 2, len(glb), b"JSON")
+    assert {m["name"] for m in doc["meshes"]} >= {"body", "head"}  # the parts of a horse
+    models = c.get("/api/models").json()["models"]
+    assert [m["name"] for m in models] == [f"out/model3d/{sid}.glb"] == [state["result"]["name"]]
+    assert c.get(models[0]["url"]).content == glb

@@ -391,7 +391,9 @@ def animate(
 
     formats = _formats(format)  # before any stage runs
     with cluster(scheduler, workers) as client, _progress("rendering") as progress:
-        result = animate_project(project, formats, progress=progress, client=client)
+        # the render's frames: a stage refusing its input says only that
+        result = animate_project(project, formats, progress=lambda d, t, m: progress(d, t, m)
+                                 if d and m.startswith("render:") else None, client=client)
     typer.echo(f"ran:        {' '.join(result.ran)}")
     typer.echo(f"up to date: {' '.join(result.fresh) or '-'}")
     for path in result.files:

@@ -8,11 +8,15 @@ each atomically; ``project.json`` goes into the edit history
 
 Routes (JSON unless said):
 
-- ``GET /``, ``GET /static/<file>``: the page and its modules;
+- ``GET /``, ``GET /static/<file>``: the page and its modules (``static/vendor/``: three.js);
 - ``GET /api/project``: ``project.json`` as parsed, each snapshot with its files (mask,
   overlay, cut-out URLs; ``fresh``: its mask was made from its box and strokes as they are),
   the pictures and their sizes, the outputs there are, ``motion.json``, the PNG frames, the
   history;
+- ``GET /api/models``: the project's GLB models (``out/**/*.glb``), each ``name``, ``url``,
+  ``bytes``, for the 3D viewer; ``POST /api/models`` (``{"kind": "model3d" | "synth",
+  "snapshot", "head", "seconds"}``): 202 and a job making ``out/<kind>/<id>.glb`` from a
+  snapshot's mask (:mod:`zoopraxis.studio.models3d`);
 - ``GET /api/files/<images|masks|out>/...``: a file of the project (path-checked);
   ``GET /api/overlays/<id>.png``: a mask as a translucent overlay;
 - ``POST /api/snapshots`` (``{"image", "box", ...}``), ``PUT /api/snapshots/<id>`` (any of
@@ -31,7 +35,8 @@ Routes (JSON unless said):
   override's energy, and the override saved (:mod:`zoopraxis.studio.ordering`);
 - ``POST /api/render`` (``{"formats": [gif, mp4, webp, apng, png], "fps", "seconds", ...}``):
   202 and a job; ``GET /api/jobs/<id>`` its state, ``GET /api/jobs/<id>/events`` its
-  progress as Server-Sent Events;
+  progress as Server-Sent Events (``stage``: extract, order, refine, render; ``done`` of
+  ``total`` of it; ``message``);
 - ``POST /api/undo``, ``POST /api/redo``.
 
 Status codes: 400 a bad path or request, 403 a foreign Host or Origin or a path leaving the
@@ -69,6 +74,7 @@ from zoopraxis.studio.edits import add_snapshot, edit_motion, edit_settings, edi
 from zoopraxis.studio.history import History
 from zoopraxis.studio.jobs import Jobs
 from zoopraxis.studio.marks import edit_marks, outline_points
+from zoopraxis.studio.models3d import list_models, make_model, model_request
 from zoopraxis.studio.security import Guard, Refused, own_hosts, project_path
 
 STATIC = Path(__file__).resolve().parent / "static"
@@ -79,6 +85,27 @@ _TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".we
 _EXTRACTING = frozenset({"box", "fg", "bg", "brush"})
 #: How far outside its picture a trajectory may lead, as a share of the picture's size.
 TRAJECTORY_MARGIN = 1.0
+
+
+def static_file(name: str) -> Path | None:
+    """The file of the page named ``name`` (``main.js``, ``vendor/three/three.module.js``), or
+    None: a top-level file, or one under ``vendor/``, with no hidden, empty or ``..`` part and
+    no symlink out of the page's folder (:func:`~zoopraxis.studio.security.project_path`).
+
+    Parameters
+    ----------
+    name : str
+        A POSIX path relative to the page's folder.
+    """
+    if "/" not in name:
+        path = STATIC / name
+        return path if name and not name.startswith(".") and "\\" not in name and path.is_file() else None
+    if any(part.startswith(".") for part in name.split("/")):
+        return None
+    try:
+        return project_path(STATIC, name, folders=("vendor",))
+    except Refused:
+        return None
 
 
 def _version(path: Path) -> str:
@@ -251,16 +278,36 @@ class Studio:
                 "graph": self.url("out/graph.png"), "seconds": round(time.perf_counter() - t0, 3)}
 
     def render(self, body, progress) -> dict:
-        """Every stage that is out of date, then the render in the asked formats."""
-        from zoopraxis.project.animate import animate_project
+        """Every stage that is out of date, then the render in the asked formats; ``progress``
+        (a job's) is told each stage's name and counts."""
+        from zoopraxis.project.animate import STAGES, animate_project
+
+        def staged(done, total, message=""):  # "order: 13 snapshot(s)" -> stage "order"
+            stage, _, what = message.partition(": ")
+            if stage in STAGES:
+                progress(done, total, what, stage=stage)
+            else:
+                progress(done, total, message)
 
         formats, config = render_request(body)
         t0 = time.perf_counter()
-        result = animate_project(self.folder(), formats, config=config, progress=progress)
+        result = animate_project(self.folder(), formats, config=config, progress=staged)
         return {"ran": list(result.ran), "fresh": list(result.fresh),
                 "files": [self.url(str(Path(p).resolve().relative_to(self.root)))
                           for p in result.files if Path(p).is_file()],
                 "frames": self.frames(), "seconds": round(time.perf_counter() - t0, 3)}
+
+    def models(self) -> dict:
+        """The 3D models of the project (:func:`~zoopraxis.studio.models3d.list_models`), each
+        with its URL."""
+        return {"models": [{**m, "url": self.url(m["name"])} for m in list_models(self.root)]}
+
+    def make_model(self, request, progress) -> dict:
+        """A model of a snapshot (:func:`~zoopraxis.studio.models3d.make_model`), as a job."""
+        t0 = time.perf_counter()
+        path = make_model(self.folder(), request, lambda d, t, m="": progress(d, t, m, stage=request.kind))
+        name = path.relative_to(self.root).as_posix()
+        return {"name": name, "url": self.url(name), "seconds": round(time.perf_counter() - t0, 3)}
 
     def import_mask(self, sid: str, data: bytes) -> dict:
         """A mask PNG uploaded for snapshot ``sid`` (:func:`zoopraxis.project.import_masks.import_masks`)."""
@@ -375,10 +422,10 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
     async def page():
         return file_response(STATIC / "index.html")
 
-    @api.get("/static/{name}")
+    @api.get("/static/{name:path}")
     async def static(name: str):
-        path = STATIC / name
-        if "/" in name or name.startswith(".") or not path.is_file():
+        path = static_file(name)
+        if path is None:
             return refusal(Refused(404, f"{name!r}: no such file of the page"))
         return file_response(path)
 
@@ -392,6 +439,23 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
         def read():
             return file_response(project_path(studio.root, relative))
         return await run(read, lock=False)
+
+    @api.get("/api/models")
+    async def models():
+        return await run(studio.models, lock=False)
+
+    @api.post("/api/models")
+    async def model_make(request: Request):
+        try:
+            body = await body_of(request)
+            asked = model_request(studio.folder(), body)  # refused now, not in the job
+        except (Refused, ZoopraxisError) as exc:
+            return refusal(exc)
+        if studio.jobs.running() is not None:
+            return refusal(Refused(409, f"busy: {studio.jobs.running().id} is running"))
+        j = studio.jobs.start(asked.kind, lambda progress: studio.make_model(asked, progress))
+        return JSONResponse({"job": j.id, "events": f"/api/jobs/{j.id}/events", "status": f"/api/jobs/{j.id}"},
+                            status_code=202)
 
     @api.get("/api/overlays/{name}")
     async def overlay(name: str):
