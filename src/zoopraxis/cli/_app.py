@@ -54,6 +54,20 @@ def _names_input(message: str) -> bool:
     return bool(sep) and (" " not in head.strip() or "/" in first)  # "masks/a.png (snapshot 'a'): ..." too
 
 
+def _writes(project: Path, command: str) -> None:
+    """The command writes the project folder ``project`` (when it is one): hold its lock
+    until the command ends, having removed what killed runs left in it
+    (:func:`zoopraxis.project.lock.writing`); a second writer waits, then is refused in one line."""
+    from zoopraxis.io import is_project
+
+    if is_project(project):
+        from zoopraxis.project.lock import writing
+
+        from typer._click.globals import get_current_context
+
+        get_current_context().with_resource(writing(project, f"zoopraxis {command}"))
+
+
 def _check(ok: bool, option: str, expected: str, value) -> None:
     """Refuse an option's value before any work, in one line naming the option."""
     if not ok:

@@ -10,7 +10,7 @@ from typing import Optional
 import typer
 
 from zoopraxis.cli._app import (Cycle, Metric, Schedule, _about, _check, _finite, _formats, _progress, _read_aux,
-                                _writable, _write_report, app)
+                                _writable, _write_report, _writes, app)
 from zoopraxis.cli._scale import SCHEDULER_HELP, WORKERS_HELP, cluster
 
 
@@ -41,6 +41,7 @@ def order(
     _writable(plot, "--plot")
     _check(max_border is None or (_finite(max_border) and 0 <= max_border <= 1), "--max-border", "a share in [0, 1]",
            max_border)
+    _writes(source, "order")
     from zoopraxis.project.order import order_folder
 
     from zoopraxis.io import MOTION_FILE, is_project
@@ -151,6 +152,7 @@ def extract(
 
         if box or fg or bg or out:
             raise typer.BadParameter(f"{source}: --box, --fg, --bg and --out are for a picture; a project keeps them in project.json")
+        _writes(source, "extract")
         result = extract_project(source, force=force, propose=ProposalConfig() if auto else None)
         done, skipped = result.done, result.skipped
         if result.proposals is not None:
@@ -221,6 +223,7 @@ def import_masks(
     Example: zoopraxis import-masks myherd ~/gimp-masks --image herd.jpg
     """
     _about(project)
+    _writes(project, "import-masks")
     from zoopraxis.project.import_masks import import_masks as run
 
     result = run(project, source, image=image)
@@ -299,6 +302,7 @@ def refine(
     """
     _about(project)
     _writable(json_out, "--json")
+    _writes(project, "refine")
     from zoopraxis.project.refine import refine_project
     from zoopraxis.refine import RefineConfig
 
@@ -365,6 +369,12 @@ def render(
         if len(wh) != 2 or min(wh) <= 0:
             raise typer.BadParameter(f"--size: expected WxH, e.g. 960x540, got {size!r}")
     _writable(out, "--out", folder=True)
+    _writes(project, "render")
+    if out is not None:  # its own temporaries in a folder that is not the project's
+        from zoopraxis.io._leftovers import remove_leftovers
+        from zoopraxis.project.render import output_names
+
+        remove_leftovers(out, names=output_names(formats), recursive=False)
     config = RenderConfig(fps=fps, seconds=seconds, rate=rate, blur=blur, size=wh, loop=loop)
     with cluster(scheduler, workers) as client, _progress("rendering") as progress:
         written = render_project(project, formats, config=config, out=out, progress=progress, client=client)
@@ -390,6 +400,7 @@ def animate(
     from zoopraxis.project.animate import animate_project
 
     formats = _formats(format)  # before any stage runs
+    _writes(project, "animate")
     with cluster(scheduler, workers) as client, _progress("rendering") as progress:
         result = animate_project(project, formats, progress=progress, client=client)
     typer.echo(f"ran:        {' '.join(result.ran)}")

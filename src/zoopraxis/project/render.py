@@ -447,6 +447,19 @@ def backdrop_of(path: Path, shape: tuple[int, int]) -> tuple[np.ndarray, float]:
     return cv2.resize(picture, size, interpolation=cv2.INTER_AREA).astype(np.float32), 0.0
 
 
+def output_names(formats) -> set[str]:
+    """The names :func:`render_project` writes in its folder for ``formats``: ``animation.gif``,
+    ``frames`` (the PNG frames), ``animation-sheet.png`` and its ``animation-sheet.json``...
+
+    Parameters
+    ----------
+    formats : sequence of str
+        Of :data:`FORMATS`.
+    """
+    names = {f"animation{SUFFIX[f]}" if f != "png" else "frames" for f in formats}
+    return names | ({"animation-sheet.json"} if "sheet" in formats else set())
+
+
 def render_project(root: str | os.PathLike | ProjectFolder, formats=("gif", "mp4"), *, config: RenderConfig = RenderConfig(),
                    out: str | os.PathLike | None = None, progress=None, sizes: dict | None = None,
                    client=None) -> list[Path]:

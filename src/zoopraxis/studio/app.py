@@ -64,6 +64,7 @@ from starlette.concurrency import run_in_threadpool
 from zoopraxis.errors import ZoopraxisError
 from zoopraxis.io import encode_png, is_snapshot_id
 from zoopraxis.project.folder import ProjectFolder
+from zoopraxis.project.lock import ProjectBusy
 from zoopraxis.studio.checks import check_inside, check_points_inside, render_request
 from zoopraxis.studio.edits import add_snapshot, edit_motion, edit_settings, edit_snapshot, remove_snapshot
 from zoopraxis.studio.history import History
@@ -102,7 +103,16 @@ class Studio:
         ProjectFolder(self.root)  # refuse a broken project before serving
         self.lock = threading.Lock()
         self.jobs = Jobs(self.lock)
-        self.history = History(self.root)
+        with self.writing():  # what killed runs left goes; the history may take a step
+            self.history = History(self.root)
+
+    def writing(self):
+        """Hold the project's lock file while writing (:mod:`zoopraxis.project.lock`), not
+        while idle: a command may run while the studio is open, and waits or is refused only
+        while the studio writes (and the studio answers 409 while a command writes)."""
+        from zoopraxis.project.lock import writing
+
+        return writing(self.root, "zoopraxis studio")
 
     def folder(self) -> ProjectFolder:
         """The project opened now (it may have been changed outside the studio)."""
@@ -256,7 +266,8 @@ class Studio:
 
         formats, config = render_request(body)
         t0 = time.perf_counter()
-        result = animate_project(self.folder(), formats, config=config, progress=progress)
+        with self.writing():
+            result = animate_project(self.folder(), formats, config=config, progress=progress)
         return {"ran": list(result.ran), "fresh": list(result.fresh),
                 "files": [self.url(str(Path(p).resolve().relative_to(self.root)))
                           for p in result.files if Path(p).is_file()],
@@ -342,7 +353,10 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
                 job = studio.jobs.running()
                 raise Refused(409, f"busy: {job.id if job else 'another request'} is running; try again when it is done")
             try:
-                return fn(*args)
+                with studio.writing():
+                    return fn(*args)
+            except ProjectBusy as exc:  # a command is writing the project
+                raise Refused(409, " ".join(str(exc).split())) from None
             finally:
                 studio.lock.release()
 
