@@ -270,6 +270,8 @@ def extract_project(
         if proposals.added:
             folder.save(project)
     files = extraction_files(folder.root / "masks", folder.cutouts_dir, {sid: folder.picture(project.snapshot(sid).image) for sid in done}, done)
+    if done:  # until all their files are written they are not up to date: a kill among the writes leaves them to redo
+        folder.write_extract_cache({sid: key for sid, key in keys.items() if sid not in done})
     folder.write_files(files, masks={sid: r.mask for sid, r in done.items()})
     folder.write_extract_cache(keys)
     return ProjectExtraction(project, done, tuple(skipped), proposals, tuple(rejected))
