@@ -332,3 +332,17 @@ def test_extract_stopped_between_any_two_files_is_redone_by_the_next_run(project
         assert main(["extract", str(trial)]) == 0  # the next run, not forced
         files, left = state(trial)
         assert left == [] and {r: files[r] for r in made} == made, n
+
+
+def test_render_elsewhere_removes_only_its_own_temporaries_there(project, tmp_path):
+    """``render --out FOLDER`` (not the project's): the temporaries of the files it writes go,
+    anything else there stays."""
+    out = tmp_path / "clips"
+    out.mkdir()
+    ours = [".animation.gif.k3j_x9q2.tmp", ".frames.abcdefgh.tmp"]
+    theirs = [".animation.mp4.abcdefgh.tmp.mp4", ".other.abcdefgh.tmp", "animation.webp"]
+    (out / ours[1]).mkdir()
+    for name in [ours[0], *theirs]:
+        (out / name).write_bytes(b"not this render's")
+    assert main(["render", str(project), "--format", "gif,png", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == sorted([*theirs, "animation.gif", "frames"])

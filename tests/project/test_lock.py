@@ -153,7 +153,10 @@ def test_the_studio_holds_it_only_while_writing(project, monkeypatch):
     from zoopraxis.studio import create_app
 
     monkeypatch.setenv("ZOOPRAXIS_LOCK_WAIT", "0.3")
+    (project / "out" / ".animation.gif.k3j_x9q2.tmp.gif").write_bytes(b"a killed render's")
+    (project / "out" / ".notes.tmp").write_bytes(b"a user's")
     client = TestClient(create_app(project, port=8765), base_url="http://127.0.0.1:8765")
+    assert sorted(p.name for p in (project / "out").iterdir() if p.name.startswith(".")) == [".notes.tmp"]  # opening cleans
     assert not (project / LOCK_FILE).exists()  # open but idle: a command may write
     r = zoopraxis("extract", project, wait=0.3)
     assert r.returncode == 0, r.stderr
