@@ -172,3 +172,18 @@ def test_the_studio_holds_it_only_while_writing(project, monkeypatch):
     r = client.put("/api/settings", json={"seed": 7})
     assert r.status_code == 200, r.text
     assert json.loads((project / "project.json").read_text())["seed"] == 7
+
+
+def test_a_batch_reports_a_project_being_written_as_busy_and_goes_on(project, tmp_path, monkeypatch):
+    from zoopraxis.project.batch import batch_projects
+
+    monkeypatch.setenv("ZOOPRAXIS_LOCK_WAIT", "0.2")
+    picture = tmp_path / "sky.png"
+    free = create_project(tmp_path / "free", [picture]).root
+    with holding(project, 60) as p:
+        busy, done = batch_projects([str(project), str(free)], stage="extract")
+        p.kill()
+        p.wait()
+    assert busy.status == "failed" and busy.reason == (f"{project}: busy: zoopraxis render (pid {p.pid}) is writing it; "
+                                                      "try again when it is done")
+    assert done.status != "failed", done.reason

@@ -92,17 +92,23 @@ def run_project(project: str, stage: str = "animate", formats: Sequence[str] = (
     from zoopraxis.project.folder import ProjectFolder
     from zoopraxis.project.render import render_project
 
+    from contextlib import nullcontext
+
+    from zoopraxis.io import is_project
+    from zoopraxis.project.lock import writing
+
     t0 = time.perf_counter()
-    try:
-        folder = ProjectFolder(project)
-        ran, fresh, files = (), (), ()
-        if stage == "render":
-            files, ran = render_project(folder, formats), ("render",)
-        elif stage == "animate":
-            ran, fresh = bring_up_to_date(folder)
-            files, ran = render_project(folder, formats), (*ran, "render")
-        else:
-            ran, fresh = bring_up_to_date(folder, until=stage)
+    try:  # one writer at a time: a project another command is writing is reported busy
+        with writing(project, f"zoopraxis batch ({stage})") if is_project(project) else nullcontext():
+            folder = ProjectFolder(project)
+            ran, fresh, files = (), (), ()
+            if stage == "render":
+                files, ran = render_project(folder, formats), ("render",)
+            elif stage == "animate":
+                ran, fresh = bring_up_to_date(folder)
+                files, ran = render_project(folder, formats), (*ran, "render")
+            else:
+                ran, fresh = bring_up_to_date(folder, until=stage)
     except Exception as exc:  # noqa: BLE001 - a failed project is reported, the others go on
         return ProjectOutcome(project, "failed", reason=_reason(exc), seconds=time.perf_counter() - t0)
     return ProjectOutcome(project, "ran" if ran else "fresh", tuple(ran), tuple(fresh),
