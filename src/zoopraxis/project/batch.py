@@ -20,6 +20,7 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Sequence
+from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -88,21 +89,24 @@ def run_project(project: str, stage: str = "animate", formats: Sequence[str] = (
     -------
     ProjectOutcome
     """
+    from zoopraxis.io import is_project
     from zoopraxis.project.animate import bring_up_to_date
     from zoopraxis.project.folder import ProjectFolder
+    from zoopraxis.project.lock import writing
     from zoopraxis.project.render import render_project
 
     t0 = time.perf_counter()
-    try:
-        folder = ProjectFolder(project)
-        ran, fresh, files = (), (), ()
-        if stage == "render":
-            files, ran = render_project(folder, formats), ("render",)
-        elif stage == "animate":
-            ran, fresh = bring_up_to_date(folder)
-            files, ran = render_project(folder, formats), (*ran, "render")
-        else:
-            ran, fresh = bring_up_to_date(folder, until=stage)
+    try:  # one writer at a time: a project another command is writing is reported busy
+        with writing(project, f"zoopraxis batch ({stage})") if is_project(project) else nullcontext():
+            folder = ProjectFolder(project)
+            ran, fresh, files = (), (), ()
+            if stage == "render":
+                files, ran = render_project(folder, formats), ("render",)
+            elif stage == "animate":
+                ran, fresh = bring_up_to_date(folder)
+                files, ran = render_project(folder, formats), (*ran, "render")
+            else:
+                ran, fresh = bring_up_to_date(folder, until=stage)
     except Exception as exc:  # noqa: BLE001 - a failed project is reported, the others go on
         return ProjectOutcome(project, "failed", reason=_reason(exc), seconds=time.perf_counter() - t0)
     return ProjectOutcome(project, "ran" if ran else "fresh", tuple(ran), tuple(fresh),
