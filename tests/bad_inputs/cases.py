@@ -8,6 +8,7 @@ command it exercises; ``d`` is an empty temporary folder.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import os
@@ -41,6 +42,22 @@ def case(command: str, name: str):
         CASES[cid] = (command, make)
         return make
     return register
+
+
+def tree_hash(root: Path) -> dict[str, str]:
+    """Every entry under ``root`` (names included, links as their targets) and its content's hash."""
+    out = {}
+    for dirpath, dirnames, filenames in os.walk(root):
+        for name in sorted(dirnames + filenames):
+            p = Path(dirpath) / name
+            rel = str(p.relative_to(root))
+            if p.is_symlink():
+                out[rel] = "link:" + os.readlink(p)
+            elif p.is_file():
+                out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
+            else:
+                out[rel] = "dir"
+    return out
 
 
 # --- files -----------------------------------------------------------------------------
@@ -748,3 +765,33 @@ def _(d):
     (d / "adir").mkdir()
     return Case(["extract", str(src), "--box", "10,10,70,50", "--out", str(d / "o"), "--sheet", str(d / "adir")],
                 [str(d / "adir"), "--sheet"], absent=[d / "o"])
+
+
+# --- found by fuzzing the command line (tests/cli/test_fuzz_cli.py) ---------------------------------
+
+_plan_case("crop-infinite", _dem, "30,30;400,300", ["--crop", "finite", "inf"], "--crop", "inf,0,10,10")
+
+
+@case("eval", "order-frames-superscript-digit")
+def _(d):
+    src = masks_folder(d / "seq" / "masks", [gallop_mask(f) for f in FRAMES]).parent
+    write(src / "cycle.json", b"{}")
+    return Case(["eval", "order", str(src), "--frames", "\u00b2-3"], ["--frames", "\u00b2-3"], frozen=[src])
+
+
+@case("order", "option-name-with-a-vertical-tab")
+def _(d):
+    src = masks_folder(d / "m", [gallop_mask(f) for f in FRAMES])
+    return Case(["order", str(src), "--poi\x0bnts", "3"], ["--poi nts", "no such option"], frozen=[src])
+
+
+@case("order", "option-name-with-an-escape-sequence")
+def _(d):
+    src = masks_folder(d / "m", [gallop_mask(f) for f in FRAMES])
+    return Case(["order", str(src), "--points\x1b[2J", "3"], ["--points\\x1b[2J", "no such option"], frozen=[src])
+
+
+@case("skeleton", "mask-name-with-an-escape-sequence")
+def _(d):
+    return Case(["skeleton", str(d / "m\x1b[31m.png"), "--json", str(d / "s.json")],
+                [f"{d}/m\\x1b[31m.png", "no such file"], frozen=[d])

@@ -4,33 +4,15 @@ stdout, no output written and every project folder byte-identical afterwards."""
 
 from __future__ import annotations
 
-import hashlib
-import os
 import sys
 from pathlib import Path
 
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from cases import CASES  # noqa: E402
+from cases import CASES, tree_hash  # noqa: E402
 
 from zoopraxis.cli.main import main  # noqa: E402
-
-
-def tree_hash(root: Path) -> dict[str, str]:
-    """Every entry under ``root`` (names included, links as their targets) and its content's hash."""
-    out = {}
-    for dirpath, dirnames, filenames in os.walk(root):
-        for name in sorted(dirnames + filenames):
-            p = Path(dirpath) / name
-            rel = str(p.relative_to(root))
-            if p.is_symlink():
-                out[rel] = "link:" + os.readlink(p)
-            elif p.is_file():
-                out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
-            else:
-                out[rel] = "dir"
-    return out
 
 
 @pytest.mark.parametrize("cid", sorted(CASES))

@@ -33,6 +33,7 @@ USAGE = [  # (arguments, words the line must hold); {d} is the deep folder
     (["order", "{d}/m", "--seed", "abc"], ["--seed", "integer"]),
     (["order", "{d}/m", "{d}/extra"], ["order", "extra argument", "{d}/extra"]),
     (["eval", "nosuch"], ["eval", "no such command 'nosuch'"]),
+    (["nosuch"], ["zoopraxis: nosuch: no such command", "zoopraxis --help"]),  # once "zoopraxis: zoopraxis: ..."
     (["model3d", "{d}/x.png", "--out"], ["--out", "requires an argument"]),
     (["morph", "{d}/a.png", "{d}/b.png", "--frames", "0", "--out", "{d}/o"], ["--frames", "at least 1"]),
     (["render", "{d}/p", "--size", "big"], ["--size", "WxH", "'big'"]),
@@ -96,5 +97,7 @@ def test_help_stays_rich_and_bare_groups_show_it(capsys):
     assert main(["order", "--help"]) == 0
     out = capsys.readouterr().out
     assert "--cycle" in out and "Example" in out
-    assert main([]) == 0 and "order" in capsys.readouterr().out
-    assert main(["eval"]) == 0 and "bullseye" in capsys.readouterr().out
+    for argv, word in (([], "order"), (["eval"], "bullseye")):  # a bare group's help, once (it was printed twice)
+        assert main(argv) == 0
+        out = capsys.readouterr().out
+        assert word in out and out.count("Usage:") == 1, out

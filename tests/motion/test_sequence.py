@@ -57,3 +57,15 @@ def test_refusals(tmp_path):
     with pytest.raises(ConfigError, match="--fps"):
         load_sequence(tmp_path)
     assert load_sequence(tmp_path, fps=12, n_points=5).points.shape == (3, 5, 2)
+
+
+def test_frame_numbers_take_decimal_digits_only():
+    """A superscript or circled digit is a digit (``str.isdigit``) that ``int`` refuses: a
+    file named ``02².png`` is frame 2, not a crash (found by fuzzing, issue 17)."""
+    from pathlib import Path
+
+    from zoopraxis.motion._sequence import _frame_number
+
+    assert _frame_number(Path("02\u00b2.png"), 7) == 2
+    assert _frame_number(Path("\u2460\u00b3.png"), 7) == 7  # no decimal digit: the fallback
+    assert _frame_number(Path("frame_0\u0663.png"), 7) == 3  # an Arabic-Indic three is decimal

@@ -2,9 +2,21 @@
 
 from __future__ import annotations
 
+import re
+
+
 def _one_line(text: str) -> str:
     """``text`` on one line: its lines joined, runs of blanks made one space."""
     return " ".join(str(text).split())
+
+
+def error_line(text: str) -> str:
+    """``text`` as the one line the terminal shows: its lines joined (:func:`_one_line`) and
+    every control character left in it (an escape sequence, a backspace, a bell) written as
+    its Python escape (``\\x1b``), so that a name typed with one stays one visible line."""
+    import unicodedata
+
+    return "".join(ascii(c)[1:-1] if unicodedata.category(c) == "Cc" else c for c in _one_line(text))
 
 
 def os_error_line(exc: OSError) -> str:
@@ -90,4 +102,7 @@ def usage_line(exc: Exception, argv: list[str] | None = None) -> str:
         return f"zoopraxis: {exc.option_name}: {message}"
     if isinstance(exc, ce.FileError):
         return f"zoopraxis: {exc.filename}: {message}"
+    unknown = re.fullmatch(r"no such command (['\"])(.*)\1\.", message)
+    if command == "zoopraxis" and unknown:  # the input first, as in every other line
+        return f"zoopraxis: {unknown[2]}: no such command{help_hint}"
     return f"zoopraxis: {command}: {message}{help_hint if isinstance(exc, ce.UsageError) else ''}"

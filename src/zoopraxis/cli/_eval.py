@@ -35,7 +35,7 @@ def eval_order(
     options = {**({"occlude": True} if occlude else {}), **({"pieces": "largest"} if largest_piece else {})}
     if frames is not None:
         first, _, last = frames.partition("-")
-        if not (first.isdigit() and last.isdigit() and int(first) <= int(last)):
+        if not (first.isdecimal() and last.isdecimal() and int(first) <= int(last)):
             from zoopraxis.errors import ConfigError
 
             raise ConfigError(f"--frames: expected FIRST-LAST frame numbers, FIRST <= LAST, got {frames!r}")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Optional
 
@@ -75,7 +76,10 @@ def plan_cmd(
         config = PlannerConfig(c1=c1, c2=c2, c3=c3, thin=thin)
     except ConfigError as exc:
         raise ConfigError(f"--{exc}") from None
-    box = None if crop is None else [int(v) for v in _floats(crop, "--crop", 4)]
+    box = None if crop is None else _floats(crop, "--crop", 4)
+    if box is not None and not all(math.isfinite(v) for v in box):
+        raise ConfigError(f"--crop: expected 4 finite numbers ROW0,ROW1,COL0,COL1, got {crop!r}")
+    box = None if box is None else [int(v) for v in box]
     try:
         w = load_world(world, scale=scale, crop=box, spacing=spacing)
     except ConfigError as exc:

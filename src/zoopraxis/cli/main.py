@@ -15,7 +15,7 @@ from zoopraxis.errors import ZoopraxisError
 
 from zoopraxis.cli import _body, _eval, _still, _studio, _terrain  # noqa: F401  (they register their commands)
 from zoopraxis.cli._app import _INPUT, _names_input, app
-from zoopraxis.cli._errors import _one_line, os_error_line, usage_line
+from zoopraxis.cli._errors import _one_line, error_line, os_error_line, usage_line
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the app, turning every error a user can cause (bad input, a bad
@@ -29,21 +29,22 @@ def main(argv: list[str] | None = None) -> int:
     try:
         code = app(args=argv, prog_name="zoopraxis", standalone_mode=False)
     except ce.NoArgsIsHelpError as exc:  # a bare command group: its help, not an error
-        typer.echo(exc.ctx.get_help())
+        if exc.message.strip():  # rich help printed itself when the error was made (and gave "")
+            typer.echo(exc.message)
         return 0
     except ce.ClickException as exc:
-        typer.echo(usage_line(exc, argv), err=True)
+        typer.echo(error_line(usage_line(exc, argv)), err=True)
         return 2 if isinstance(exc, ce.UsageError) else exc.exit_code
     except ZoopraxisError as exc:
         message = _one_line(exc)
         if not _names_input(message) and _INPUT:
             message = f"{_INPUT[0]}: {message}"
-        typer.echo(f"zoopraxis: {message}", err=True)
+        typer.echo(error_line(f"zoopraxis: {message}"), err=True)
         return 2
     except OSError as exc:  # a path the command cannot write (or read): a file where a folder is needed...
         if exc.filename is None:
             raise
-        typer.echo(f"zoopraxis: {os_error_line(exc)}", err=True)
+        typer.echo(error_line(f"zoopraxis: {os_error_line(exc)}"), err=True)
         return 2
     except typer.Abort:
         typer.echo("zoopraxis: aborted", err=True)

@@ -437,7 +437,7 @@ def gait_from_badja(path: str | os.PathLike, frames_dir: str | os.PathLike, mask
         if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
             raise ConfigError(f"gait_from_badja: {name} must be a number > 0, got {v!r}")
     frames_dir, masks_dir = Path(frames_dir), Path(masks_dir)
-    on_disk = sorted(int(p.stem) for p in frames_dir.glob("*.jpg") if p.stem.isdigit())
+    on_disk = sorted(int(p.stem) for p in frames_dir.glob("*.jpg") if p.stem.isdecimal())
     if not on_disk:
         raise InputFileError(f"{frames_dir}: no NNNNN.jpg frames")
     first = cv2.imread(str(frames_dir / f"{on_disk[0]:05d}.jpg"), cv2.IMREAD_GRAYSCALE)

@@ -70,7 +70,7 @@ class SkeletonSequence:
 
 
 def _frame_number(path: Path, fallback: int) -> int:
-    digits = "".join(ch for ch in path.stem if ch.isdigit())
+    digits = "".join(ch for ch in path.stem if ch.isdecimal())  # "²" is a digit int() refuses
     return int(digits) if digits else fallback
 
 
