@@ -21,7 +21,9 @@ Routes (JSON unless said):
   ``extraction`` (``id``, ``seconds``, ``pixels``) and the new state;
 - ``PUT /api/snapshots/<id>/motion``: its trajectory, speed and the rest of
   ``animation.individuals.<id>``; ``PUT /api/settings``: ``cycle``, ``seed``, ``animation``;
-- ``PUT /api/upload/masks/<id>`` (a PNG body): a mask made elsewhere, imported;
+- ``PUT /api/upload/masks/<id>`` (a PNG body): a mask made elsewhere, imported (400 not a
+  snapshot id, 404 no such snapshot, 413 over the upload limit, 415 not a PNG, 422 a PNG
+  that is not a mask of the snapshot's picture: :mod:`zoopraxis.studio.uploads`);
 - ``POST /api/extract`` (every changed snapshot), ``POST /api/propose`` (box proposals);
 - ``POST /api/order``: ``order``, ``outliers``, ``extremes``, ``energy``, the graph's URL;
 - ``POST /api/render`` (``{"formats": [gif, mp4, webp, apng, png], "fps", "seconds", ...}``):
@@ -60,6 +62,7 @@ from zoopraxis.studio.edits import add_snapshot, edit_motion, edit_settings, edi
 from zoopraxis.studio.history import History
 from zoopraxis.studio.jobs import Jobs
 from zoopraxis.studio.security import Guard, Refused, own_hosts, project_path
+from zoopraxis.studio.uploads import about_upload, check_png
 
 STATIC = Path(__file__).resolve().parent / "static"
 _TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".webp": "image/webp",
@@ -226,11 +229,19 @@ class Studio:
         from zoopraxis.project.import_masks import import_masks
 
         folder = self.folder()
+        what = f"the mask uploaded for snapshot {sid!r}"
+        if sid not in {s.id for s in folder.project.snapshots}:
+            raise Refused(404, f"{what}: no snapshot {sid!r} in the project")
+        check_png(data, what)
         entry = folder.snapshot(sid)
         with tempfile.TemporaryDirectory(prefix="zoopraxis-upload-") as tmp:
-            (Path(tmp) / f"{sid}.png").write_bytes(data)
+            upload = Path(tmp) / f"{sid}.png"
+            upload.write_bytes(data)
             self.history.sync()
-            import_masks(folder, tmp, image=entry.image)
+            try:
+                import_masks(folder, tmp, image=entry.image)
+            except ZoopraxisError as exc:  # said about the upload, not the temporary file
+                raise about_upload(exc, upload, what) from None
         self.history.sync()  # a snapshot given a box by the import is a step
         return self.state()
 

@@ -113,7 +113,7 @@ class Guard:
         limit = self.upload_limit if scope["path"].startswith(self.upload_paths) else self.json_limit
         length = headers.get("content-length")
         if length is not None:
-            if not length.isdigit():
+            if not (length.isascii() and length.isdigit()):  # "²" is a digit int() refuses
                 return await _send_refusal(send, 400, f"Content-Length {length!r} is not a number")
             if int(length) > limit:
                 return await _send_refusal(send, 413, f"the body is {int(length)} bytes; at most {limit} are taken "
