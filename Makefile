@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 TOOLS  := $(VENV)/.tools
 OUT    ?= demo-out
 
-.PHONY: setup demo test bench herd flock models motion clean
+.PHONY: setup demo test bench fuzz herd flock models motion clean
 
 setup: $(STAMP)
 
@@ -49,6 +49,15 @@ test: setup $(TOOLS)
 
 bench: setup
 	$(BIN)/python benchmarks/run.py
+
+# Coverage-guided fuzzing (atheris, libFuzzer) of the command line and the picture readers,
+# FUZZ_SECONDS each, run once outside the suite (tests/fuzz/fuzz_atheris.py); the suite's
+# hypothesis tests cover the same ground in a fixed budget. atheris is no dependency.
+FUZZ_SECONDS ?= 120
+fuzz: setup
+	$(BIN)/python -m pip install --quiet atheris==3.0.0
+	$(BIN)/python tests/fuzz/fuzz_atheris.py cli $(FUZZ_SECONDS)
+	$(BIN)/python tests/fuzz/fuzz_atheris.py readers $(FUZZ_SECONDS)
 
 # The example project of a herd photograph (examples/herd/README.md); needs ../shared.
 herd: setup

@@ -228,7 +228,9 @@ def _replaced(work):
         yield
 
 
-def _check(world, argv: list[str]) -> None:
+def _check(world, argv: list[str]) -> int | None:
+    """Run ``argv`` and assert it was accepted or refused cleanly; its exit code (None: it
+    reached the long work)."""
     _, base, run, pristine = world
     code, out, err = _run(argv)
     try:
@@ -244,6 +246,7 @@ def _check(world, argv: list[str]) -> None:
         if tree_hash(run) != pristine:  # an accepted command wrote: back to the pristine world
             shutil.rmtree(run)
             shutil.copytree(base, run, symlinks=True)
+    return code
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
