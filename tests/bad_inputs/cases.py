@@ -795,3 +795,23 @@ def _(d):
 def _(d):
     return Case(["skeleton", str(d / "m\x1b[31m.png"), "--json", str(d / "s.json")],
                 [f"{d}/m\\x1b[31m.png", "no such file"], frozen=[d])
+
+
+@case("studio", "host-not-an-address")
+def _(d):
+    root = gallop_project(d)
+    return Case(["studio", str(root), "--no-browser", "--port", "0", "--host", "out.png"], ["--host", "'out.png'"],
+                frozen=[root])
+
+
+@case("studio", "host-not-an-address-with-create")
+def _(d):
+    src = write(d / "pic.png", good("PNG"))
+    return Case(["studio", str(d / "new"), "--create", "--picture", str(src), "--no-browser", "--host", "out.png"],
+                ["--host"], absent=[d / "new"])
+
+
+@case("studio", "other-host-and-no-project")  # the warning of a non-loopback host came first: two lines
+def _(d):
+    return Case(["studio", str(d / "nowhere"), "--no-browser", "--port", "0", "--host", "0.0.0.0"],
+                [str(d / "nowhere"), "not a zoopraxis project"], frozen=[d])

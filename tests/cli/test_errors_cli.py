@@ -8,6 +8,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -101,3 +102,29 @@ def test_help_stays_rich_and_bare_groups_show_it(capsys):
         assert main(argv) == 0
         out = capsys.readouterr().out
         assert word in out and out.count("Usage:") == 1, out
+
+
+def test_the_studio_on_an_address_it_cannot_serve_on(tmp_path, capsys, monkeypatch):
+    """A port in use or a host of another machine: one line naming the option, before
+    anything is made (found by fuzzing: the URL was printed, then uvicorn's own error, exit 3)."""
+    import socket
+
+    from zoopraxis.io import create_project
+
+    served = []
+    monkeypatch.setattr("zoopraxis.studio.serve", lambda root, **kw: served.append(root))
+    root = create_project(tmp_path / "p", [Path(__file__).resolve().parents[2] / "src" / "zoopraxis" / "data"
+                                           / "horse_gallop" / "frames" / "00000.png"]).root
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert main(["studio", str(root), "--no-browser", "--port", str(port)]) == 2
+        one_line_error(capsys, "--port", str(port), "in use")
+        assert main(["studio", str(tmp_path / "new"), "--create", "--picture", str(root / "images" / "00000.png"),
+                     "--no-browser", "--port", str(port)]) == 2
+        one_line_error(capsys, "--port")
+    assert not (tmp_path / "new").exists()
+    assert main(["studio", str(root), "--no-browser", "--host", "192.0.2.1", "--port", "0"]) == 2  # TEST-NET-1
+    one_line_error(capsys, "--host", "192.0.2.1")
+    assert served == []

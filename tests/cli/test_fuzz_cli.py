@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import io
 import logging
+import os
 import shutil
 import sys
 import unicodedata
@@ -246,6 +247,7 @@ def _check(world, argv: list[str]) -> int | None:
         if tree_hash(run) != pristine:  # an accepted command wrote: back to the pristine world
             shutil.rmtree(run)
             shutil.copytree(base, run, symlinks=True)
+            os.chdir(run)  # the folder made again, not the removed one the process stood in
     return code
 
 

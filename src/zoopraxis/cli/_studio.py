@@ -28,20 +28,23 @@ def studio(
     _about(project)
     if not 0 <= port <= 65535:
         raise typer.BadParameter(f"--port: expected 0..65535, got {port}")
+    from zoopraxis.project.folder import ProjectFolder
+    from zoopraxis.studio import serve
+    from zoopraxis.studio.server import check_address
+
+    if create and not picture:
+        raise typer.BadParameter(f"{project}: --create needs at least one --picture")
+    if picture and not create:
+        raise typer.BadParameter(f"{project}: --picture is for a new project (with --create)")
+    if not create:
+        ProjectFolder(project)  # a missing or broken project: one line, exit 2 (and no warning before it)
+    check_address(host, port)  # before a project is made
     if create:
-        if not picture:
-            raise typer.BadParameter(f"{project}: --create needs at least one --picture")
         from zoopraxis.io import create_project
 
         created = create_project(project, picture)
         typer.echo(f"created {created.root} with {len(created.images)} picture(s): {', '.join(created.images)}")
-    elif picture:
-        raise typer.BadParameter(f"{project}: --picture is for a new project (with --create)")
     if host not in ("127.0.0.1", "localhost", "::1"):
         typer.echo(f"zoopraxis: warning: serving on {host}, which other machines may reach", err=True)
-    from zoopraxis.project.folder import ProjectFolder
-    from zoopraxis.studio import serve
-
-    ProjectFolder(project)  # a missing or broken project: one line, exit 2
 
     serve(project, host=host, port=port, browser=browser, say=typer.echo)

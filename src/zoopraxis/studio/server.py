@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import logging
 import os
 import socket
@@ -23,6 +24,38 @@ def free_port(host: str = "127.0.0.1") -> int:
     with socket.socket(family, socket.SOCK_STREAM) as s:
         s.bind((host, 0))
         return s.getsockname()[1]
+
+
+def check_address(host: str, port: int) -> None:
+    """Refuse, before anything is made or said, an address the server could not listen on:
+    a ``--host`` that is no address (``out.png``), one of another machine, a port in use.
+
+    Parameters
+    ----------
+    host : str
+    port : int
+        0: any free one.
+
+    Raises
+    ------
+    ConfigError
+        Naming ``--host`` (and ``--port``) and the reason.
+    """
+    from zoopraxis.errors import ConfigError
+
+    try:
+        family, kind, _, _, address = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)[0]
+    except (OSError, UnicodeError, ValueError) as exc:  # gaierror; a name IDNA cannot encode; a NUL
+        raise ConfigError(f"--host: {host!r} is not an address this machine can serve on ({exc})") from None
+    with socket.socket(family, kind) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as uvicorn binds
+        try:
+            s.bind(address)
+        except OSError as exc:
+            if exc.errno == errno.EADDRINUSE:
+                raise ConfigError(f"--port: {port} is in use on {host} (another server; --port 0 takes a free one)") from None
+            raise ConfigError(f"--host: cannot listen on {host} port {port} "
+                              f"({(exc.strerror or str(exc)).lower()})") from None
 
 
 def studio_url(host: str, port: int) -> str:
