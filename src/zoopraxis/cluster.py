@@ -13,6 +13,7 @@ a run on a cluster writes the same bytes as the serial run.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -22,6 +23,8 @@ from zoopraxis.progress import Progress, notify
 
 #: Seconds to wait for a scheduler named by ``--scheduler`` before giving up.
 CONNECT_TIMEOUT = 10.0
+#: ``--workers`` may ask for at most this many local processes per core.
+MAX_WORKERS_PER_CORE = 4
 
 
 def _dask():
@@ -43,8 +46,8 @@ def dask_client(scheduler: str | None = None, workers: int | None = None) -> Ite
         The address of a running scheduler (``tcp://10.0.0.5:8786``) or the path of its
         scheduler file; the cluster is left running afterwards.
     workers : int or None
-        Start a ``LocalCluster`` of this many processes, one thread each, for the block (no
-        dashboard). Not together with ``scheduler``.
+        Start a ``LocalCluster`` of this many processes, one thread each, for the block (at
+        most :data:`MAX_WORKERS_PER_CORE` a core). Not together with ``scheduler``.
 
     Yields
     ------
@@ -54,7 +57,7 @@ def dask_client(scheduler: str | None = None, workers: int | None = None) -> Ite
     Raises
     ------
     ConfigError
-        Both given, ``workers`` below 1, dask not installed, or no scheduler answering at
+        Both given, ``workers`` below 1 or too many, dask not installed, or no scheduler answering at
         ``scheduler`` within :data:`CONNECT_TIMEOUT` seconds.
     """
     if scheduler is not None and workers is not None:
@@ -67,6 +70,10 @@ def dask_client(scheduler: str | None = None, workers: int | None = None) -> Ite
     if workers is not None:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ConfigError(f"--workers: expected a number of processes >= 1, got {workers!r}")
+        most = MAX_WORKERS_PER_CORE * (os.cpu_count() or 1)
+        if workers > most:
+            raise ConfigError(f"--workers: {workers} processes on this machine's {os.cpu_count()} cores is more than "
+                              f"{MAX_WORKERS_PER_CORE} a core ({most}); for more, give --scheduler a cluster")
         import logging
 
         import dask

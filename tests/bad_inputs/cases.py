@@ -815,3 +815,51 @@ def _(d):
 def _(d):
     return Case(["studio", str(d / "nowhere"), "--no-browser", "--port", "0", "--host", "0.0.0.0"],
                 [str(d / "nowhere"), "not a zoopraxis project"], frozen=[d])
+
+
+# --- batch, and the Dask options of render / animate / eval ----------------------------------
+
+@case("batch", "workers-zero")
+def _(d):
+    root = gallop_project(d)
+    return Case(["batch", str(root), "--workers", "0"], ["--workers", ">= 1"], frozen=[root])
+
+
+@case("batch", "workers-and-scheduler")
+def _(d):
+    root = gallop_project(d)
+    return Case(["batch", str(root), "--workers", "2", "--scheduler", "tcp://127.0.0.1:9"],
+                ["--scheduler", "--workers", "give one of them"], frozen=[root])
+
+
+@case("batch", "stage-unknown")
+def _(d):
+    root = gallop_project(d)
+    return Case(["batch", str(root), "--stage", "paint"], ["--stage", "'paint'"], frozen=[root])
+
+
+@case("batch", "format-unknown")
+def _(d):
+    root = gallop_project(d)
+    return Case(["batch", str(root), "--format", "bmp"], ["--format", "'bmp'"], frozen=[root])
+
+
+@case("batch", "project-given-twice")
+def _(d):
+    root = gallop_project(d)
+    return Case(["batch", str(root), str(root.parent / ".." / root.parent.name / root.name)],
+                [str(root), "given twice"], frozen=[root])
+
+
+@case("render", "workers-far-too-many")
+def _(d):
+    root = gallop_project(d)
+    return Case(["render", str(root), "--workers", "100000"], ["--workers", "100000"], frozen=[root])
+
+
+@case("eval", "extract-workers-zero")
+def _(d):
+    src = d / "seq"
+    write(src / "frames" / "00000.jpg", good("JPEG"))
+    write(src / "masks" / "00000.png", mask_png(gallop_mask()[:60, :80]))
+    return Case(["eval", "extract", str(src), "--workers", "0"], ["--workers"], frozen=[src])

@@ -51,7 +51,8 @@ WORK = [("zoopraxis.project.order", "order_folder"), ("zoopraxis.project.extract
         ("zoopraxis.eval.order", "evaluate_order"), ("zoopraxis.eval.extract", "evaluate_extract"),
         ("zoopraxis.eval.interp", "evaluate_interp"), ("zoopraxis.eval.bullseye", "evaluate_bullseye"),
         ("zoopraxis.eval.motion", "evaluate_wave"), ("zoopraxis.eval.motion", "evaluate_gait"),
-        ("zoopraxis.studio", "serve")]
+        ("zoopraxis.studio", "serve"), ("zoopraxis.project.batch", "batch_projects"),
+        ("zoopraxis.cluster", "dask_client")]
 
 
 def _commands(cmd, path=()):

@@ -154,6 +154,7 @@ def test_batch_command(demo_project, tmp_path, capsys, monkeypatch):
 
 @pytest.mark.parametrize("args, words", [
     (["--workers", "0"], ["--workers", ">= 1"]),
+    (["--workers", "100000"], ["--workers", "a core", "--scheduler"]),
     (["--workers", "2", "--scheduler", "tcp://127.0.0.1:9"], ["--scheduler", "give one of them"]),
     (["--scheduler", "tcp://127.0.0.1:9"], ["--scheduler tcp://127.0.0.1:9", "no Dask scheduler answered"]),
     (["--stage", "paint"], ["--stage", "expected one of"]),
