@@ -149,6 +149,7 @@ GOOD = {
     ("eval", "order"): ["eval", "order", "proj"], ("eval", "extract"): ["eval", "extract", "proj"],
     ("eval", "interp"): ["eval", "interp", "proj"], ("eval", "bullseye"): ["eval", "bullseye", "adir"],
     ("eval", "wave"): ["eval", "wave", "proj/masks"], ("eval", "gait"): ["eval", "gait", "proj"],
+    ("batch",): ["batch", "proj", "--stage", "order", "--workers", "2"],
 }
 
 
