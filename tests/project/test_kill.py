@@ -267,7 +267,9 @@ def test_a_save_loop_killed_anywhere_leaves_project_json_whole(project, capsys):
     first = folder.project
     expected = {}
     counts = {"kills": 0, "left temporaries": 0}
-    while counts["kills"] < KILLS:
+    # at least KILLS kills, and on until 3 of them left a temporary (a kill lands mid-write
+    # by chance: 2 to 10 of 20 were seen), up to 4 KILLS
+    while counts["kills"] < KILLS or (counts["left temporaries"] < 3 and counts["kills"] < 4 * KILLS):
         pid = os.fork()
         if pid == 0:
             try:
