@@ -4,8 +4,10 @@ Measured, each beside its serial reference run in this process (one thread):
 
 - ``zoopraxis batch`` of 8 projects: copies of the demo's project (13 horses, 480x270, 48
   frames), each with its ordering, refinement and clips gone, so that every one orders,
-  refines and renders;
-- one render of 600 frames of the demo's project at 960x540, split into runs of frames;
+  refines and renders (the workers having imported the stages' modules first, as this
+  process has);
+- one render of 600 frames of the demo's project at 960x540, split into runs of frames (the
+  scene prepared beforehand, untimed, for both);
 - the overhead of one task (a task that does nothing, 400 of them) and the cluster's start;
 - the cost model: a project's seconds against its number of snapshots (7 and 13 horses),
   a frame's against its pixels (480x270 and 960x540) and the render's against its frames;
@@ -35,6 +37,14 @@ WORKERS = 2
 
 def _noop(x):
     return x
+
+
+def _warm():
+    """Import what the stages use (a worker's first task would pay for it)."""
+    import zoopraxis.project.batch  # noqa: F401
+    import zoopraxis.project.order  # noqa: F401
+    import zoopraxis.project.refine  # noqa: F401
+    import zoopraxis.project.render  # noqa: F401
 
 
 def _stale(src: Path, dst: Path, *, keep: int | None = None) -> Path:
@@ -93,13 +103,15 @@ def run() -> dict:
             t0 = time.perf_counter()
             map_ordered(_noop, range(400), client=client)
             overhead = (time.perf_counter() - t0) / 400
+            client.run(_warm)  # the workers import what a project's stages use, as this process has
             dirs = [str(_stale(small, tmp / "dask" / f"p{k}")) for k in range(PROJECTS)]
             t0 = time.perf_counter()
             outcomes = batch_projects(dirs, formats=("gif", "mp4"), client=client)
             batch_dask = time.perf_counter() - t0
             assert all(o.status == "ran" for o in outcomes), [o.reason for o in outcomes]
+            fresh = prepare_scene(large)  # not timed, as for the serial render
             t0 = time.perf_counter()
-            render_frames(prepare_scene(large), RENDER_FRAMES, client=client)
+            render_frames(fresh, RENDER_FRAMES, client=client)
             render_dask = time.perf_counter() - t0
         # the cost model: a project = its stages (grow with snapshots) + frames x a frame's cost (grows with pixels)
         frames_small = int(round(small_scene.animation.seconds * small_scene.animation.fps))
@@ -133,17 +145,18 @@ def table(r: dict) -> str:
     p = r["predict"]
     lines = [
         f"scale-out on a LocalCluster of {r['workers']} processes (one thread each) against the serial run here",
-        f"{'what':44s}{'serial s':>10s}{'dask s':>10s}{'speed-up':>10s}",
-        f"{'batch of %d projects (%s)' % (r['projects'], r['project']):44.44s}{r['batch_serial_s']:10.2f}"
+        f"{'what':62s}{'serial s':>10s}{'dask s':>10s}{'speed-up':>10s}",
+        f"{'batch of %d projects (%s)' % (r['projects'], r['project']):62.62s}{r['batch_serial_s']:10.2f}"
         f"{r['batch_dask_s']:10.2f}{r['batch_speedup']:10.2f}",
-        f"{'render of %d frames at %s' % (r['render_frames'], r['render_size']):44s}{r['render_serial_s']:10.2f}"
+        f"{'render of %d frames at %s' % (r['render_frames'], r['render_size']):62s}{r['render_serial_s']:10.2f}"
         f"{r['render_dask_s']:10.2f}{r['render_speedup']:10.2f}",
         f"overhead per task {1e3 * r['task_overhead_s']:.2f} ms; cluster start {r['cluster_start_s']:.2f} s",
         "cost model (serial, one thread):",
         f"  project = stages + frames x frame: stages {r['stages_s_13']:.2f} s for 13 snapshots, "
         f"{r['stages_s_7']:.2f} s for 7 ({r['stage_s_per_snapshot']:.3f} s a snapshot)",
-        f"  frame {1e3 * r['frame_s_480x270']:.1f} ms at 480x270, {1e3 * r['frame_s_960x540']:.1f} ms at 960x540 "
-        f"({1e3 * r['frame_s_per_megapixel']:.1f} ms a megapixel more)",
+        f"  frame (the first 100 of a clip, its morphs prepared on the way) {1e3 * r['frame_s_480x270']:.1f} ms "
+        f"at 480x270, {1e3 * r['frame_s_960x540']:.1f} ms at 960x540 ({1e3 * r['frame_s_per_megapixel']:.1f} ms a "
+        "megapixel more)",
         f"  predicted: {p['projects']} such projects on {p['workers']} workers {p['seconds']:.0f} s "
         f"(serially {p['serial_seconds']:.0f} s), if the scheduler keeps up and each worker has its core",
     ]
