@@ -9,6 +9,7 @@ import json
 import os
 import threading
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -39,15 +40,15 @@ def browser():
             b.close()
 
 
-@pytest.fixture
-def served(tmp_path, data_dir):
+@contextmanager
+def serving(root: Path):
+    """The studio of project ``root`` served by uvicorn in a thread on a free loopback port, for
+    the block: its URL."""
     import uvicorn
 
-    from zoopraxis.io import create_project
     from zoopraxis.studio import create_app
     from zoopraxis.studio.server import free_port
 
-    root = create_project(tmp_path / "herd", [data_dir / "groups" / "darknet_horses.jpg"]).root
     port = free_port()
     server = uvicorn.Server(uvicorn.Config(create_app(root, port=port), host="127.0.0.1", port=port,
                                            log_level="warning", lifespan="off"))
@@ -57,9 +58,20 @@ def served(tmp_path, data_dir):
         if server.started:
             break
         time.sleep(0.05)
-    yield root, f"http://127.0.0.1:{port}/"
-    server.should_exit = True
-    thread.join(timeout=10)
+    try:
+        yield f"http://127.0.0.1:{port}/"
+    finally:
+        server.should_exit = True
+        thread.join(timeout=10)
+
+
+@pytest.fixture
+def served(tmp_path, data_dir):
+    from zoopraxis.io import create_project
+
+    root = create_project(tmp_path / "herd", [data_dir / "groups" / "darknet_horses.jpg"]).root
+    with serving(root) as url:
+        yield root, url
 
 
 def test_the_studio_end_to_end(browser, served, tmp_path):
@@ -235,7 +247,7 @@ def test_the_3d_viewer(browser, served, tmp_path):
     page.locator("#viewer3d").screenshot(path=str(shots / "9-model-synth.png"))
     picture = np.asarray(Image.open(canvas.screenshot(path=str(tmp_path / "canvas.png")) and tmp_path / "canvas.png")
                          .convert("RGB")).astype(int)
-    r, g, b = picture[..., 0], picture[..., 1], picture[..., 2]
+    r, b = picture[..., 0], picture[..., 2]
     # the body is part 0, tab10's blue (0x1f77b4: blue well above red); the background 0x1d2127
     # and the grid are grey (every channel within 12 of the others)
     blue = (b > r + 40) & (b > 60)

@@ -8,13 +8,11 @@ from __future__ import annotations
 
 import json
 import os
-import threading
-import time
 from pathlib import Path
 
 import pytest
 
-from test_browser import browser  # noqa: F401 (the fixture: chromium, or a skip that says why)
+from test_browser import browser, serving  # noqa: F401 (the fixture: chromium, or a skip that says why)
 from zoopraxis.io import atomic_write_json, create_project, read_motion
 from zoopraxis.project.import_masks import import_masks
 
@@ -23,11 +21,7 @@ GALLOP = Path(__file__).resolve().parents[2] / "src" / "zoopraxis" / "data" / "h
 
 @pytest.fixture
 def served_gallop(tmp_path):
-    import uvicorn
-
     from zoopraxis.project.order import current_motion
-    from zoopraxis.studio import create_app
-    from zoopraxis.studio.server import free_port
 
     frames = sorted((GALLOP / "frames").glob("*.png"))
     root = create_project(tmp_path / "gallop", frames).root
@@ -36,18 +30,8 @@ def served_gallop(tmp_path):
     atomic_write_json(root / "project.json", doc)
     import_masks(root, GALLOP / "masks")
     current_motion(root)  # ordered: motion.json and graph.json
-    port = free_port()
-    server = uvicorn.Server(uvicorn.Config(create_app(root, port=port), host="127.0.0.1", port=port,
-                                           log_level="warning", lifespan="off"))
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    for _ in range(200):
-        if server.started:
-            break
-        time.sleep(0.05)
-    yield root, f"http://127.0.0.1:{port}/"
-    server.should_exit = True
-    thread.join(timeout=10)
+    with serving(root) as url:
+        yield root, url
 
 
 def test_drag_a_snapshot_see_the_energy_change_and_save_the_path(browser, served_gallop, tmp_path):  # noqa: F811

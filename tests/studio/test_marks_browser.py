@@ -8,35 +8,18 @@ from __future__ import annotations
 
 import json
 import os
-import threading
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from test_browser import browser  # noqa: F401  (the fixture)
+from test_browser import browser, serving  # noqa: F401  (the fixture)
 
 
 @pytest.fixture
 def served_gallop(gallop):
-    import uvicorn
-
-    from zoopraxis.studio import create_app
-    from zoopraxis.studio.server import free_port
-
-    port = free_port()
-    server = uvicorn.Server(uvicorn.Config(create_app(gallop, port=port), host="127.0.0.1", port=port,
-                                           log_level="warning", lifespan="off"))
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    for _ in range(200):
-        if server.started:
-            break
-        time.sleep(0.05)
-    yield gallop, f"http://127.0.0.1:{port}/"
-    server.should_exit = True
-    thread.join(timeout=10)
+    with serving(gallop) as url:
+        yield gallop, url
 
 
 def test_stable_points_an_auxiliary_contour_and_a_rate_in_the_page(browser, served_gallop, tmp_path):
