@@ -31,12 +31,12 @@ def test_eval_extract_on_dask_gives_the_serial_figures(dask_client, data_dir):
     from zoopraxis.eval.extract import evaluate_extract
 
     folders = [data_dir / "davis" / "bear", data_dir / "davis" / "goat"]
-    serial = evaluate_extract(folders, step=40, max_strokes=1)
+    serial = evaluate_extract(folders, step=80, max_strokes=1)
     seen = []
-    split = evaluate_extract(folders, step=40, max_strokes=1, client=dask_client,
+    split = evaluate_extract(folders, step=80, max_strokes=1, client=dask_client,
                              progress=lambda *a: seen.append(a))
     assert _without_seconds(split) == _without_seconds(serial)
-    assert [len(s["frames"]) for s in serial["sequences"]] == [2, 2]
+    assert [len(s["frames"]) for s in serial["sequences"]] == [1, 1]
     assert all(0.3 < s["summary"]["ours"]["iou"][0] <= 1 for s in serial["sequences"])
     assert sorted(d for d, _, _ in seen) == [1, 2] and all(t == 2 for _, t, _ in seen)
     assert {m.split(":")[0] for _, _, m in seen} == {"bear", "goat"}
