@@ -3,12 +3,13 @@ PYTHON ?= python3.11
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+WARM   := $(VENV)/.warm
 TOOLS  := $(VENV)/.tools
 OUT    ?= demo-out
 
 .PHONY: setup demo test bench fuzz herd flock models motion clean
 
-setup: $(STAMP)
+setup: $(STAMP) $(WARM)
 
 $(STAMP): pyproject.toml
 	@command -v $(PYTHON) >/dev/null || { \
@@ -18,6 +19,12 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test,dask]'
 	@touch $(STAMP)
+
+# numba's cache of every kernel (and pymatting's), so that no command compiles on first use
+# (python -m zoopraxis.warm; again when a kernel's source changes: numba keys its cache on it).
+$(WARM): $(STAMP) src/zoopraxis/warm.py src/zoopraxis/cycle/_kernels.py src/zoopraxis/viz/_raster.py
+	$(BIN)/python -m zoopraxis.warm
+	@touch $(WARM)
 
 demo: setup
 	$(BIN)/zoopraxis demo --out $(OUT)
