@@ -12,7 +12,6 @@ Conventions as in :mod:`zoopraxis.cycle`: nodes are indices into the distance ma
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse.csgraph import connected_components, dijkstra
 
 from zoopraxis.cycle._energy import path_energy
 from zoopraxis.cycle._search import PathResult
@@ -85,6 +84,8 @@ def spectral_order(distances: np.ndarray, *, closed: bool, nodes: np.ndarray | N
 def knn_graph(distances: np.ndarray, k: int = 3) -> np.ndarray:
     """Symmetric k-nearest-neighbour graph (weights = distances, 0 = no edge), with k raised
     until the graph is connected."""
+    from scipy.sparse.csgraph import connected_components  # here: SciPy's import is the command line's start-up
+
     d = np.asarray(distances, dtype=np.float64)
     n = len(d)
     order = np.argsort(d + np.diag(np.full(n, np.inf)), axis=1)
@@ -129,6 +130,8 @@ def shortest_path_order(distances: np.ndarray, a: int, b: int, *, closed: bool,
         A loop whose way back adds no node (``a`` and ``b`` are neighbours): a closed path
         needs at least 3 nodes.
     """
+    from scipy.sparse.csgraph import dijkstra
+
     d = np.asarray(distances, dtype=np.float64)
     nodes = [int(v) for v in _nodes(distances, nodes)]
 

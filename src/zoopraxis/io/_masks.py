@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
-from scipy import ndimage
 
 from zoopraxis.errors import ConfigError, MaskError
 
@@ -161,6 +160,47 @@ def _filled(m: np.ndarray) -> np.ndarray:
     return (flood != 2)[1:-1, 1:-1]
 
 
+def label_pieces(mask: np.ndarray, *, connectivity: int = 8) -> tuple[np.ndarray, int]:
+    """The connected pieces of a mask, numbered as :func:`scipy.ndimage.label` numbers them
+    (OpenCV's labelling, without importing SciPy: the command line's start-up).
+
+    Parameters
+    ----------
+    mask : (H, W) array
+        ``bool`` or 0/1, indexed ``[row, col]``.
+    connectivity : {8, 4}, keyword-only
+        8: pixels touching at a corner are one piece (ndimage's ``structure=np.ones((3, 3))``);
+        4: only along an edge (ndimage's default cross).
+
+    Returns
+    -------
+    labels : (H, W) int32
+        0 off the mask, ``1..count`` on it, the pieces numbered in the order of their first
+        pixel in a row-by-row scan.
+    count : int
+
+    Examples
+    --------
+    >>> m = np.array([[0, 1, 0, 1], [1, 0, 0, 1]], bool)
+    >>> label_pieces(m)[0]
+    array([[0, 1, 0, 2],
+           [1, 0, 0, 2]], dtype=int32)
+    """
+    if connectivity not in (8, 4):
+        raise ConfigError(f"connectivity: expected 8 or 4, got {connectivity!r}")
+    m = np.ascontiguousarray(np.asarray(mask, dtype=bool), dtype=np.uint8)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=connectivity, ltype=cv2.CV_32S)
+    count -= 1
+    if count > 1:  # renumber by first pixel: the top row of each piece, then its first column there
+        top = stats[1:, cv2.CC_STAT_TOP]
+        first = np.array([np.argmax(labels[top[k]] == k + 1) for k in range(count)])
+        rank = np.empty(count + 1, np.int32)
+        rank[0] = 0
+        rank[1 + np.lexsort((first, top))] = np.arange(1, count + 1, dtype=np.int32)
+        labels = rank[labels]
+    return labels, count
+
+
 def largest_piece(mask: np.ndarray, *, fill_holes: bool = True, connectivity: int = 8) -> np.ndarray:
     """The largest connected piece of a mask, its holes filled.
 
@@ -197,10 +237,7 @@ def largest_piece(mask: np.ndarray, *, fill_holes: bool = True, connectivity: in
            [1, 1, 1, 0, 0, 0, 0, 0, 0],
            [1, 1, 1, 0, 0, 0, 0, 0, 0]])
     """
-    if connectivity not in (8, 4):
-        raise ConfigError(f"connectivity: expected 8 or 4, got {connectivity!r}")
-    structure = np.ones((3, 3), bool) if connectivity == 8 else None  # None: scipy's cross
-    labels, count = ndimage.label(np.asarray(mask, dtype=bool), structure=structure)
+    labels, count = label_pieces(mask, connectivity=connectivity)
     if count == 0:
         return np.zeros(labels.shape, bool)
     piece = labels == 1 + int(np.argmax(np.bincount(labels.ravel())[1:]))  # labels count row by row

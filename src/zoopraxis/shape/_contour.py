@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from scipy import ndimage
-from scipy.spatial import cKDTree
 
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.io._masks import fill_holes as _fill_holes
+from zoopraxis.io._masks import label_pieces
 
 #: Label of the outer contour's points in a :class:`Shape`.
 OUTLINE = "outline"
@@ -268,7 +268,7 @@ def _as_mask(mask: np.ndarray, name: str) -> np.ndarray:
 def _pieces(mask: np.ndarray, name: str, one_animal: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Labels of the mask's 8-connected pieces, the areas of those kept (largest first) and
     of the specks dropped; refuses pieces that look like two animals unless ``one_animal``."""
-    labels, count = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
+    labels, count = label_pieces(mask, connectivity=8)
     areas = np.bincount(labels.ravel())[1:]
     order = np.argsort(areas, kind="stable")[::-1]
     largest = areas[order[0]]
@@ -279,6 +279,8 @@ def _pieces(mask: np.ndarray, name: str, one_animal: bool) -> tuple[np.ndarray, 
         for k, lab in enumerate(kept[1:], start=1):
             if areas[lab] < SIMILAR_AREA * largest:
                 break  # sorted by area: the rest are smaller still
+            from scipy import ndimage  # here only: two large pieces are rare, SciPy's import is not cheap
+
             larger = np.isin(labels, kept[:k] + 1)
             gap = float(ndimage.distance_transform_edt(~larger)[labels == lab + 1].min()) - 1.0
             diameter = 2.0 * np.sqrt(areas[lab] / np.pi)
@@ -314,6 +316,8 @@ def _splice(loops: list[np.ndarray], weights: list[np.ndarray]) -> tuple[np.ndar
     cyclic sequence whichever loop comes first. Where many pairs of points are nearly as
     near (two straight edges of a post), the splice is the pair nearest to the midpoint of
     the two loops' centres, not whichever pair the trace met first."""
+    from scipy.spatial import cKDTree
+
     xy, wt = loops[0], weights[0]
     owner = np.zeros(len(xy), dtype=np.intp)
     centre = [loop.mean(axis=0) for loop in loops]
@@ -423,7 +427,7 @@ def mask_contour(
     if not mask.any():
         raise MaskError(f"{name}: the mask is empty (no pixel is set)")
     if fill_holes:  # first, so a piece inside another's hole is part of it
-        mask = ndimage.binary_fill_holes(mask)
+        mask = _fill_holes(mask)
     labels, kept, specks = _pieces(mask, name, one_animal or pieces == "largest")
     if pieces == "largest":
         specks = np.concatenate([kept[1:], specks])

@@ -11,7 +11,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.shape._context import ShapeContextConfig, shape_context
@@ -409,6 +408,8 @@ def piece_pairs(a: Shape, b: Shape) -> list[tuple[int, int]]:
     ca, cb = centres(a), centres(b)
     if len(ca) == 1 and len(cb) == 1:
         return [(0, 0)]
+    from scipy.optimize import linear_sum_assignment  # here: SciPy's import is the command line's start-up
+
     d = np.linalg.norm(ca[:, None, :] - cb[None, :, :], axis=2)
     ia, ib = linear_sum_assignment(d)
     return [(int(i), int(j)) for i, j in zip(ia, ib) if d[i, j] <= _PIECE_REACH]
@@ -468,6 +469,8 @@ def correspondences(
     ----------
     Belongie et al. 2002, section 3.2 (bipartite matching of shape contexts).
     """
+    from scipy.optimize import linear_sum_assignment
+
     cost = chi2_costs(a.histograms, b.histograms)
     allowed = _allowed(a, b)
     if allowed is not None:
