@@ -330,13 +330,20 @@ def _full_energy(dn, cand, clen, closed, lam1, lam2):
 @numba.njit(cache=True)
 def polish_kernel(dn, path_in, pool, b, closed, lmin, lam1, lam2):
     """Steepest descent over every move of the annealer (insert, remove, replace, swap,
-    reverse, relocate) until none lowers the energy: a local optimum for all moves."""
+    reverse, relocate) until none lowers the energy: a local optimum for all moves.
+
+    Each candidate's energy is its adjacent-pair statistics (O(L)) and the path's pair sum
+    updated for the move: unchanged by the moves that only reorder, ``- S(u)`` for removing
+    ``u``, ``+ S(v)`` for inserting ``v``, where ``S(x)`` is the sum of ``D(x, w)`` over the
+    path's nodes ``w`` (an O(L^2) recomputation per candidate made this O(L^4) a step). The
+    energy of each step's path is then recomputed in full, so round-off does not build up."""
     n = dn.shape[0]
     cap = pool.shape[0] + 2
     path = np.empty(cap, np.int64)
     cand = np.empty(cap, np.int64)
     best_c = np.empty(cap, np.int64)
     onpath = np.zeros(n, np.bool_)
+    s_in = np.zeros(n)
     length = path_in.shape[0]
     for i in range(length):
         path[i] = path_in[i]
@@ -346,17 +353,20 @@ def polish_kernel(dn, path_in, pool, b, closed, lmin, lam1, lam2):
         best = energy
         best_len = -1
         lo, hi = _free_range(length, closed)
+        pair = _refresh(dn, path, length, s_in)
         # remove
         if length > lmin:
             for q in range(lo, hi + 1):
-                if path[q] == b:
+                u = path[q]
+                if u == b:
                     continue
                 c = 0
                 for i in range(length):
                     if i != q:
                         cand[c] = path[i]
                         c += 1
-                e = _full_energy(dn, cand, c, closed, lam1, lam2)
+                c1, c2, cne = _adjacent_stats(dn, cand, c, closed)
+                e = _energy_from_stats(c1, c2, cne, pair - (s_in[u] - dn[u, u]), c, lam1, lam2)
                 if e < best - 1e-12:
                     best = e
                     best_len = c
@@ -366,25 +376,30 @@ def polish_kernel(dn, path_in, pool, b, closed, lmin, lam1, lam2):
             if onpath[v]:
                 continue
             # insert v before position q
+            grown = pair + s_in[v]
             for q in range(1, hi + 2):
                 for i in range(q):
                     cand[i] = path[i]
                 cand[q] = v
                 for i in range(q, length):
                     cand[i + 1] = path[i]
-                e = _full_energy(dn, cand, length + 1, closed, lam1, lam2)
+                c1, c2, cne = _adjacent_stats(dn, cand, length + 1, closed)
+                e = _energy_from_stats(c1, c2, cne, grown, length + 1, lam1, lam2)
                 if e < best - 1e-12:
                     best = e
                     best_len = length + 1
                     best_c[: length + 1] = cand[: length + 1]
             # replace the node at q by v
             for q in range(lo, hi + 1):
-                if path[q] == b:
+                u = path[q]
+                if u == b:
                     continue
                 for i in range(length):
                     cand[i] = path[i]
                 cand[q] = v
-                e = _full_energy(dn, cand, length, closed, lam1, lam2)
+                c1, c2, cne = _adjacent_stats(dn, cand, length, closed)
+                e = _energy_from_stats(c1, c2, cne, pair - (s_in[u] - dn[u, u]) + (s_in[v] - dn[v, u]),
+                                       length, lam1, lam2)
                 if e < best - 1e-12:
                     best = e
                     best_len = length
@@ -408,7 +423,8 @@ def polish_kernel(dn, path_in, pool, b, closed, lmin, lam1, lam2):
                         for i in range(j0, i0, -1):
                             cand[i] = path[i - 1]
                         cand[i0] = path[j0]
-                    e = _full_energy(dn, cand, length, closed, lam1, lam2)
+                    c1, c2, cne = _adjacent_stats(dn, cand, length, closed)
+                    e = _energy_from_stats(c1, c2, cne, pair, length, lam1, lam2)  # same nodes: same pair sum
                     if e < best - 1e-12:
                         best = e
                         best_len = length
@@ -421,5 +437,5 @@ def polish_kernel(dn, path_in, pool, b, closed, lmin, lam1, lam2):
         for i in range(length):
             path[i] = best_c[i]
             onpath[path[i]] = True
-        energy = best
+        energy = _full_energy(dn, path, length, closed, lam1, lam2)
     return path[:length].copy(), energy
