@@ -82,3 +82,16 @@ def test_compiled_in_process_sees_a_compile(tmp_path):
                               "NUMBA_CACHE_DIR": str(tmp_path)})
     assert out.returncode == 0, out.stderr
     assert list(json.loads(out.stdout.strip().splitlines()[-1])) == ["zoopraxis.viz._raster.rasterise"]
+
+
+def test_pymatting_kernels_are_seen(tmp_path):
+    """pymatting's kernels compile at import: with an empty cache folder they are reported."""
+    code = ("import json, pymatting\n"
+            "from zoopraxis.warm import compiled_in_process, library_kernels\n"
+            "print(json.dumps([len(library_kernels()), sorted(compiled_in_process())]))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=900,
+                         env={**os.environ, "PYTHONPATH": str(SRC.parent), "NUMBA_CACHE_DIR": str(tmp_path)})
+    assert out.returncode == 0, out.stderr
+    seen, compiled = json.loads(out.stdout.strip().splitlines()[-1])
+    assert seen >= 5 and len(compiled) == seen
+    assert any(name.startswith("pymatting.laplacian.cf_laplacian") for name in compiled)

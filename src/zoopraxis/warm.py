@@ -37,11 +37,26 @@ def kernels() -> dict[str, object]:
     return found
 
 
+def library_kernels() -> dict[str, object]:
+    """The numba dispatchers of the libraries we call that this process has imported
+    (pymatting's), by ``module.name``; none are imported here."""
+    from numba.core.registry import CPUDispatcher
+
+    found = {}
+    for name, module in list(sys.modules.items()):
+        if name == "pymatting" or name.startswith("pymatting."):
+            for attr, value in list(vars(module).items()):
+                if isinstance(value, CPUDispatcher):
+                    found[f"{value.py_func.__module__}.{value.py_func.__name__}"] = value
+    return found
+
+
 def compiled_in_process() -> dict[str, list[str]]:
-    """The kernels this process compiled instead of loading from the cache, with the
-    signatures (empty when every kernel called so far came from the cache)."""
-    return {name: [str(sig) for sig in d.stats.cache_misses] for name, d in kernels().items()
-            if d.stats.cache_misses}
+    """The kernels this process compiled instead of loading from the cache (ours, and
+    pymatting's when it was imported), with the signatures; empty when every kernel
+    called or imported so far came from the cache."""
+    return {name: [str(sig) for sig in d.stats.cache_misses]
+            for name, d in {**kernels(), **library_kernels()}.items() if d.stats.cache_misses}
 
 
 def _cycle() -> None:
