@@ -29,11 +29,13 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError
-from zoopraxis.io import mask_box
 from zoopraxis.refine import Refined, apply_affine
 from zoopraxis.render._anchor import AnchorTrack
+from zoopraxis.render._composite import over
 from zoopraxis.render._trajectory import Trajectory
 from zoopraxis.warp import Morph, premultiply, spline_maps, warp_picture
+from zoopraxis.warp._box import reach_box, remap_box, upsample_box, visible_box
+from zoopraxis.warp._point_warp import spline_nodes
 
 
 COATS = ("morph", "own")
@@ -79,6 +81,7 @@ class PoseLibrary:
         self.dissolve = dissolve
         self._morphs: dict[tuple[str, str], Morph] = {}
         self._premultiplied: dict[str, np.ndarray] = {}
+        self._boxes: dict[str, tuple[int, int, int, int]] = {}
 
     @classmethod
     def from_refined(cls, refined: Refined, **options) -> "PoseLibrary":
@@ -134,17 +137,59 @@ class PoseLibrary:
         if t <= 1e-6 or a == b or t >= 1 - 1e-6:
             sid = a if t < 0.5 or a == b else b
             return self._premul(sid) if premultiplied else self.pictures[sid]
-        key = (a, b)
-        if key not in self._morphs:
-            self._morphs[key] = Morph(self.pictures[a], self.pictures[b], pairs=(self.points[a], self.points[b]),
-                                      smoothing=self.smoothing, step=self.step, dissolve=self.dissolve,
-                                      names=(a, b))
-        return self._morphs[key].at(t, premultiplied=premultiplied)
+        return self._morph(a, b).at(t, premultiplied=premultiplied)
 
     def _premul(self, sid: str) -> np.ndarray:
         if sid not in self._premultiplied:
             self._premultiplied[sid] = premultiply(self.pictures[sid])
         return self._premultiplied[sid]
+
+    def _visible(self, sid: str) -> tuple[int, int, int, int]:
+        if sid not in self._boxes:
+            self._boxes[sid] = visible_box(self.pictures[sid])
+        return self._boxes[sid]
+
+    def _snapshot_box(self, sid: str) -> tuple[np.ndarray, tuple[int, int]]:
+        x0, y0, x1, y1 = self._visible(sid)
+        return self._premul(sid)[y0:y1, x0:x1], (x0, y0)
+
+    def pose_box(self, a: str, b: str, t: float) -> tuple[np.ndarray, tuple[int, int]]:
+        """:meth:`pose` in premultiplied colour on the box of the pixels it can cover
+        (:meth:`zoopraxis.warp.Morph.at_box`; transparent black outside), and the box's
+        top-left pixel ``(x, y)`` on the canvas.
+
+        Parameters
+        ----------
+        a, b, t
+            As for :meth:`pose`.
+
+        Returns
+        -------
+        picture : (h, w, 4) float32
+            Premultiplied RGBA of the box, indexed ``[row, col]``; at the ends a view of the
+            stored snapshot: do not modify it.
+        corner : (int, int)
+            ``(x, y)`` of the box's top-left pixel on the canvas.
+
+        Raises
+        ------
+        ConfigError
+            ``a`` or ``b`` not in the library.
+        """
+        for sid in (a, b):
+            if sid not in self.pictures:
+                raise ConfigError(f"pose library: no refined snapshot {sid!r}")
+        if t <= 1e-6 or a == b or t >= 1 - 1e-6:
+            return self._snapshot_box(a if t < 0.5 or a == b else b)
+        return self._morph(a, b).at_box(t)
+
+    def _morph(self, a: str, b: str) -> Morph:
+        key = (a, b)
+        if key not in self._morphs:
+            self._morphs[key] = Morph(self.pictures[a], self.pictures[b], pairs=(self.points[a], self.points[b]),
+                                      smoothing=self.smoothing, step=self.step, dissolve=self.dissolve,
+                                      names=(a, b))
+        return self._morphs[key]
 
     def shaped(self, own: str, a: str, b: str, t: float) -> np.ndarray:
         """Snapshot ``own``'s picture warped into the shape of the in-between of ``a`` and
@@ -170,14 +215,50 @@ class PoseLibrary:
         ConfigError
             ``own``, ``a`` or ``b`` not in the library.
         """
+        sprite, (x0, y0) = self.shaped_box(own, a, b, t)
+        if sprite.shape[:2] == self.shape:
+            return sprite
+        out = np.zeros((*self.shape, 4), np.float32)
+        out[y0 : y0 + sprite.shape[0], x0 : x0 + sprite.shape[1]] = sprite
+        return out
+
+    def shaped_box(self, own: str, a: str, b: str, t: float) -> tuple[np.ndarray, tuple[int, int]]:
+        """:meth:`shaped` on the box of the pixels it can cover (transparent black outside;
+        :func:`zoopraxis.warp.reach_box`), and the box's top-left pixel ``(x, y)``.
+
+        Parameters
+        ----------
+        own, a, b, t
+            As for :meth:`shaped`.
+
+        Returns
+        -------
+        picture : (h, w, 4) float32
+            Premultiplied RGBA of the box (alpha in 0-255), indexed ``[row, col]``; when
+            unwarped a view of the stored snapshot: do not modify it.
+        corner : (int, int)
+            ``(x, y)`` of the box's top-left pixel on the canvas.
+
+        Raises
+        ------
+        ConfigError
+            ``own``, ``a`` or ``b`` not in the library.
+        """
         for sid in (own, a, b):
             if sid not in self.pictures:
                 raise ConfigError(f"pose library: no refined snapshot {sid!r}")
         target = (1 - t) * self.points[a] + t * self.points[b]
         if own == a and t <= 1e-6:
-            return self._premul(own)
-        (xy,) = spline_maps(target, [self.points[own]], self.shape, smoothing=self.smoothing, step=self.step)
-        return warp_picture(self._premul(own), xy, premultiplied=True)
+            return self._snapshot_box(own)
+        if self.step == 1:
+            (xy,) = spline_maps(target, [self.points[own]], self.shape, smoothing=self.smoothing, step=1)
+            return warp_picture(self._premul(own), xy, premultiplied=True), (0, 0)
+        nodes = spline_nodes(target, [self.points[own]], self.shape, smoothing=self.smoothing, step=self.step)
+        box = reach_box(nodes, [self._visible(own)], self.shape, self.step)
+        x0, y0, x1, y1 = box
+        if x1 <= x0 or y1 <= y0:
+            return np.zeros((0, 0, 4), np.float32), (0, 0)
+        return remap_box(self._premul(own), upsample_box(nodes[0], box, self.step)), (x0, y0)
 
 
 @dataclass(frozen=True)
@@ -287,27 +368,49 @@ class Individual:
             Canvas ``(x, y)`` to picture ``(x, y)``; a copy of ``placement`` when the individual
             does not move.
         """
-        m = np.asarray(self.placement, dtype=np.float64).copy()
+        return self.transforms_at([t])[0]
+
+    def transforms_at(self, times) -> np.ndarray:
+        """:meth:`transform_at` at each of ``times`` at once (the motion-blur samples of a
+        frame): ``(n, 2, 3)``.
+
+        Conventions: each map acts on ``[x, y, 1]``, ``(x, y)`` float64 pixels.
+
+        Parameters
+        ----------
+        times : sequence of float
+            Times in seconds (``start`` is added).
+
+        Returns
+        -------
+        (n, 2, 3) float64
+            Canvas ``(x, y)`` to picture ``(x, y)``, one map a time.
+        """
+        ts = np.asarray(times, dtype=np.float64).ravel()
+        base = np.asarray(self.placement, dtype=np.float64)
+        m = np.repeat(base[None], len(ts), axis=0)
         if self.trajectory is None or (self.speed == 0 and self.anchor is None):
             return m
         if self.anchor is not None:
-            u = (t + self.start) * self.rate * len(self.loop) - len(self.lead_in)
-            d = self.offset + self.anchor.distance(max(u, 0.0)) * self.anchor.scale(m)
+            u = (ts + self.start) * self.rate * len(self.loop) - len(self.lead_in)
+            d = self.offset + np.asarray(self.anchor.distance(np.maximum(u, 0.0))) * self.anchor.scale(base)
         else:
-            d = self.offset + self.speed * (t + self.start)
+            d = self.offset + self.speed * (ts + self.start)
         shift = self.trajectory.position(d) - self.trajectory.position(self.offset)
         if self.follow:
-            angle = float(self.trajectory.heading(d) - self.trajectory.heading(self.offset))
+            angle = self.trajectory.heading(d) - self.trajectory.heading(self.offset)
             pivot = self.trajectory.position(self.offset)
             c, s = np.cos(angle), np.sin(angle)
-            rot = np.array([[c, -s], [s, c]])
-            m = np.hstack([rot @ m[:, :2], (rot @ (m[:, 2] - pivot) + pivot)[:, None]])
-        m[:, 2] += shift
+            rot = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (n, 2, 2)
+            m[:, :, :2] = rot @ base[:, :2]
+            m[:, :, 2] = rot @ (base[:, 2] - pivot) + pivot
+        m[:, :, 2] += shift
         if self.scale_end != 1.0:
             size = lambda f: 1.0 + (self.scale_end - 1.0) * f  # noqa: E731
-            k = float(size(self.trajectory.fraction(d)) / size(self.trajectory.fraction(self.offset)))
+            k = size(self.trajectory.fraction(d)) / size(self.trajectory.fraction(self.offset))
             pivot = self.trajectory.position(d)
-            m = np.hstack([k * m[:, :2], (k * (m[:, 2] - pivot) + pivot)[:, None]])
+            m[:, :, :2] *= k[:, None, None]
+            m[:, :, 2] = k[:, None] * (m[:, :, 2] - pivot) + pivot
         return m
 
 
@@ -316,11 +419,9 @@ def _sprite_box(rgba: np.ndarray) -> np.ndarray:
     float64 (none for a sprite with no visible pixel): the closed :func:`mask_box` of its
     alpha made half-open, the far corner ``(x1 + 1, y1 + 1)``, where the last pixels end
     (the affine maps of the placement move areas, not pixel centres)."""
-    alpha = rgba[..., 3] > 0
-    if not alpha.any():
+    x0, y0, x1, y1 = visible_box(rgba)  # half-open
+    if x1 <= x0:
         return np.zeros((0, 2))
-    x0, y0, x1, y1 = mask_box(alpha)
-    x1, y1 = x1 + 1, y1 + 1  # half-open
     return np.array([[x0, y0], [x1, y0], [x0, y1], [x1, y1]], float)
 
 
@@ -344,11 +445,16 @@ def feet_y(rgba: np.ndarray, transform: np.ndarray) -> float:
     return float(apply_affine(transform, box)[:, 1].max()) if len(box) else -np.inf
 
 
-def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray], box: np.ndarray | None = None) -> None:
+def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray], box: np.ndarray | None = None,
+         corner: tuple[int, int] = (0, 0)) -> None:
     """Lay a premultiplied float32 RGBA sprite over ``frame`` (opaque RGB float32 in 0-255,
-    in place), averaged over the transforms (one, or several for motion blur)."""
+    in place), averaged over the transforms (one, or several for motion blur). The sprite
+    may be a box of the canvas whose top-left pixel is ``corner`` (``(x, y)``); ``box`` is
+    its visible corners on the canvas."""
     h, w = frame.shape[:2]
-    box = _sprite_box(sprite) if box is None else box
+    if box is None:
+        box = _sprite_box(sprite)
+        box = box + corner if len(box) else box
     if not len(box):
         return
     corners = np.vstack([apply_affine(m, box) for m in transforms])
@@ -357,16 +463,17 @@ def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray]
     x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
     if x1 <= x0 or y1 <= y0:
         return
-    acc = np.zeros((y1 - y0, x1 - x0, 4), np.float32)
+    acc = tmp = None
     for m in transforms:
         local = m.copy()
-        local[:, 2] -= (x0, y0)
-        acc += cv2.warpAffine(sprite, local, (x1 - x0, y1 - y0), flags=cv2.INTER_LINEAR,
-                              borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-    acc /= len(transforms)
-    roi = frame[y0:y1, x0:x1]
-    roi *= 1.0 - acc[..., 3:4] / 255.0
-    roi += acc[..., :3]
+        local[:, 2] += m[:, :2] @ np.asarray(corner, float) - (x0, y0)
+        tmp = cv2.warpAffine(sprite, local, (x1 - x0, y1 - y0), dst=tmp, flags=cv2.INTER_LINEAR,
+                             borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        if acc is None:
+            acc, tmp = tmp, None
+        else:
+            cv2.add(acc, tmp, dst=acc)
+    over(frame, acc, (x0, y0), 1.0 / len(transforms))
 
 
 def render_frame(background: np.ndarray, individuals: Sequence[Individual], library: PoseLibrary, t: float, *,
@@ -393,15 +500,15 @@ def render_frame(background: np.ndarray, individuals: Sequence[Individual], libr
     laid = []
     for ind in individuals:
         a, b, s = ind.pose_at(t)
-        sprite = library.shaped(ind.id, a, b, s) if ind.coat == "own" else library.pose(a, b, s, premultiplied=True)
+        sprite, corner = library.shaped_box(ind.id, a, b, s) if ind.coat == "own" else library.pose_box(a, b, s)
         if blur_samples == 1 or shutter == 0:
-            transforms = [ind.transform_at(t)]
+            transforms = ind.transforms_at([t])
         else:
-            offsets = (np.linspace(0.0, 1.0, blur_samples) - 0.5) * shutter / fps
-            transforms = [ind.transform_at(t + dt) for dt in offsets]
+            transforms = ind.transforms_at(t + (np.linspace(0.0, 1.0, blur_samples) - 0.5) * shutter / fps)
         box = _sprite_box(sprite)
+        box = box + corner if len(box) else box  # on the canvas
         depth = float(apply_affine(transforms[len(transforms) // 2], box)[:, 1].max()) if len(box) else -np.inf
-        laid.append((depth, sprite, transforms, box))
-    for _, sprite, transforms, box in sorted(laid, key=lambda item: item[0]):
-        _lay(frame, sprite, transforms, box)
+        laid.append((depth, sprite, transforms, box, corner))
+    for _, sprite, transforms, box, corner in sorted(laid, key=lambda item: item[0]):
+        _lay(frame, sprite, transforms, box, corner)
     return cv2.convertScaleAbs(frame)  # rounds and saturates

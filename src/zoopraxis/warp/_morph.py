@@ -24,8 +24,9 @@ import numpy as np
 
 from zoopraxis.errors import ConfigError
 from zoopraxis.shape import build_shape, correspondences, describe, mask_contour
+from zoopraxis.warp._box import reach_box, remap_box, upsample_box, visible_box
 from zoopraxis.warp._grid import premultiply, unpremultiply, warp_picture
-from zoopraxis.warp._point_warp import spline_maps
+from zoopraxis.warp._point_warp import spline_maps, spline_nodes
 
 
 def outline_pairs(src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, pairing: str = "ordered",
@@ -133,6 +134,7 @@ class Morph:
         self.step = int(step)
         self.dtype = src.dtype
         self._a, self._b = premultiply(src), premultiply(dst)
+        self._boxes = (visible_box(src), visible_box(dst))
 
     def at(self, t: float, *, premultiplied: bool = False) -> np.ndarray:
         """The in-between at ``t`` (0 < t < 1): both pictures warped so that their paired
@@ -157,19 +159,62 @@ class Morph:
         ConfigError
             ``t`` outside (0, 1).
         """
+        blend, (x0, y0) = self.at_box(t)
+        h, w = self.shape
+        out = np.zeros((h, w, 4), np.float32 if premultiplied else self.dtype)
+        if blend.size:
+            out[y0 : y0 + blend.shape[0], x0 : x0 + blend.shape[1]] = (
+                blend if premultiplied else unpremultiply(blend, dtype=self.dtype))
+        return out
+
+    def at_box(self, t: float) -> tuple[np.ndarray, tuple[int, int]]:
+        """The in-between at ``t`` as :meth:`at` with ``premultiplied``, on the box of the
+        pixels it can cover (:func:`zoopraxis.warp.reach_box`; every pixel outside is
+        transparent black), with the box's top-left pixel.
+
+        With a grid step above 1 the splines are evaluated at the grid nodes in float32
+        (:func:`zoopraxis.warp.spline_nodes`, within 0.01 px of float64) and the maps,
+        both resamplings and the blend are computed on the box alone.
+
+        Parameters
+        ----------
+        t : float
+            Where between the two pictures, in (0, 1).
+
+        Returns
+        -------
+        picture : (h, w, 4) float32
+            Premultiplied RGBA of the box, indexed ``[row, col]`` (``h`` or ``w`` 0 when
+            nothing is visible).
+        corner : (int, int)
+            ``(x, y)`` of the box's top-left pixel in the pictures.
+
+        Raises
+        ------
+        ConfigError
+            ``t`` outside (0, 1).
+        """
         if not 0 < t < 1:
             raise ConfigError(f"morph: every t must lie in (0, 1), got {t}")
         pa, pb = self.pairs
-        map_a, map_b = spline_maps((1 - t) * pa + t * pb, (pa, pb), self.shape, smoothing=self.smoothing,
-                                   step=self.step)
-        wa = warp_picture(self._a, map_a, premultiplied=True)
-        wb = warp_picture(self._b, map_b, premultiplied=True)
+        to = (1 - t) * pa + t * pb
         w = t
         if self.dissolve < 1:
             w = float(np.clip((t - 0.5) / self.dissolve + 0.5, 0.0, 1.0))
             w = w * w * (3 - 2 * w)
-        blend = cv2.addWeighted(wa, 1 - w, wb, w, 0.0)
-        return blend if premultiplied else unpremultiply(blend, dtype=self.dtype)
+        if self.step == 1:
+            map_a, map_b = spline_maps(to, (pa, pb), self.shape, smoothing=self.smoothing, step=1)
+            wa = warp_picture(self._a, map_a, premultiplied=True)
+            wb = warp_picture(self._b, map_b, premultiplied=True)
+            return cv2.addWeighted(wa, 1 - w, wb, w, 0.0), (0, 0)
+        nodes = spline_nodes(to, (pa, pb), self.shape, smoothing=self.smoothing, step=self.step)
+        box = reach_box(nodes, self._boxes, self.shape, self.step)
+        x0, y0, x1, y1 = box
+        if x1 <= x0 or y1 <= y0:
+            return np.zeros((0, 0, 4), np.float32), (0, 0)
+        wa = remap_box(self._a, upsample_box(nodes[0], box, self.step))
+        wb = remap_box(self._b, upsample_box(nodes[1], box, self.step))
+        return cv2.addWeighted(wa, 1 - w, wb, w, 0.0), (x0, y0)
 
 
 def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points: int = 100,

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from zoopraxis.errors import ConfigError
-from zoopraxis.warp._grid import grid_map
+from zoopraxis.warp._grid import grid_map, grid_nodes
 from zoopraxis.warp._tps import ThinPlateSpline
 
 
@@ -85,13 +85,50 @@ def spline_maps(to_xy: np.ndarray, from_xy: Sequence[np.ndarray], shape: tuple[i
         No ``from_xy``, point sets of different shapes, or a spline that cannot be fitted
         (:meth:`ThinPlateSpline.fit`).
     """
+    maps, _ = grid_map(_fit(to_xy, from_xy, shape, smoothing), shape, step=step, check=False)
+    return maps
+
+
+def _fit(to_xy, from_xy, shape, smoothing) -> ThinPlateSpline:
+    """The backward spline of :func:`spline_maps`, all maps side by side."""
     to_xy = np.asarray(to_xy, dtype=np.float64)
     sources = [np.asarray(f, dtype=np.float64) for f in from_xy]
     if not sources or any(f.shape != to_xy.shape for f in sources):
         raise ConfigError(f"spline maps: expected one or more (n, 2) point sets like to_xy {to_xy.shape}, "
                           f"got {[f.shape for f in sources]}")
     anchors = frame_anchors(shape)
-    spline = ThinPlateSpline.fit(np.vstack([to_xy, anchors]), np.hstack([np.vstack([f, anchors]) for f in sources]),
-                                 smoothing=smoothing)
-    maps, _ = grid_map(spline, shape, step=step, check=False)
-    return maps
+    return ThinPlateSpline.fit(np.vstack([to_xy, anchors]), np.hstack([np.vstack([f, anchors]) for f in sources]),
+                               smoothing=smoothing)
+
+
+def spline_nodes(to_xy: np.ndarray, from_xy: Sequence[np.ndarray], shape: tuple[int, int], *,
+                 smoothing: float = 0.0, step: int = 8) -> list[np.ndarray]:
+    """The backward maps of :func:`spline_maps` at the grid nodes only
+    (:func:`zoopraxis.warp.grid_nodes`), the kernel in float32
+    (:meth:`ThinPlateSpline.grid` with ``single``): for :func:`zoopraxis.warp.reach_box`
+    and :func:`zoopraxis.warp.upsample_box`, which enlarge them where the pictures land.
+
+    Parameters
+    ----------
+    to_xy, from_xy, shape, smoothing
+        As for :func:`spline_maps`.
+    step : int, keyword-only
+        Grid step, > 1.
+
+    Returns
+    -------
+    list of (len(grid_nodes(rows, step)), len(grid_nodes(cols, step)), 2) float32
+        One per entry of ``from_xy``: ``(x, y)`` of that picture at each node, indexed
+        ``[row, col]`` of the grid.
+
+    Raises
+    ------
+    ConfigError
+        As :func:`spline_maps`, or ``step < 2``.
+    """
+    if step < 2:
+        raise ConfigError(f"spline nodes: expected a grid step >= 2, got {step}")
+    spline = _fit(to_xy, from_xy, shape, smoothing)
+    h, w = shape
+    g = spline.grid(grid_nodes(w, step), grid_nodes(h, step), single=True).astype(np.float32)
+    return [g[..., c : c + 2] for c in range(0, g.shape[2], 2)]
