@@ -36,6 +36,7 @@ from zoopraxis.render._trajectory import Trajectory
 from zoopraxis.warp import Morph, premultiply, spline_maps, warp_picture
 from zoopraxis.warp._box import reach_box, remap_box, upsample_box, visible_box
 from zoopraxis.warp._point_warp import spline_nodes
+from zoopraxis.warp._scratch import scratch
 
 
 COATS = ("morph", "own")
@@ -153,7 +154,7 @@ class PoseLibrary:
         x0, y0, x1, y1 = self._visible(sid)
         return self._premul(sid)[y0:y1, x0:x1], (x0, y0)
 
-    def pose_box(self, a: str, b: str, t: float) -> tuple[np.ndarray, tuple[int, int]]:
+    def pose_box(self, a: str, b: str, t: float, *, work: str | None = None) -> tuple[np.ndarray, tuple[int, int]]:
         """:meth:`pose` in premultiplied colour on the box of the pixels it can cover
         (:meth:`zoopraxis.warp.Morph.at_box`; transparent black outside), and the box's
         top-left pixel ``(x, y)`` on the canvas.
@@ -162,6 +163,8 @@ class PoseLibrary:
         ----------
         a, b, t
             As for :meth:`pose`.
+        work : str, optional, keyword-only
+            As for :meth:`zoopraxis.warp.Morph.at_box`.
 
         Returns
         -------
@@ -181,7 +184,7 @@ class PoseLibrary:
                 raise ConfigError(f"pose library: no refined snapshot {sid!r}")
         if t <= 1e-6 or a == b or t >= 1 - 1e-6:
             return self._snapshot_box(a if t < 0.5 or a == b else b)
-        return self._morph(a, b).at_box(t)
+        return self._morph(a, b).at_box(t, work=work)
 
     def _morph(self, a: str, b: str) -> Morph:
         key = (a, b)
@@ -463,15 +466,14 @@ def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray]
     x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
     if x1 <= x0 or y1 <= y0:
         return
-    acc = tmp = None
-    for m in transforms:
+    size = (y1 - y0, x1 - x0, 4)
+    acc, tmp = scratch("lay.acc", size), scratch("lay.tmp", size)  # kept: fresh ones cost page faults
+    for k, m in enumerate(transforms):
         local = m.copy()
         local[:, 2] += m[:, :2] @ np.asarray(corner, float) - (x0, y0)
-        tmp = cv2.warpAffine(sprite, local, (x1 - x0, y1 - y0), dst=tmp, flags=cv2.INTER_LINEAR,
-                             borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-        if acc is None:
-            acc, tmp = tmp, None
-        else:
+        cv2.warpAffine(sprite, local, (x1 - x0, y1 - y0), dst=acc if k == 0 else tmp, flags=cv2.INTER_LINEAR,
+                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        if k:
             cv2.add(acc, tmp, dst=acc)
     over(frame, acc, (x0, y0), 1.0 / len(transforms))
 
@@ -496,11 +498,13 @@ def render_frame(background: np.ndarray, individuals: Sequence[Individual], libr
     if blur_samples < 1 or not 0 <= shutter <= 1 or fps <= 0:
         raise ConfigError(f"render: expected blur_samples >= 1, shutter in [0, 1] and fps > 0, "
                           f"got {blur_samples}, {shutter}, {fps}")
-    frame = np.multiply(np.asarray(background, np.float32), 255.0, dtype=np.float32)  # opaque: RGB is enough
+    bg = np.asarray(background, np.float32)
+    frame = np.multiply(bg, 255.0, out=scratch("frame", bg.shape))  # opaque: RGB is enough
     laid = []
-    for ind in individuals:
+    for i, ind in enumerate(individuals):
         a, b, s = ind.pose_at(t)
-        sprite, corner = library.shaped_box(ind.id, a, b, s) if ind.coat == "own" else library.pose_box(a, b, s)
+        sprite, corner = (library.shaped_box(ind.id, a, b, s) if ind.coat == "own"
+                          else library.pose_box(a, b, s, work=f"frame.sprite{i}"))
         if blur_samples == 1 or shutter == 0:
             transforms = ind.transforms_at([t])
         else:

@@ -21,6 +21,8 @@ from collections.abc import Sequence
 import cv2
 import numpy as np
 
+from zoopraxis.warp._scratch import scratch
+
 #: Extra pixels, beyond bilinear sampling's one, by which a cell's reach is widened (float
 #: rounding of the enlarged maps).
 MARGIN = 1.0
@@ -127,25 +129,33 @@ def upsample_box(nodes: np.ndarray, box: tuple[int, int, int, int], step: int) -
     j0, j1 = _node_span(x0, x1, step, cols)
     g = np.ascontiguousarray(nodes[i0 : i1 + 1, j0 : j1 + 1], dtype=np.float32)
     r, c, depth = g.shape
-    big = cv2.resize(g, (c * step, r * step), interpolation=cv2.INTER_LINEAR).reshape(r * step, c * step, depth)
+    big = scratch("box.big", (r * step, c * step, depth))  # kept: a fresh one costs its page faults
+    big = cv2.resize(g, (c * step, r * step), dst=big, interpolation=cv2.INTER_LINEAR).reshape(r * step, c * step, depth)
     oy, ox = step - i0 * step, step - j0 * step  # picture pixel p is enlarged-grid pixel p + step
     return big[y0 + oy : y1 + oy, x0 + ox : x1 + ox]
 
 
-def remap_box(picture: np.ndarray, xy: np.ndarray) -> np.ndarray:
+def remap_box(picture: np.ndarray, xy: np.ndarray, *, out: np.ndarray | None = None) -> np.ndarray:
     """``cv2.remap`` of a float32 picture by a backward map of a box, bilinear, transparent
     black outside the picture (as :func:`zoopraxis.warp.remap`).
 
     Parameters
     ----------
-    picture : (H, W[, C]) float32
+    picture : (H, W, C) float32
         Indexed ``[row, col]``.
     xy : (h, w, 2) float32
         For each pixel of the box, the ``(x, y)`` pixel of ``picture`` it takes.
+    out : (h, w, C) float32, optional, keyword-only
+        C-contiguous; written and returned.
 
     Returns
     -------
-    (h, w[, C]) float32
+    (h, w, C) float32
     """
-    return cv2.remap(picture, np.ascontiguousarray(xy), None, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                     borderValue=0)
+    h, w = xy.shape[:2]
+    if not xy.flags.c_contiguous:
+        buf = scratch("box.xy", xy.shape)
+        np.copyto(buf, xy)
+        xy = buf
+    out = np.empty((h, w, picture.shape[2]), np.float32) if out is None else out
+    return cv2.remap(picture, xy, None, cv2.INTER_LINEAR, dst=out, borderMode=cv2.BORDER_CONSTANT, borderValue=0)

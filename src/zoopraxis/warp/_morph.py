@@ -27,6 +27,7 @@ from zoopraxis.shape import build_shape, correspondences, describe, mask_contour
 from zoopraxis.warp._box import reach_box, remap_box, upsample_box, visible_box
 from zoopraxis.warp._grid import premultiply, unpremultiply, warp_picture
 from zoopraxis.warp._point_warp import spline_maps, spline_nodes
+from zoopraxis.warp._scratch import scratch
 
 
 def outline_pairs(src: np.ndarray, dst: np.ndarray, *, n_points: int = 100, pairing: str = "ordered",
@@ -167,7 +168,7 @@ class Morph:
                 blend if premultiplied else unpremultiply(blend, dtype=self.dtype))
         return out
 
-    def at_box(self, t: float) -> tuple[np.ndarray, tuple[int, int]]:
+    def at_box(self, t: float, *, work: str | None = None) -> tuple[np.ndarray, tuple[int, int]]:
         """The in-between at ``t`` as :meth:`at` with ``premultiplied``, on the box of the
         pixels it can cover (:func:`zoopraxis.warp.reach_box`; every pixel outside is
         transparent black), with the box's top-left pixel.
@@ -180,6 +181,10 @@ class Morph:
         ----------
         t : float
             Where between the two pictures, in (0, 1).
+        work : str, optional, keyword-only
+            Write the picture into this thread's work array of that name
+            (:func:`zoopraxis.warp._scratch.scratch`), valid until the next use of the name,
+            instead of a new array (a renderer's sprites: no page faults for fresh memory).
 
         Returns
         -------
@@ -207,14 +212,20 @@ class Morph:
             wa = warp_picture(self._a, map_a, premultiplied=True)
             wb = warp_picture(self._b, map_b, premultiplied=True)
             return cv2.addWeighted(wa, 1 - w, wb, w, 0.0), (0, 0)
-        nodes = spline_nodes(to, (pa, pb), self.shape, smoothing=self.smoothing, step=self.step)
-        box = reach_box(nodes, self._boxes, self.shape, self.step)
+        # a picture of weight 0 (outside a narrow dissolve) is neither mapped nor resampled
+        used = [k for k, weight in enumerate((1 - w, w)) if weight > 0]
+        nodes = spline_nodes(to, [self.pairs[k] for k in used], self.shape, smoothing=self.smoothing, step=self.step)
+        box = reach_box(nodes, [self._boxes[k] for k in used], self.shape, self.step)
         x0, y0, x1, y1 = box
         if x1 <= x0 or y1 <= y0:
             return np.zeros((0, 0, 4), np.float32), (0, 0)
-        wa = remap_box(self._a, upsample_box(nodes[0], box, self.step))
-        wb = remap_box(self._b, upsample_box(nodes[1], box, self.step))
-        return cv2.addWeighted(wa, 1 - w, wb, w, 0.0), (x0, y0)
+        size = (y1 - y0, x1 - x0, 4)
+        out = np.empty(size, np.float32) if work is None else scratch(work, size)
+        if len(used) == 1:  # its weight is 1
+            return remap_box((self._a, self._b)[used[0]], upsample_box(nodes[0], box, self.step), out=out), (x0, y0)
+        wa = remap_box(self._a, upsample_box(nodes[0], box, self.step), out=scratch("morph.a", size))
+        wb = remap_box(self._b, upsample_box(nodes[1], box, self.step), out=scratch("morph.b", size))
+        return cv2.addWeighted(wa, 1 - w, wb, w, 0.0, dst=out), (x0, y0)
 
 
 def morph(src: np.ndarray, dst: np.ndarray, times: Sequence[float], *, n_points: int = 100,

@@ -19,6 +19,7 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError
+from zoopraxis.warp._scratch import scratch
 
 #: Control points closer than this (pixels) count as duplicates.
 DUPLICATE_TOL = 1e-9
@@ -205,7 +206,7 @@ class ThinPlateSpline:
 
         Returns
         -------
-        (len(ys), len(xs), D) float64
+        (len(ys), len(xs), D) float64 (float32 with ``single``)
             Indexed ``[row, col]`` of the grid.
         """
         xs = np.asarray(xs, dtype=np.float64).ravel()
@@ -235,13 +236,17 @@ class ThinPlateSpline:
         dx *= dx
         dy = (np.subtract.outer(ys, c[:, 1]) * inv).astype(np.float32)
         dy *= dy
-        q = (dy[:, None, :] + dx[None, :, :]).reshape(-1, len(c))  # (r / s)^2
+        q = scratch("tps.q", (len(ys), len(xs), len(c)))
+        np.add(dy[:, None, :], dx[None, :, :], out=q)  # (r / s)^2
+        q = q.reshape(-1, len(c))
         np.maximum(q, np.float32(1e-30), out=q)  # q log q -> 0 at r = 0
-        u = cv2.multiply(q, cv2.log(q))  # 2 U(r / s)
-        out = (u @ (0.5 * s2 * w).astype(np.float32)).astype(np.float64).reshape(len(ys), len(xs), -1)
-        out += self.affine[0] + 0.5 * np.log(s2) * ((c * c).sum(1) @ w)
-        out += xs[None, :, None] * self.affine[1]
-        out += ys[:, None, None] * self.affine[2]
+        u = scratch("tps.u", q.shape)
+        cv2.log(q, dst=u)
+        cv2.multiply(q, u, dst=u)  # 2 U(r / s)
+        out = (u @ (0.5 * s2 * w).astype(np.float32)).reshape(len(ys), len(xs), -1)
+        out += (self.affine[0] + 0.5 * np.log(s2) * ((c * c).sum(1) @ w)).astype(np.float32)
+        out += (xs[None, :, None] * self.affine[1]).astype(np.float32)
+        out += (ys[:, None, None] * self.affine[2]).astype(np.float32)
         return out
 
     def bending_energy(self) -> float:
