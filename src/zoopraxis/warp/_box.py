@@ -7,7 +7,8 @@ pixel wider each side: bilinear sampling reaches that far) is transparent black,
 maps are then enlarged and the picture resampled on the box of the other cells alone, with
 the same values as the whole-picture :func:`zoopraxis.warp.upsample` and ``cv2.remap`` there
 (the block of nodes enlarged is one node wider than the box needs each side, so
-``cv2.resize`` interpolates the same neighbours with the same weights).
+``cv2.resize`` interpolates the same neighbours with the same weights: the very same floats
+for a step of 4 or 8, within 1e-5 px for a step whose reciprocal rounds).
 
 Conventions: maps are ``(x, y)`` float pixels, origin at the centre of the top-left pixel;
 pictures and node grids are indexed ``[row, col]``; a box is ``(x0, y0, x1, y1)`` pixels,
@@ -107,7 +108,8 @@ def _node_span(p0: int, p1: int, step: int, count: int) -> tuple[int, int]:
 
 
 def upsample_box(nodes: np.ndarray, box: tuple[int, int, int, int], step: int) -> np.ndarray:
-    """:func:`zoopraxis.warp.upsample` on the pixels of ``box`` alone: the same values.
+    """:func:`zoopraxis.warp.upsample` on the pixels of ``box`` alone: the same values (to
+    1e-5 px where ``1 / step`` rounds).
 
     Parameters
     ----------
