@@ -1,13 +1,19 @@
-"""One 960x540 frame with 13 animated individuals.
+"""One 960x540 frame with 13 animated individuals, beside the former renderer; how the
+frame's cost grows with the herd.
 
-Target (issue 5): at most 50 ms on one core. Data: the demo's herd (13 of Muybridge's gallop
-photographs composed over a painted landscape, extracted masks imported, ordered, refined;
-everything shipped in the package), every horse galloping with anchored feet along a
-wrapping track. Timed: :meth:`zoopraxis.project.render.Scene.frame` at 50 times spread over the
-clip, without and with motion blur (5 positions a horse), after one warm-up pass over the
-same times (the in-between warps of each pair of neighbours are prepared once and kept, as
-in a render). Reference: the paper's 0.76 s per morphed snapshot on a GPU, 13 of them a
-frame. Speed is reported, never asserted.
+Targets: issue 5, at most 50 ms on one core; issue 19, at most 16 ms with motion blur (60
+frames a second when scrubbing). Data: the demo's herd (13 of Muybridge's gallop photographs
+composed over a painted landscape, extracted masks imported, ordered, refined; everything
+shipped in the package), every horse galloping with anchored feet along a wrapping track.
+Timed: :meth:`zoopraxis.project.render.Scene.frame` at 50 times spread over the clip, without
+and with motion blur (5 positions a horse), after one warm-up pass over the same times (the
+in-between warps of each pair of neighbours are prepared once and kept, as in a render), and
+in the same process the former renderer (``frame_reference``: whole-canvas float64 warps,
+numpy compositing) on the same times, its frames compared with ours (mean and largest
+absolute difference in levels). Growth: the herd repeated (each copy a phase later) to 1-50
+individuals, blur 5, 20 times each, and the exponent of a power law fitted to the medians.
+Reference: the paper's 0.76 s per morphed snapshot on a GPU, 13 of them a frame. Speed is
+reported, never asserted.
 """
 
 import os
@@ -26,10 +32,22 @@ import numpy as np  # noqa: E402
 
 NAME = "frame"
 TIMES = 50
+HERDS = (1, 3, 6, 13, 26, 50)
+
+
+def _times(fn, times):
+    runs = []
+    for t in times:
+        t0 = time.perf_counter()
+        fn(t)
+        runs.append(time.perf_counter() - t0)
+    return runs
 
 
 def run() -> dict:
     cv2.setNumThreads(1)
+    from frame_reference import reference_frame
+
     from zoopraxis.project.demo import run_demo
     from zoopraxis.project.render import prepare_scene
 
@@ -42,27 +60,58 @@ def run() -> dict:
     rows = {}
     for blur in (1, 5):
         s = replace(scene, animation=replace(scene.animation, blur=blur))
+        a = s.animation
+        cache = {}
+
+        def ref(t, s=s, a=a, cache=cache):
+            return reference_frame(s.backdrop(t), s.individuals, s.library, t, fps=a.fps, blur=a.blur,
+                                   shutter=a.shutter, cache=cache)
+
         for t in times:  # warm-up: every pair of neighbours' morph is prepared
             s.frame(t)
-        runs = []
-        for t in times:
-            t0 = time.perf_counter()
-            frame = s.frame(t)
-            runs.append(time.perf_counter() - t0)
-        rows[f"blur {blur}"] = {"median_s": statistics.median(runs), "max_s": max(runs)}
-    return {"size": list(frame.shape[1::-1]), "individuals": len(scene.individuals), "rows": rows,
-            "target_s": 0.05, "paper_s": 0.76 * len(scene.individuals), "demo_s": demo_s}
+            ref(t)
+        ours, former = [], []
+        for _ in range(3):  # interleaved, so a busy spell of the machine falls on both
+            ours += _times(s.frame, times)
+            former += _times(ref, times)
+        diffs = [np.abs(s.frame(t).astype(int) - ref(t).astype(int)) for t in times]
+        rows[f"blur {blur}"] = {"median_s": statistics.median(ours), "max_s": max(ours),
+                                "former_median_s": statistics.median(former),
+                                "mean_diff": float(np.mean([d.mean() for d in diffs])),
+                                "max_diff": int(max(d.max() for d in diffs))}
+    growth = {}
+    s = replace(scene, animation=replace(scene.animation, blur=5))
+    few = times[::TIMES // 20][:20]
+    for n in HERDS:
+        herd = [replace(ind, start=ind.start + 0.173 * (k // len(scene.individuals)))
+                for k, ind in zip(range(n), [i for _ in range(-(-n // len(scene.individuals))) for i in scene.individuals])]
+        sn = replace(s, individuals=herd)
+        for t in few:
+            sn.frame(t)
+        growth[n] = statistics.median(_times(sn.frame, few) + _times(sn.frame, few))
+    ns = np.array(list(growth), float)
+    exponent = float(np.polyfit(np.log(ns), np.log(list(growth.values())), 1)[0])
+    return {"size": list(s.frame(0.0).shape[1::-1]), "individuals": len(scene.individuals), "rows": rows,
+            "target_s": 0.016, "paper_s": 0.76 * len(scene.individuals), "demo_s": demo_s,
+            "growth": {str(k): v for k, v in growth.items()}, "growth_exponent": exponent,
+            "load": os.getloadavg()[0]}
 
 
 def table(r: dict) -> str:
     """The result as a plain text table."""
-    lines = [f"One {r['size'][0]}x{r['size'][1]} frame, {r['individuals']} galloping horses (the demo's herd), one thread",
-             "", f"{'setting':<14}{'median ms':>11}{'max ms':>9}"]
+    lines = [f"One {r['size'][0]}x{r['size'][1]} frame, {r['individuals']} galloping horses (the demo's herd), one thread"
+             f" (load {r['load']:.1f})", "",
+             f"{'setting':<10}{'ours ms':>9}{'max ms':>8}{'former ms':>11}{'x faster':>10}{'mean diff':>11}{'max diff':>10}"]
     for name, x in r["rows"].items():
-        lines.append(f"{name:<14}{1000 * x['median_s']:>11.1f}{1000 * x['max_s']:>9.1f}")
+        lines.append(f"{name:<10}{1000 * x['median_s']:>9.1f}{1000 * x['max_s']:>8.1f}{1000 * x['former_median_s']:>11.1f}"
+                     f"{x['former_median_s'] / x['median_s']:>10.2f}{x['mean_diff']:>11.4f}{x['max_diff']:>10d}")
     best = r["rows"]["blur 1"]["median_s"]
-    lines += ["", f"target {1000 * r['target_s']:.0f} ms: {'met' if best <= r['target_s'] else 'NOT met'} without blur, "
-              f"{'met' if r['rows']['blur 5']['median_s'] <= r['target_s'] else 'NOT met'} with 5-sample blur",
+    blur = r["rows"]["blur 5"]["median_s"]
+    lines += ["", "individuals   " + "".join(f"{n:>8}" for n in r["growth"]),
+              "ms (blur 5)   " + "".join(f"{1000 * v:>8.1f}" for v in r["growth"].values()),
+              f"fitted: time ~ N^{r['growth_exponent']:.2f}", "",
+              f"target {1000 * r['target_s']:.0f} ms with blur: {'met' if blur <= r['target_s'] else 'NOT met'} "
+              f"({1000 * blur:.1f} ms)",
               f"the paper's GPU: 0.76 s a morphed snapshot, {r['paper_s']:.1f} s for {r['individuals']} "
               f"({r['paper_s'] / best:.0f}x ours)",
               f"the whole demo (compose, import, order, refine, inpaint, render 6 s at 25 fps as PNG): {r['demo_s']:.1f} s"]

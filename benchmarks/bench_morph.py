@@ -1,7 +1,9 @@
 """One morph in-between of two 500x500 RGBA snapshots, ours beside skimage and OpenCV.
 
-Target (issue 4): at most 15 ms median on one core for a 500x500 RGBA in-between (the
-paper: 0.76 s on a GPU). References in the same run, on the same control points (100
+Targets: issue 4, at most 15 ms median on one core for a 500x500 RGBA in-between (the
+paper: 0.76 s on a GPU); issue 19, at most 3 ms. Beside ours in the same run: the former
+``Morph.at`` (float64 splines, whole-picture maps and resamplings; its in-between compared
+with ours level by level) and one ``cv2.remap`` of one 500x500 RGBA float32 picture (the floor). References in the same run, on the same control points (100
 outline pairs plus the 8 frame anchors, warped toward the halfway points and blended 1:1 in
 premultiplied colour): ``skimage.transform.ThinPlateSplineTransform`` with
 ``skimage.transform.warp`` (bilinear), and OpenCV contrib's
@@ -71,7 +73,8 @@ def run() -> dict:
     cv2.setNumThreads(1)
     from skimage.transform import ThinPlateSplineTransform, warp
 
-    from zoopraxis.warp import Morph, frame_anchors, outline_pairs, premultiply, unpremultiply
+    from zoopraxis.warp import (Morph, frame_anchors, outline_pairs, premultiply, spline_maps, unpremultiply,
+                                warp_picture)
 
     src, dst = square_snapshots()
     t0 = time.perf_counter()
@@ -101,26 +104,49 @@ def run() -> dict:
             out.append(tps.warpImage(premultiply(img), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT))
         return unpremultiply(cv2.addWeighted(out[0], 0.5, out[1], 0.5, 0.0))
 
+    def former_inbetween():  # Morph.at before issue 19: float64 splines, whole-picture maps and resamplings
+        ma, mb = spline_maps(mid[: len(pa)], (pa, pb), src.shape[:2], smoothing=0.0, step=8)
+        blend = cv2.addWeighted(warp_picture(ours._a, ma, premultiplied=True), 0.5,
+                                warp_picture(ours._b, mb, premultiplied=True), 0.5, 0.0)
+        return unpremultiply(blend)
+
+    xy = spline_maps(mid[: len(pa)], (pa, pb), src.shape[:2], step=8)[0]
+
+    def remap_alone():  # one cv2.remap of one 500x500 RGBA float32 picture: the floor
+        return cv2.remap(ours._a, xy, None, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+
     ref = ours.at(0.5)
-    rows = {"ours (Morph.at, grid 8)": {"s": _time(lambda: ours.at(0.5)), "iou_vs_ours": 1.0}}
+    former = former_inbetween()
+    rows = {"ours (Morph.at, grid 8)": {"s": _time(lambda: ours.at(0.5)), "iou_vs_ours": 1.0,
+                                        "mean_diff": 0.0, "max_diff": 0},
+            "ours, premultiplied float32": {"s": _time(lambda: ours.at(0.5, premultiplied=True)), "iou_vs_ours": 1.0,
+                                            "mean_diff": None, "max_diff": None},
+            "former Morph.at (float64)": {"s": _time(former_inbetween), "iou_vs_ours": _iou(former, ref),
+                                          "mean_diff": float(np.abs(former.astype(int) - ref.astype(int)).mean()),
+                                          "max_diff": int(np.abs(former.astype(int) - ref.astype(int)).max())},
+            "cv2.remap alone (one picture)": {"s": _time(remap_alone), "iou_vs_ours": None,
+                                              "mean_diff": None, "max_diff": None}}
     for name, fn, repeats in (("skimage TPS + warp", skimage_inbetween, 2),
                               ("OpenCV TPS warpImage", opencv_inbetween, 3)):
         img = fn()
-        rows[name] = {"s": _time(fn, repeats), "iou_vs_ours": _iou(img, ref)}
+        rows[name] = {"s": _time(fn, repeats), "iou_vs_ours": _iou(img, ref), "mean_diff": None, "max_diff": None}
     base = rows["ours (Morph.at, grid 8)"]["s"]
     for r in rows.values():
         r["ratio"] = r["s"] / base
     return {"size": SIZE, "pairs": len(pa), "control_points": len(mid), "pairing_s": pairing_s,
-            "rows": rows, "paper_gpu_s": 0.76, "target_s": 0.015}
+            "rows": rows, "paper_gpu_s": 0.76, "target_s": 0.003, "load": os.getloadavg()[0]}
 
 
 def table(r: dict) -> str:
     """The result as a plain text table."""
     lines = [f"Morph in-between, {r['size']}x{r['size']} RGBA (DAVIS camel 0 and 2), {r['control_points']} "
-             "control points, one thread", "",
-             f"{'method':<28}{'ms':>9}{'x ours':>9}{'IoU vs ours':>13}"]
+             "control points, one thread",
+             f"(load {r.get('load', float('nan')):.1f})", "",
+             f"{'method':<32}{'ms':>9}{'x ours':>9}{'IoU vs ours':>13}{'diff mean/max':>16}"]
     for name, x in r["rows"].items():
-        lines.append(f"{name:<28}{1000 * x['s']:>9.1f}{x['ratio']:>9.1f}{x['iou_vs_ours']:>13.3f}")
+        iou = "" if x["iou_vs_ours"] is None else f"{x['iou_vs_ours']:.3f}"
+        diff = "" if x.get("mean_diff") is None else f"{x['mean_diff']:.4f}/{x['max_diff']}"
+        lines.append(f"{name:<32}{1000 * x['s']:>9.2f}{x['ratio']:>9.2f}{iou:>13}{diff:>16}")
     ours = r["rows"]["ours (Morph.at, grid 8)"]["s"]
     lines += ["", f"pairing the outlines once per pair of snapshots: {1000 * r['pairing_s']:.0f} ms",
               f"target {1000 * r['target_s']:.0f} ms: {'met' if ours <= r['target_s'] else 'NOT met'}; "

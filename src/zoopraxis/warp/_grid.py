@@ -24,6 +24,7 @@ import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError
+from zoopraxis.warp._scratch import scratch
 
 PointMap = Callable[[np.ndarray], np.ndarray]
 
@@ -240,16 +241,19 @@ def unpremultiply(image: np.ndarray, *, dtype=np.uint8) -> np.ndarray:
     -------
     (H, W, 4) array of ``dtype``
     """
-    img = np.asarray(image, dtype=np.float32)
+    img = np.ascontiguousarray(image, dtype=np.float32)
     scale = 255.0 if dtype == np.uint8 else 1.0
-    alpha = np.ascontiguousarray(img[..., 3])
-    inv = cv2.divide(scale, alpha)  # 0 where alpha is 0
+    h, w = img.shape[:2]
+    # the temporaries are kept work arrays: fresh ones cost more in page faults than the arithmetic
+    alpha = cv2.extractChannel(img, 3, dst=scratch("unpremultiply.alpha", (h, w)))
+    inv = cv2.divide(scale, alpha, dst=scratch("unpremultiply.inv", (h, w)))  # 0 where alpha is 0
     inv[alpha <= 1e-6 * scale] = 0.0
-    out = img * inv[..., None]
+    factor = cv2.merge([inv, inv, inv, inv], dst=scratch("unpremultiply.factor", (h, w, 4)))
+    out = cv2.multiply(img, factor, dst=scratch("unpremultiply.out", (h, w, 4)))
     out[..., 3] = alpha
     if dtype == np.uint8:
         return cv2.convertScaleAbs(out)
-    return out.astype(dtype, copy=False)
+    return out.astype(dtype)
 
 
 def remap(image: np.ndarray, xy: np.ndarray) -> np.ndarray:
