@@ -56,6 +56,10 @@ def test_single_precision_grid_is_within_a_fiftieth_of_a_pixel_of_double():
         err = np.abs(single - exact).max()
         assert err < 0.02, err
         assert np.abs(exact).max() > 400  # the values are pixels of the whole picture, not small
+    square = np.array([[0.0, 0], [10, 0], [0, 10], [10, 10], [5, 5]])
+    spline = ThinPlateSpline.fit(square, square + [[1, 0], [0, 1], [1, 1], [0, 0], [2, 2]])
+    on = spline.grid([0.0, 5, 10], [0.0, 5, 10], single=True)  # nodes on control points: r = 0
+    assert np.abs(on - spline.grid([0.0, 5, 10], [0.0, 5, 10])).max() < 1e-4
 
 
 def test_outside_the_reach_box_the_whole_picture_warp_is_transparent():

@@ -236,10 +236,10 @@ class ThinPlateSpline:
         dx *= dx
         dy = (np.subtract.outer(ys, c[:, 1]) * inv).astype(np.float32)
         dy *= dy
+        dy += np.float32(1e-30)  # q >= 1e-30: q log q -> 0 at r = 0 (lost in any q of a pixel's size)
         q = scratch("tps.q", (len(ys), len(xs), len(c)))
         np.add(dy[:, None, :], dx[None, :, :], out=q)  # (r / s)^2
         q = q.reshape(-1, len(c))
-        np.maximum(q, np.float32(1e-30), out=q)  # q log q -> 0 at r = 0
         u = scratch("tps.u", q.shape)
         cv2.log(q, dst=u)
         cv2.multiply(q, u, dst=u)  # 2 U(r / s)
