@@ -3,7 +3,9 @@
 Targets: issue 4, at most 15 ms median on one core for a 500x500 RGBA in-between (the
 paper: 0.76 s on a GPU); issue 19, at most 3 ms. Beside ours in the same run: the former
 ``Morph.at`` (float64 splines, whole-picture maps and resamplings; its in-between compared
-with ours level by level) and one ``cv2.remap`` of one 500x500 RGBA float32 picture (the floor). References in the same run, on the same control points (100
+with ours level by level) and one ``cv2.remap`` of one 500x500 RGBA float32 picture (the floor).
+``Morph.at_box`` is the in-between on the box it covers, into a kept work array, as the
+renderer takes it: ``at`` adds a new whole picture, whose fresh memory costs page faults. References in the same run, on the same control points (100
 outline pairs plus the 8 frame anchors, warped toward the halfway points and blended 1:1 in
 premultiplied colour): ``skimage.transform.ThinPlateSplineTransform`` with
 ``skimage.transform.warp`` (bilinear), and OpenCV contrib's
@@ -121,6 +123,8 @@ def run() -> dict:
                                         "mean_diff": 0.0, "max_diff": 0},
             "ours, premultiplied float32": {"s": _time(lambda: ours.at(0.5, premultiplied=True)), "iou_vs_ours": 1.0,
                                             "mean_diff": None, "max_diff": None},
+            "ours, Morph.at_box (its box)": {"s": _time(lambda: ours.at_box(0.5, work="bench")), "iou_vs_ours": None,
+                                             "mean_diff": None, "max_diff": None},
             "former Morph.at (float64)": {"s": _time(former_inbetween), "iou_vs_ours": _iou(former, ref),
                                           "mean_diff": float(np.abs(former.astype(int) - ref.astype(int)).mean()),
                                           "max_diff": int(np.abs(former.astype(int) - ref.astype(int)).max())},
