@@ -31,7 +31,6 @@ import numpy as np
 from zoopraxis.errors import ConfigError
 from zoopraxis.refine import Refined, apply_affine
 from zoopraxis.render._anchor import AnchorTrack
-from zoopraxis.render._composite import over
 from zoopraxis.render._trajectory import Trajectory
 from zoopraxis.warp import Morph, premultiply, spline_maps, warp_picture
 from zoopraxis.warp._box import reach_box, remap_box, upsample_box, visible_box
@@ -466,6 +465,8 @@ def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray]
     x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
     if x1 <= x0 or y1 <= y0:
         return
+    from zoopraxis.render._composite import over  # numba, imported when a frame is first laid
+
     size = (y1 - y0, x1 - x0, 4)
     acc, tmp = scratch("lay.acc", size), scratch("lay.tmp", size)  # kept: fresh ones cost page faults
     for k, m in enumerate(transforms):

@@ -75,10 +75,12 @@ class Morph:
     """A morph between two RGBA pictures, prepared once: :meth:`at` gives the in-between at
     ``t`` in (0, 1).
 
-    The outline pairs and both pictures in premultiplied colour are kept,
-    so an in-between costs one thin-plate-spline fit with both backward maps side by side
-    and one grid evaluation (:func:`zoopraxis.warp.spline_maps`), two resamplings
-    (:func:`zoopraxis.warp.warp_picture`) and the blend.
+    The outline pairs and both pictures in premultiplied colour (with the boxes of their
+    visible pixels) are kept, so an in-between costs one thin-plate-spline fit with both
+    backward maps side by side and one float32 evaluation at the grid nodes
+    (:func:`zoopraxis.warp.spline_nodes`), then two resamplings and the blend on the box of
+    pixels the pictures can reach (:meth:`at_box`; one resampling where a narrow dissolve
+    gives a picture weight 0).
 
     Parameters
     ----------
