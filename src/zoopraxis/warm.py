@@ -21,7 +21,7 @@ import time
 
 #: The modules of ``zoopraxis`` that hold numba kernels (``tests/test_warm.py`` checks that
 #: every module importing numba is listed here).
-KERNEL_MODULES = ("zoopraxis.cycle._kernels", "zoopraxis.viz._raster")
+KERNEL_MODULES = ("zoopraxis.cycle._kernels", "zoopraxis.viz._raster", "zoopraxis.render._composite")
 
 
 def kernels() -> dict[str, object]:
@@ -87,12 +87,21 @@ def _raster() -> None:
     rasterise(px, px[::-1].copy(), np.zeros(3), np.ones((3, 3)), np.array([[0, 1, 2]], np.int64), 8, 8)
 
 
+def _composite() -> None:
+    """The renderer's one-pass compositing, with the frame's and the sprite's types."""
+    import numpy as np
+
+    from zoopraxis.render._composite import over
+
+    over(np.zeros((2, 2, 3), np.float32), np.zeros((1, 1, 4), np.float32), (0, 0), 1.0)
+
+
 def _pymatting() -> None:
     """pymatting's kernels (the edge matte's): explicit signatures, compiled (or loaded) at import."""
     import pymatting  # noqa: F401
 
 
-WARMERS = {"zoopraxis.cycle._kernels": _cycle, "zoopraxis.viz._raster": _raster}
+WARMERS = {"zoopraxis.cycle._kernels": _cycle, "zoopraxis.viz._raster": _raster, "zoopraxis.render._composite": _composite}
 
 
 def warm(out=None) -> dict[str, list[str]]:
