@@ -131,13 +131,16 @@ class PoseLibrary:
         ConfigError
             ``a`` or ``b`` not in the library.
         """
-        for sid in (a, b):
-            if sid not in self.pictures:
-                raise ConfigError(f"pose library: no refined snapshot {sid!r}")
+        self._known(a, b)
         if t <= 1e-6 or a == b or t >= 1 - 1e-6:
             sid = a if t < 0.5 or a == b else b
             return self._premul(sid) if premultiplied else self.pictures[sid]
         return self._morph(a, b).at(t, premultiplied=premultiplied)
+
+    def _known(self, *ids: str) -> None:
+        for sid in ids:
+            if sid not in self.pictures:
+                raise ConfigError(f"pose library: no refined snapshot {sid!r}")
 
     def _premul(self, sid: str) -> np.ndarray:
         if sid not in self._premultiplied:
@@ -178,9 +181,7 @@ class PoseLibrary:
         ConfigError
             ``a`` or ``b`` not in the library.
         """
-        for sid in (a, b):
-            if sid not in self.pictures:
-                raise ConfigError(f"pose library: no refined snapshot {sid!r}")
+        self._known(a, b)
         if t <= 1e-6 or a == b or t >= 1 - 1e-6:
             return self._snapshot_box(a if t < 0.5 or a == b else b)
         return self._morph(a, b).at_box(t, work=work)
@@ -246,9 +247,7 @@ class PoseLibrary:
         ConfigError
             ``own``, ``a`` or ``b`` not in the library.
         """
-        for sid in (own, a, b):
-            if sid not in self.pictures:
-                raise ConfigError(f"pose library: no refined snapshot {sid!r}")
+        self._known(own, a, b)
         target = (1 - t) * self.points[a] + t * self.points[b]
         if own == a and t <= 1e-6:
             return self._snapshot_box(own)

@@ -440,6 +440,17 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
             raise Refused(400, f"{sid!r} is not a snapshot id")
         return sid
 
+    async def with_body(request: Request, fn, *, sid: str | None = None, lock: bool = True):
+        """``fn(body)`` on the request's JSON body in a worker thread (:func:`run`), the
+        snapshot id ``sid`` checked first; a refusal of either as its one-line answer."""
+        try:
+            if sid is not None:
+                check_sid(sid)
+            body = await body_of(request)
+        except Refused as exc:
+            return refusal(exc)
+        return await run(lambda: fn(body), lock=lock)
+
     def file_response(path: Path) -> Response:
         return Response(path.read_bytes(), media_type=_TYPES.get(path.suffix.lower(), "application/octet-stream"))
 
@@ -524,24 +535,15 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
     # changes -------------------------------------------------------------------------------
     @api.post("/api/snapshots")
     async def snapshot_add(request: Request):
-        try:
-            body = await body_of(request)
-        except Refused as exc:
-            return refusal(exc)
-
-        def go():
+        def go(body):
             project, sid = add_snapshot(studio.folder().project, body)
             return {"id": sid, **studio.apply(project, sid, body)}
-        return await run(go)
+        return await with_body(request, go)
 
     @api.put("/api/snapshots/{sid}")
     async def snapshot_edit(sid: str, request: Request):
-        try:
-            check_sid(sid)
-            body = await body_of(request)
-        except Refused as exc:
-            return refusal(exc)
-        return await run(lambda: studio.apply(edit_snapshot(studio.folder().project, sid, body), sid, body))
+        return await with_body(request, lambda body: studio.apply(edit_snapshot(studio.folder().project, sid, body),
+                                                                  sid, body), sid=sid)
 
     @api.delete("/api/snapshots/{sid}")
     async def snapshot_remove(sid: str):
@@ -549,28 +551,16 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
 
     @api.put("/api/snapshots/{sid}/motion")
     async def motion_edit(sid: str, request: Request):
-        try:
-            check_sid(sid)
-            body = await body_of(request)
-        except Refused as exc:
-            return refusal(exc)
-        return await run(lambda: studio.motion(edit_motion(studio.folder().project, sid, body), sid))
+        return await with_body(request, lambda body: studio.motion(edit_motion(studio.folder().project, sid, body), sid),
+                               sid=sid)
 
     @api.put("/api/settings")
     async def settings_edit(request: Request):
-        try:
-            body = await body_of(request)
-        except Refused as exc:
-            return refusal(exc)
-        return await run(lambda: studio.apply(edit_settings(studio.folder().project, body), None, ()))
+        return await with_body(request, lambda body: studio.apply(edit_settings(studio.folder().project, body), None, ()))
 
     @api.put("/api/refine")
     async def marks_edit(request: Request):
-        try:
-            body = await body_of(request)
-        except Refused as exc:
-            return refusal(exc)
-        return await run(studio.marks, body)
+        return await with_body(request, studio.marks)
 
     @api.get("/api/outline/{sid}")
     async def outline(sid: str):
@@ -625,21 +615,13 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
     async def order_energy(request: Request):
         from zoopraxis.studio.ordering import order_energy as energy
 
-        try:
-            body = await body_of(request)
-        except Refused as exc:
-            return refusal(exc)
-        return await run(lambda: energy(studio.folder(), body), lock=False)
+        return await with_body(request, lambda body: energy(studio.folder(), body), lock=False)
 
     @api.put("/api/order")
     async def order_save(request: Request):
         from zoopraxis.studio.ordering import save_order
 
-        try:
-            body = await body_of(request)
-        except Refused as exc:
-            return refusal(exc)
-        return await run(lambda: {**save_order(studio.folder(), body), **studio.state()})
+        return await with_body(request, lambda body: {**save_order(studio.folder(), body), **studio.state()})
 
     @api.post("/api/render")
     async def render(request: Request):
