@@ -283,44 +283,42 @@ def distance_matrix(
             pres_t[k, lt[k][vt[k]]] = True
     sq_q = (fq * fq).sum(-1)
     sq_t = (ft * ft).sum(-1)
-    out = np.zeros((nq, nt), dtype=np.float64)
+    flat_t = ft.reshape(nt * mt, nb)
+    out = np.empty((nq, nt), dtype=np.float64)
     block = max(1, int(max_block_bytes // (m * nt * mt * np.dtype(dtype).itemsize * 3)))
     for k0 in range(0, nq, block):
         k1 = min(nq, k0 + block)
         bk = k1 - k0
-        # one set: only the targets from k0 on (the pairs below are the same distances mirrored)
-        t0 = k0 if same else 0
-        g = (fq[k0:k1].reshape(bk * m, nb) @ ft[t0:].reshape((nt - t0) * mt, nb).T).reshape(bk, m, nt - t0, mt)
-        d2 = sq_q[k0:k1, :, None, None] + sq_t[None, None, t0:, :] - 2.0 * g
+        g = (fq[k0:k1].reshape(bk * m, nb) @ flat_t.T).reshape(bk, m, nt, mt)
+        d2 = sq_q[k0:k1, :, None, None] + sq_t[None, None, :, :] - 2.0 * g
         np.maximum(d2, 0.0, out=d2)
         d = np.sqrt(d2, out=d2)
         row_d = d  # for min over target points j
         col_d = d  # for min over query points i
         if labelled:
             lab_q = lq[k0:k1, :, None, None]
-            lab_t = lt[None, None, t0:, :]
+            lab_t = lt[None, None, :, :]
             same_lab = lab_q == lab_t
             # a query label the target lacks matches anything, and vice versa
             q_lonely = ~np.take_along_axis(
-                pres_t[None, t0:, :], np.maximum(lq[k0:k1], 0)[:, None, :], axis=2
+                pres_t[None, :, :], np.maximum(lq[k0:k1], 0)[:, None, :], axis=2
             ).transpose(0, 2, 1)[:, :, :, None]
             t_lonely = ~np.take_along_axis(
-                pres_q[k0:k1, None, :], np.maximum(lt[t0:], 0)[None, :, :], axis=2
+                pres_q[k0:k1, None, :], np.maximum(lt, 0)[None, :, :], axis=2
             )[:, None, :, :]
             row_d = np.where(same_lab | q_lonely, d, np.inf)
             col_d = np.where(same_lab | t_lonely, d, np.inf)
         if padded:
-            row_d = np.where(vt[None, None, t0:, :], row_d, np.inf)
+            row_d = np.where(vt[None, None, :, :], row_d, np.inf)
             col_d = np.where(vq[k0:k1, :, None, None], col_d, np.inf)
-        row_min = row_d.min(axis=3)  # (bk, m, nt - t0)
-        col_min = col_d.min(axis=1)  # (bk, nt - t0, mt)
+        row_min = row_d.min(axis=3)  # (bk, m, nt)
+        col_min = col_d.min(axis=1)  # (bk, nt, mt)
         row_term = _trimmed_mean(row_min, vq[k0:k1, :, None] if padded else None, 1, trim)
-        col_term = _trimmed_mean(col_min, vt[None, t0:, :] if padded else None, 2, trim)
-        out[k0:k1, t0:] = row_term + col_term
-    if same:  # the upper triangle (with the blocks' squares) is computed; the rest is its mirror
-        upper = np.triu(np.ones((nq, nt), bool), 1)
-        out = np.where(upper, out, 0.0)
-        out = out + out.T
+        col_term = _trimmed_mean(col_min, vt[None, :, :] if padded else None, 2, trim)
+        out[k0:k1] = row_term + col_term
+    if same:
+        out = 0.5 * (out + out.T)  # exact in theory; removes float round-off asymmetry
+        np.fill_diagonal(out, 0.0)
     return out
 
 
