@@ -18,9 +18,7 @@ def cluster(scheduler: Optional[str], workers: Optional[int]):
     """The ``dask_client`` for ``--scheduler`` / ``--workers`` (:mod:`zoopraxis.cluster`)."""
     from zoopraxis.cluster import dask_client
 
-    if workers is not None and workers < 1:
-        raise typer.BadParameter(f"--workers: expected a number of processes >= 1, got {workers}")
-    return dask_client(scheduler=scheduler, workers=workers)
+    return dask_client(scheduler=scheduler, workers=workers)  # it refuses bad values in one line
 
 
 @app.command()
