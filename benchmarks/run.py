@@ -27,7 +27,7 @@ HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
 
 #: Module names of the benchmarks, run in this order.
-BENCHMARKS = ["bench_ordering", "bench_extract", "bench_warp", "bench_morph", "bench_refine", "bench_inpaint", "bench_frame", "bench_model", "bench_motion", "bench_terrain", "bench_scale", "bench_start"]
+BENCHMARKS = ["bench_ordering", "bench_extract", "bench_extract_growth", "bench_warp", "bench_morph", "bench_refine", "bench_inpaint", "bench_frame", "bench_model", "bench_motion", "bench_terrain", "bench_scale", "bench_start"]
 
 
 def _load(module_name: str):

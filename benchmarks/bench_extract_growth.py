@@ -1,0 +1,151 @@
+"""How the extraction's cost grows with the box: one snapshot, box only, on one core.
+
+Issue 19 asks for the growth of each cost as a table with its fitted exponent. Data: DAVIS
+``bear`` 00000, ``camel`` 00040 and ``rhino`` 00020 (854x480) from ``<repo>/../shared``, each
+picture and its ground-truth mask scaled (``cv2.INTER_AREA`` down, ``cv2.INTER_LINEAR`` up;
+the mask nearest) so that the longer side of the mask's box padded by 10% (the ``zoopraxis
+eval extract`` protocol) is S = 100, 200, 400 and 800 pixels. Timed for each: ours
+(``zoopraxis.extract.extract``, box only, the box-only cut computed afresh) and plain
+``cv2.grabCut`` (5 iterations) on the same padded crop as ours (the box plus half its size),
+with the IoU of each against the scaled truth, so that a size where a method breaks shows (an extraction that refuses,
+finding nothing in the box, counts as IoU 0).
+The exponent ``k`` of ``t = c S^k`` is fitted by least squares on ``log t, log S`` over the
+mean of the three pictures: 2 means the cost grows as the box's area.
+
+Reading pictures is not timed. Speed is reported, never asserted.
+"""
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import statistics  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+
+NAME = "extract_growth"
+REPO = Path(__file__).resolve().parents[1]
+DAVIS = REPO.parent / "shared" / "data" / "davis"
+FRAMES = (("bear", "00000"), ("camel", "00040"), ("rhino", "00020"))
+SIDES = (100, 200, 400, 800)
+#: Timed calls per size (after one warm-up call at the smallest size for each picture).
+REPEATS = {100: 3, 200: 3, 400: 1, 800: 1}
+
+
+def _fresh():
+    """Forget any box-only cut kept between calls, so that each call is a first one."""
+    from zoopraxis import extract as ex
+
+    clear = getattr(ex, "clear_cache", None)
+    if clear is not None:
+        clear()
+
+
+def _scaled(rgb: np.ndarray, gt: np.ndarray, side: int):
+    from zoopraxis.eval.extract import padded_box
+
+    x0, y0, x1, y1 = padded_box(gt)
+    f = side / max(x1 - x0 + 1, y1 - y0 + 1)
+    h, w = gt.shape
+    size = (max(1, round(w * f)), max(1, round(h * f)))
+    pic = cv2.resize(rgb, size, interpolation=cv2.INTER_AREA if f < 1 else cv2.INTER_LINEAR)
+    mask = cv2.resize(gt.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST).astype(bool)
+    return pic, mask, padded_box(mask)
+
+
+def _grabcut_crop(rgb8: np.ndarray, box, margin: float = 0.5) -> np.ndarray:
+    """``cv2.grabCut`` (5 iterations) on the padded crop ours sees; the mask of the picture."""
+    h, w = rgb8.shape[:2]
+    x0, y0, x1, y1 = (int(round(v)) for v in box)
+    bw, bh = x1 - x0 + 1, y1 - y0 + 1
+    cx0, cy0 = max(0, int(x0 - margin * bw)), max(0, int(y0 - margin * bh))
+    cx1, cy1 = min(w, int(x1 + margin * bw) + 1), min(h, int(y1 + margin * bh) + 1)
+    lab = np.full((cy1 - cy0, cx1 - cx0), cv2.GC_BGD, np.uint8)
+    lab[y0 - cy0 : y1 - cy0 + 1, x0 - cx0 : x1 - cx0 + 1] = cv2.GC_PR_FGD
+    cv2.setRNGSeed(0)
+    cv2.grabCut(np.ascontiguousarray(rgb8[cy0:cy1, cx0:cx1]), lab, None, np.zeros((1, 65)), np.zeros((1, 65)), 5,
+                cv2.GC_INIT_WITH_MASK)
+    out = np.zeros((h, w), bool)
+    out[cy0:cy1, cx0:cx1] = (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+    return out
+
+
+def _timed(fn, repeats: int):
+    runs, result = [], None
+    for _ in range(repeats):
+        _fresh()
+        t0 = time.perf_counter()
+        result = fn()
+        runs.append(time.perf_counter() - t0)
+    return statistics.median(runs), result
+
+
+def _ours(extract, pic, box) -> np.ndarray:
+    """Our box-only mask, or an empty one where the extraction refuses (counted as IoU 0)."""
+    from zoopraxis.errors import MaskError
+
+    try:
+        return extract(pic, box).mask
+    except MaskError:
+        return np.zeros(pic.shape[:2], bool)
+
+
+def _iou(a: np.ndarray, b: np.ndarray) -> float:
+    return float((a & b).sum() / max(1, (a | b).sum()))
+
+
+def exponent(sides, seconds) -> float:
+    """Least-squares slope of ``log seconds`` on ``log sides``."""
+    return float(np.polyfit(np.log(np.asarray(sides, float)), np.log(np.asarray(seconds, float)), 1)[0])
+
+
+def run() -> dict:
+    if not DAVIS.is_dir():
+        return {"skipped": f"DAVIS data not found at {DAVIS}"}
+    cv2.setNumThreads(1)
+    from zoopraxis.eval.extract import padded_box
+    from zoopraxis.extract import extract
+    from zoopraxis.io import read_mask, read_picture, to_uint8
+
+    rows = []
+    for seq, frame in FRAMES:
+        rgb = read_picture(DAVIS / seq / "frames" / f"{frame}.jpg").rgb
+        gt = read_mask(DAVIS / seq / "masks" / f"{frame}.png")
+        for k, side in enumerate(SIDES):
+            pic, truth, box = _scaled(rgb, gt, side)
+            pic8 = to_uint8(pic)
+            if k == 0:
+                _ours(extract, rgb, padded_box(gt))  # warm-up: the kernels and OpenCV's first calls
+            ours_s, ours = _timed(lambda: _ours(extract, pic, box), REPEATS[side])
+            cv_s, cv = _timed(lambda: _grabcut_crop(pic8, box), REPEATS[side])
+            rows.append({"picture": f"{seq}/{frame}", "side": side, "size": [pic.shape[1], pic.shape[0]],
+                         "ours_s": ours_s, "grabcut_s": cv_s, "ours_iou": _iou(ours, truth),
+                         "grabcut_iou": _iou(cv, truth)})
+    mean = {m: [float(np.mean([r[m] for r in rows if r["side"] == s])) for s in SIDES]
+            for m in ("ours_s", "grabcut_s", "ours_iou", "grabcut_iou")}
+    return {"sides": list(SIDES), "rows": rows, "mean": mean, "load": os.getloadavg()[0],
+            "k": {"ours": exponent(SIDES, mean["ours_s"]), "grabcut": exponent(SIDES, mean["grabcut_s"])}}
+
+
+def table(r: dict) -> str:
+    """The result as a plain text table."""
+    if "skipped" in r:
+        return f"extract_growth benchmark SKIPPED, nothing measured: {r['skipped']}"
+    lines = [f"Extraction, box only, by box side S (one thread, load average {r['load']:.1f}; median of "
+             f"{REPEATS[SIDES[0]]} calls for S <= 200, one call above)", "",
+             f"{'picture':<14}{'S':>5}{'picture size':>14}{'ours s':>9}{'cv2 s':>8}{'ours IoU':>10}{'cv2 IoU':>9}"]
+    for x in r["rows"]:
+        lines.append(f"{x['picture']:<14}{x['side']:>5}{'%dx%d' % tuple(x['size']):>14}{x['ours_s']:>9.3f}"
+                     f"{x['grabcut_s']:>8.3f}{x['ours_iou']:>10.3f}{x['grabcut_iou']:>9.3f}")
+    m = r["mean"]
+    lines += ["", "mean of the three pictures:",
+              "  S          " + "".join(f"{s:>9}" for s in r["sides"]) + f"{'k':>7}",
+              "  ours s     " + "".join(f"{v:>9.3f}" for v in m["ours_s"]) + f"{r['k']['ours']:>7.2f}",
+              "  cv2 crop s " + "".join(f"{v:>9.3f}" for v in m["grabcut_s"]) + f"{r['k']['grabcut']:>7.2f}",
+              "  ours IoU   " + "".join(f"{v:>9.3f}" for v in m["ours_iou"]),
+              "  cv2 IoU    " + "".join(f"{v:>9.3f}" for v in m["grabcut_iou"])]
+    return "\n".join(lines)
