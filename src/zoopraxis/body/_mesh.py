@@ -236,6 +236,31 @@ def _tangents(xy: np.ndarray) -> np.ndarray:
     return d / n
 
 
+def tube_faces(k: int, m: int, *, clockwise: bool) -> np.ndarray:
+    """Triangles of a closed tube of ``k`` rings of ``m`` vertices each (ring ``i``'s vertex
+    ``j`` at index ``i * m + j``) with an end-cap vertex at ``k * m`` (before ring 0) and one
+    at ``k * m + 1`` (after ring ``k - 1``), wound to face outward.
+
+    ``clockwise``: the ring's angle turns clockwise seen from ahead (from ring 0 toward ring
+    ``k - 1``, in a right-handed frame); otherwise counter-clockwise. Returns ``(2 m (k - 1)
+    + 2 m, 3)`` int64 vertex indices: the head fan, the quads' triangles, the tail fan.
+    """
+    i = np.arange(k - 1)[:, None]
+    j = np.arange(m)[None, :]
+    j1 = (j + 1) % m
+    p00, p01, p10, p11 = i * m + j, i * m + j1, (i + 1) * m + j, (i + 1) * m + j1
+    jj = np.arange(m)
+    head, tail = np.full(m, k * m), np.full(m, k * m + 1)
+    last, last1 = (k - 1) * m + jj, (k - 1) * m + (jj + 1) % m
+    if clockwise:
+        quads = np.stack([np.stack([p00, p10, p01], -1), np.stack([p01, p10, p11], -1)], axis=2)
+        fans = np.stack([head, jj, (jj + 1) % m], axis=1), np.stack([tail, last1, last], axis=1)
+    else:
+        quads = np.stack([np.stack([p00, p01, p10], -1), np.stack([p01, p11, p10], -1)], axis=2)
+        fans = np.stack([head, (jj + 1) % m, jj], axis=1), np.stack([tail, last, last1], axis=1)
+    return np.vstack([fans[0], quads.reshape(-1, 3), fans[1]]).astype(np.int64)
+
+
 def _tube(xy: np.ndarray, radii: np.ndarray, eccentricity: float, m: int, min_radius: float, cap: float):
     """Vertices (pixels, z toward the viewer) and faces of one closed part."""
     k = len(xy)
@@ -254,20 +279,8 @@ def _tube(xy: np.ndarray, radii: np.ndarray, eccentricity: float, m: int, min_ra
     tail = np.r_[xy[-1] + cap * b[-1] * t[-1], 0.0]
     verts = np.vstack([side, head, tail])
     # Picture y points down, so (u, z, t) is left-handed there and right-handed once y is
-    # flipped to Y up: in the model frame theta turns clockwise seen from ahead (+t). The
-    # quads i_j, i_j+1, i+1_j+1, i+1_j then face outward with this winding:
-    i = np.arange(k - 1)[:, None]
-    j = np.arange(m)[None, :]
-    j1 = (j + 1) % m
-    p00, p01 = i * m + j, i * m + j1
-    p10, p11 = (i + 1) * m + j, (i + 1) * m + j1
-    quads = np.stack([np.stack([p00, p10, p01], -1), np.stack([p01, p10, p11], -1)], axis=2).reshape(-1, 3)
-    h, tl = k * m, k * m + 1
-    jj = np.arange(m)
-    head_fan = np.stack([np.full(m, h), jj, (jj + 1) % m], axis=1)
-    tail_fan = np.stack([np.full(m, tl), (k - 1) * m + (jj + 1) % m, (k - 1) * m + jj], axis=1)
-    faces = np.vstack([head_fan, quads, tail_fan]).astype(np.int64)
-    return verts, faces
+    # flipped to Y up: in the model frame theta turns clockwise seen from ahead (+t)
+    return verts, tube_faces(k, m, clockwise=True)
 
 
 def _vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:

@@ -159,7 +159,14 @@ def _check_colour(value: Any, path: Path) -> tuple[int, int, int]:
     return rgb  # type: ignore[return-value]
 
 
-def _resolve_format(path: Path, format: str | None) -> str:
+def animation_format(path: Path, format: str | None = None) -> str:
+    """The format an animation written to ``path`` takes: ``format`` checked, or the one its
+    suffix names (a folder or no suffix: a PNG sequence).
+
+    Raises :class:`ConfigError` for an unknown suffix or format, a PNG sequence aimed at a
+    file, or a folder holding files that are not frames, so that a command can refuse the
+    output before any work.
+    """
     if format is None:
         if path.is_dir() or not path.suffix:
             fmt = "png"
@@ -545,7 +552,7 @@ def write_animation(
     docstring of :mod:`zoopraxis.io._animation`. MP4 pads odd sizes to even.
     """
     path = Path(path)
-    fmt = _resolve_format(path, format)
+    fmt = animation_format(path, format)
     fps = _check_fps(fps, path, fmt)
     background = _check_colour(background, path)
     if quality is not None and (isinstance(quality, bool) or not isinstance(quality, Real) or not 0 <= quality <= 100):

@@ -24,7 +24,7 @@ from functools import cached_property
 
 import numpy as np
 
-from zoopraxis.body._mesh import DEFAULT_ECCENTRICITY, DEFAULT_RING_POINTS, Mesh, _vertex_normals
+from zoopraxis.body._mesh import DEFAULT_ECCENTRICITY, DEFAULT_RING_POINTS, Mesh, _vertex_normals, tube_faces
 from zoopraxis.errors import ConfigError
 from zoopraxis.motion._body import BodyMotion
 
@@ -247,18 +247,10 @@ def _ring_mesh(points: np.ndarray, frames: np.ndarray, radii: np.ndarray, eccent
     head = points[0] - cap * b[0] * t[0]
     tail = points[-1] + cap * b[-1] * t[-1]
     verts = np.vstack([ring.reshape(k * m, 3), head, tail])
-    i = np.arange(k - 1)[:, None]
-    j = np.arange(m)[None, :]
-    j1 = (j + 1) % m
-    p00, p01, p10, p11 = i * m + j, i * m + j1, (i + 1) * m + j, (i + 1) * m + j1
-    # (t, u, n) right-handed: theta turns counter-clockwise seen from ahead (+t), so these
-    # quads face outward
-    quads = np.stack([np.stack([p00, p01, p10], -1), np.stack([p01, p11, p10], -1)], axis=2).reshape(-1, 3)
-    jj = np.arange(m)
-    head_fan = np.stack([np.full(m, k * m), (jj + 1) % m, jj], axis=1)
-    tail_fan = np.stack([np.full(m, k * m + 1), (k - 1) * m + jj, (k - 1) * m + (jj + 1) % m], axis=1)
+    # (t, u, n) right-handed: theta turns counter-clockwise seen from ahead (+t)
+    faces = tube_faces(k, m, clockwise=False)
     owner = np.r_[np.repeat(np.arange(k), m), 0, k - 1]
-    return verts, np.vstack([head_fan, quads, tail_fan]).astype(np.int64), owner
+    return verts, faces, owner
 
 
 def rig(motion: BodyMotion, *, eccentricity: float = DEFAULT_ECCENTRICITY, n_ring_points: int = DEFAULT_RING_POINTS,

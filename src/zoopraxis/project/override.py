@@ -29,8 +29,7 @@ import numpy as np
 
 from zoopraxis.cycle import Energy, motion_sequence, spanning_tree
 from zoopraxis.errors import ConfigError
-from zoopraxis.io import MotionFile, SnapshotSequence
-from zoopraxis.io._motion import MOTION_CYCLES
+from zoopraxis.io import MOTION_CYCLES, MotionFile, SnapshotSequence
 from zoopraxis.project.fingerprints import order_inputs
 from zoopraxis.project.folder import ProjectFolder
 from zoopraxis.project.graph import ProjectGraph, project_graph

@@ -189,9 +189,9 @@ def synthesise(kind: str, source: str | os.PathLike, out, *, seconds: float, jso
         raise ConfigError("--out: give at least one animated model (.glb or .wrl)")
     suffixes = [_suffix(p) for p in outs]
     if preview is not None:
-        from zoopraxis.io._animation import _resolve_format
+        from zoopraxis.io import animation_format
 
-        _resolve_format(Path(preview), None)  # refused before any work
+        animation_format(Path(preview))  # refused before any work
     motion = learn_motion(kind, source, seconds=seconds, fps=fps, seed=seed, length_m=length_m, n_points=n_points,
                           head=head, source_fps=source_fps, limit=limit, n_states=n_states, gait_from=gait_from)
     rig = make_rig(motion)
