@@ -183,12 +183,18 @@ def test_malformed_bodies_are_refused_422_with_one_line_and_nothing_written(one)
         (f"/api/snapshots/{sid}/motion", json.dumps({"end": "fly"}).encode(), ".end"),
         ("/api/settings", json.dumps({"cycle": "triple"}).encode(), "cycle"),
         ("/api/settings", json.dumps({"animation": {"fps": -1}}).encode(), "animation.fps"),
-        ("/api/snapshots/nobody", json.dumps({"excluded": True}).encode(), "no snapshot 'nobody'"),
     ]
     for path, body, words in cases:
         r = c.put(path, content=body, headers={"content-type": "application/json"})
         assert r.status_code == 422, (path, body, r.status_code, r.text)
         assert words in one_line(r), (words, r.json())
+    # no such snapshot: 404, as the uploads answer, whatever the body
+    for path in ("/api/snapshots/nobody", "/api/snapshots/nobody/motion"):
+        for body in (json.dumps({"excluded": True}).encode(), b"{bad json"):
+            r = c.put(path, content=body, headers={"content-type": "application/json"})
+            assert r.status_code == 404 and "no snapshot 'nobody'" in one_line(r), (path, r.status_code, r.text)
+    r = c.delete("/api/snapshots/nobody")
+    assert r.status_code == 404 and "no snapshot 'nobody'" in one_line(r)
     r = c.post("/api/snapshots", json={"image": "../00000.png", "box": [1, 1, 20, 20]})
     assert r.status_code == 422 and "not one of the project's images" in one_line(r)
     r = c.put("/api/settings", content=b"seed=3", headers={"content-type": "application/x-www-form-urlencoded"})

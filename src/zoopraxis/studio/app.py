@@ -42,7 +42,7 @@ Routes (JSON unless said):
 - ``POST /api/undo``, ``POST /api/redo``.
 
 Status codes: 400 a bad path or request, 403 a foreign Host or Origin or a path leaving the
-project, 404 nothing there, 409 busy (a render is running), 413 a body over its limit, 415
+project, 404 nothing there (a snapshot id not in the project, for every route that names one), 409 busy (a render is running), 413 a body over its limit, 415
 not JSON, 422 a body the schema or the project layer refuses (``{"detail": "<one line>"}``
 naming the key and the reason).
 
@@ -440,14 +440,20 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
             raise Refused(400, f"{sid!r} is not a snapshot id")
         return sid
 
+    def known_sid(sid: str) -> str:
+        """``sid`` checked as an id and as one of the project's snapshots (404 otherwise)."""
+        if check_sid(sid) not in {s.id for s in studio.folder().project.snapshots}:
+            raise Refused(404, f"no snapshot {sid!r} in the project")
+        return sid
+
     async def with_body(request: Request, fn, *, sid: str | None = None, lock: bool = True):
         """``fn(body)`` on the request's JSON body in a worker thread (:func:`run`), the
         snapshot id ``sid`` checked first; a refusal of either as its one-line answer."""
         try:
             if sid is not None:
-                check_sid(sid)
+                known_sid(sid)
             body = await body_of(request)
-        except Refused as exc:
+        except (Refused, ZoopraxisError) as exc:
             return refusal(exc)
         return await run(lambda: fn(body), lock=lock)
 
@@ -547,7 +553,7 @@ def create_app(root, *, host: str = "127.0.0.1", port: int = 8765):
 
     @api.delete("/api/snapshots/{sid}")
     async def snapshot_remove(sid: str):
-        return await run(lambda: studio.apply(remove_snapshot(studio.folder().project, check_sid(sid)), None, ()))
+        return await run(lambda: studio.apply(remove_snapshot(studio.folder().project, known_sid(sid)), None, ()))
 
     @api.put("/api/snapshots/{sid}/motion")
     async def motion_edit(sid: str, request: Request):
