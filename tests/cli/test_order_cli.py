@@ -126,6 +126,9 @@ def test_usage_errors_exit_2(deep, capsys):
     one_line_error(capsys, "--cycle", "sideways")
     assert main(["order", str(deep / "m"), "--points", "many"]) == 2
     one_line_error(capsys, "--points", "many")
+    for bad in ("5", "-0.1", "1", "nan"):  # the option's own name, not the Python keyword's
+        assert main(["order", str(deep / "m"), "--trim", bad]) == 2
+        one_line_error(capsys, "--trim", bad)
 
 
 def test_aux_file(tmp_path, capsys):

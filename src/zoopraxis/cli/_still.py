@@ -37,6 +37,7 @@ def order(
     """
     _about(source)
     _check(points >= 3, "--points", "at least 3 contour points", points)
+    _check(_finite(trim) and 0 <= trim < 1, "--trim", "a fraction in [0, 1)", trim)
     _writable(json_out, "--json")
     _writable(plot, "--plot")
     _check(max_border is None or (_finite(max_border) and 0 <= max_border <= 1), "--max-border", "a share in [0, 1]",
