@@ -78,6 +78,13 @@ def test_the_skimage_horse_walks(data_dir):
     m = quadruped_from_folder(p, seconds=1.0, head="right")
     assert m.info["n_legs_in_model"] == 4 and m.info["copied_legs"] == []
     assert "default_gait" in m.info["learned_from"]
+    # --length is measured along the body axis; the model's nose-to-tail span is said beside it
+    from zoopraxis.motion import rig
+
+    x = np.ptp(rig(m).mesh.vertices[:, 0])
+    assert m.info["body_length_m"] == 1.4
+    assert 0.5 * 1.4 < m.info["body_span_m"] < 1.4
+    assert m.info["body_span_m"] <= x <= m.info["body_span_m"] + 0.2, (m.info["body_span_m"], x)
 
 
 def test_the_preview_camera_follows_the_view():

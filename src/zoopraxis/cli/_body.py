@@ -96,7 +96,7 @@ def synth(
     preview: Optional[Path] = typer.Option(None, "--preview", help="Also write a clip of the motion (.gif, .mp4, .webp, .png)."),
     fps: float = typer.Option(30.0, "--fps", help="Frames per second of the synthesised motion."),
     seed: int = typer.Option(0, "--seed", help="Seed of every random choice (the same seed, the same motion)."),
-    length: Optional[float] = typer.Option(None, "--length", help="Body length in metres (default: snake 1.2, water-snake 0.8, lizard 0.3, quadruped 1.4)."),
+    length: Optional[float] = typer.Option(None, "--length", help="Length of the body axis in metres, measured along it (head, neck and back of a quadruped: longer than its nose-to-tail span when the neck rises); default: snake 1.2, water-snake 0.8, lizard 0.3, quadruped 1.4."),
     points: int = typer.Option(30, "--points", help="K, skeleton points per frame of the sequence."),
     head: str = typer.Option("left", help="The first frame's head end: left, right, top, bottom, or X,Y."),
     source_fps: Optional[float] = typer.Option(None, "--source-fps", help="The sequence's frame rate, where its folder's cycle.json does not give it."),

@@ -140,5 +140,6 @@ def quadruped_from_folder(source: str | os.PathLike, *, seconds: float, fps: flo
     scale = float(length_m) / art.axis.length
     motion = quadruped_motion(art, gait, seconds=seconds, fps=fps, seed=seed, scale=scale, name="quadruped")
     motion.info.update(kind="quadruped", learned_from=f"{src} (body: {path.name}; gait: {measured})",
-                       body_length_m=float(length_m), articulation_tidied=tidy)
+                       body_length_m=float(length_m), body_span_m=round(float(np.ptp(art.axis.points[:, 0]) * scale), 4),
+                       articulation_tidied=tidy)
     return motion
