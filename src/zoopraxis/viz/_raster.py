@@ -13,15 +13,16 @@ import numpy as np
 
 @numba.njit(cache=True)
 def rasterise(px, py, z, colour, faces, width, height):  # pragma: no cover - compiled
-    """``(height, width, 4)`` float64 RGBA: each triangle's colour interpolated from its
-    vertices' (Gouraud), the nearest triangle kept per pixel; alpha 0 where none lies.
+    """``(height, width, C + 1)`` float64: each triangle's ``C`` channels (RGB, or RGB and
+    more, such as world coordinates) interpolated from its vertices' (Gouraud), the nearest
+    triangle kept per pixel, then coverage (1 where a triangle lies, 0 where none does).
 
     Parameters
     ----------
     px, py, z : (V,) float64
         Screen position and depth of each vertex.
-    colour : (V, 3) float64
-        RGB per vertex.
+    colour : (V, C) float64
+        The channels per vertex (RGB first, for a picture).
     faces : (F, 3) int64
         Vertex indices.
     width, height : int
@@ -29,9 +30,10 @@ def rasterise(px, py, z, colour, faces, width, height):  # pragma: no cover - co
 
     Returns
     -------
-    (height, width, 4) float64
+    (height, width, C + 1) float64
     """
-    out = np.zeros((height, width, 4))
+    nc = colour.shape[1]
+    out = np.zeros((height, width, nc + 1))
     depth = np.full((height, width), -np.inf)
     for f in range(faces.shape[0]):
         a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
@@ -57,7 +59,7 @@ def rasterise(px, py, z, colour, faces, width, height):  # pragma: no cover - co
                 if zz <= depth[r, col]:
                     continue
                 depth[r, col] = zz
-                for k in range(3):
+                for k in range(nc):
                     out[r, col, k] = w0 * colour[a, k] + w1 * colour[b, k] + w2 * colour[c, k]
-                out[r, col, 3] = 1.0
+                out[r, col, nc] = 1.0
     return out
