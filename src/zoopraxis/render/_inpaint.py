@@ -34,13 +34,13 @@ Offsets are ``(d_row, d_col)`` from a filled pixel to the input pixel it copies.
 
 from __future__ import annotations
 
-import heapq
 import logging
 
 import cv2
 import numpy as np
 
 from zoopraxis.errors import ConfigError, MaskError
+from zoopraxis.render import _inpaint_kernels as _k
 
 log = logging.getLogger(__name__)
 
@@ -48,10 +48,6 @@ log = logging.getLogger(__name__)
 METHODS = ("exemplar", "telea", "fsr", "fsr_best")
 
 _LUMA = np.array([0.299, 0.587, 0.114], np.float32)
-#: Added to the data term so that flat regions are still ordered by confidence (onion peel).
-_DATA_FLOOR = 1e-3
-#: Most distinct source offsets a guided search looks around.
-_MAX_OFFSETS = 12
 #: Squared difference per known value within which a coherent source ties with the best one.
 _TIE = 1e-4
 
@@ -289,75 +285,23 @@ class _Level:
         self.conf = self.known.astype(np.float32)
         self.gx = np.zeros_like(self.grey)
         self.gy = np.zeros_like(self.grey)
-        self._gradients(pad, pad + H, pad, pad + W)
         dr, dc = np.mgrid[-h: h + 1, -h: h + 1]
-        self.off = (dr * Wp + dc).ravel()
+        self.off = (dr * Wp + dc).ravel().astype(np.int64)
         self.patch = patch
         self.d_row = np.zeros(self.inside.shape, np.int32)
         self.d_col = np.zeros(self.inside.shape, np.int32)
         self.flat_off = np.zeros(self.inside.size, np.int64)
         self.here = np.zeros_like(self.inside)  # filled at this level (its offsets are coherent guesses)
-        self.stamp = np.zeros(self.inside.size, np.int64)
         self.cur_conf = np.zeros(self.inside.size, np.float32)
-        self.tick = 0
-        self.heap: list = []
-
-    # --- priorities -------------------------------------------------------------------------
-    def _gradients(self, r0, r1, c0, c1):
-        g, k = self.grey, self.known
-        self.gx[r0:r1, c0:c1] = 0.5 * (g[r0:r1, c0 + 1: c1 + 1] - g[r0:r1, c0 - 1: c1 - 1])
-        self.gy[r0:r1, c0:c1] = 0.5 * (g[r0 + 1: r1 + 1, c0:c1] - g[r0 - 1: r1 - 1, c0:c1])
-        valid = (k[r0:r1, c0:c1] & k[r0:r1, c0 + 1: c1 + 1] & k[r0:r1, c0 - 1: c1 - 1]
-                 & k[r0 + 1: r1 + 1, c0:c1] & k[r0 - 1: r1 - 1, c0:c1])
-        self.gx[r0:r1, c0:c1][~valid] = 0.0
-        self.gy[r0:r1, c0:c1][~valid] = 0.0
-
-    def _front(self, r0, r1, c0, c1) -> np.ndarray:
-        """Flat indices of the unknown pixels with a known 4-neighbour in rows r0:r1, cols c0:c1."""
-        k = self.known
-        front = self.unknown[r0:r1, c0:c1] & (k[r0 - 1: r1 - 1, c0:c1] | k[r0 + 1: r1 + 1, c0:c1]
-                                               | k[r0:r1, c0 - 1: c1 - 1] | k[r0:r1, c0 + 1: c1 + 1])
-        rr, cc = np.nonzero(front)
-        return (rr + r0) * self.Wp + (cc + c0)
-
-    def _push(self, front: np.ndarray) -> None:
-        if front.size == 0:
-            return
-        Wp = self.Wp
-        idx = front[:, None] + self.off
-        conf = self.conf.ravel()[idx].sum(1) / self.inside.ravel()[idx].sum(1)
-        kn = self.known.ravel()
-        f = front
-
-        def nkv(o):
-            return (~kn[f + o]).astype(np.float32)
-
-        nx = (nkv(-Wp + 1) + 2 * nkv(1) + nkv(Wp + 1)) - (nkv(-Wp - 1) + 2 * nkv(-1) + nkv(Wp - 1))
-        ny = (nkv(Wp - 1) + 2 * nkv(Wp) + nkv(Wp + 1)) - (nkv(-Wp - 1) + 2 * nkv(-Wp) + nkv(-Wp + 1))
-        norm = np.hypot(nx, ny)
-        norm[norm == 0] = 1.0
-        nx, ny = nx / norm, ny / norm
-        # isophote (-gy, gx) . normal (nx, ny)
-        data = np.abs(self.gx.ravel()[idx] * ny[:, None] - self.gy.ravel()[idx] * nx[:, None]).max(1)
-        prio = conf * (data + _DATA_FLOOR)
-        ticks = np.arange(self.tick + 1, self.tick + 1 + f.size)
-        self.tick += f.size
-        self.stamp[f] = ticks
-        self.cur_conf[f] = conf
-        heap = self.heap
-        for p, t, i in zip((-prio).tolist(), ticks.tolist(), f.tolist()):
-            heapq.heappush(heap, (p, t, i))
+        n = int(hole.sum())  # each unknown pixel is queued at most once (its entry updated in place)
+        self.heap = (np.zeros(n, np.float64), np.zeros(n, np.int64), np.zeros(n, np.int64),
+                     np.full(self.inside.size, -1, np.int64))
+        self.state = np.zeros(4, np.int64)
+        _k.gradients(self.grey.ravel(), self.known.ravel(), self.gx.ravel(), self.gy.ravel(), Wp, pad, pad + H, pad,
+                     pad + W)
 
     # --- search -----------------------------------------------------------------------------
-    def _coherent(self, idx: np.ndarray, known_in_patch: np.ndarray) -> np.ndarray:
-        """Flat source offsets of the patch's pixels filled at this level, commonest first."""
-        offs = self.flat_off[idx[known_in_patch & self.here.ravel()[idx]]]
-        if offs.size == 0:
-            return offs
-        offs, counts = np.unique(offs, return_counts=True)
-        return offs[np.argsort(-counts, kind="stable")]
-
-    def _global(self, f: int, known_in_patch: np.ndarray, coherent: np.ndarray) -> int:
+    def _global(self, f: int) -> int:
         """Best source centre over every source patch of the level (masked SSD, correlation
         form). A coherent source (one a filled neighbour used) within ``_TIE`` per known
         value of the best is preferred: with flat known pixels many patches tie."""
@@ -366,6 +310,8 @@ class _Level:
             h = self.h
             self._valid = self.src_ok[h: self.src_ok.shape[0] - h, h: self.Wp - h]
         p, h, Wp = self.patch, self.h, self.Wp
+        known_in_patch = self.known.ravel()[f + self.off]
+        coherent = _k.coherent(f, self.off, self.known.ravel(), self.here.ravel(), self.flat_off)
         mask = known_in_patch.reshape(p, p).astype(np.float32)
         tmpl = self.img.reshape(-1, 3)[f + self.off].reshape(p, p, 3) * mask[..., None]
         ssd = (cv2.matchTemplate(self._i2, mask, cv2.TM_CCORR)
@@ -384,76 +330,47 @@ class _Level:
         r, c = divmod(best, ssd.shape[1])
         return (r + h) * Wp + (c + h)
 
-    def _guided(self, f: int, idx: np.ndarray, known_in_patch: np.ndarray, fill: np.ndarray,
-                coherent: np.ndarray, goff: np.ndarray, window: np.ndarray) -> int | None:
-        guided = goff[idx[fill]]
-        guided, counts = np.unique(guided, return_counts=True)
-        offs = np.concatenate([coherent, guided[np.argsort(-counts, kind="stable")]])[:_MAX_OFFSETS]
-        # window-major, nearest window positions first and the commonest offsets first: on a
-        # tie (flat known pixels) argmin keeps the coherent or guided source itself
-        cand = ((f + offs)[None, :] + window[:, None]).ravel()
-        cand = cand[(cand >= 0) & (cand < self.src_ok.size)]
-        cand = cand[self.src_ok.ravel()[cand]]
-        if cand.size == 0:
-            return None
-        known_off = self.off[known_in_patch]
-        flat = self.img.reshape(-1, 3)
-        target = flat[f + known_off]
-        diff = flat[cand[:, None] + known_off] - target
-        ssd = np.einsum("nkc,nkc->n", diff, diff)
-        return int(cand[int(np.argmin(ssd))])
-
     # --- the fill ---------------------------------------------------------------------------
-    def fill(self, guide: tuple[np.ndarray, np.ndarray] | None, search: int) -> tuple[np.ndarray, np.ndarray]:
+    def fill(self, guide: tuple[np.ndarray, np.ndarray] | None, search: int,
+             prior: np.ndarray | None = None, weight: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Fill the level's hole; ``guide`` holds (d_row, d_col) at this level's size or None
-        (then every source patch is searched). Returns (d_row, d_col) at this level's size."""
+        (then every source patch is searched), ``prior`` an (H, W, 3) picture the unknown
+        pixels of a candidate are compared with (times ``weight``), or None. Returns
+        (d_row, d_col) at this level's size."""
         pad, H, W, Wp = self.pad, *self.shape, self.Wp
-        goff = None
+        goff = np.zeros(0, np.int64)
         if guide is not None:
             goff = np.zeros(self.inside.shape, np.int64)
             goff[self.inner] = guide[0].astype(np.int64) * Wp + guide[1]
             goff = goff.ravel()
+        pri = np.zeros((0, 3), np.float32)
+        if prior is not None and guide is not None:
+            pri = np.zeros(self.img.shape, np.float32)
+            pri[self.inner] = prior
+            pri = pri.reshape(-1, 3)
         wr, wc = np.mgrid[-search: search + 1, -search: search + 1]
         near = np.argsort((wr ** 2 + wc ** 2).ravel(), kind="stable")
-        window = (wr * Wp + wc).ravel()[near]
-        self._push(self._front(pad, pad + H, pad, pad + W))
-        flat_img, flat_grey = self.img.reshape(-1, 3), self.grey.ravel()
-        unknown, known, conf = self.unknown.ravel(), self.known.ravel(), self.conf.ravel()
-        here, d_row, d_col = self.here.ravel(), self.d_row.ravel(), self.d_col.ravel()
-        h, reach, fallbacks, steps = self.h, 2 * self.h + 1, 0, 0
-        while self.heap:
-            _, t, f = heapq.heappop(self.heap)
-            if self.stamp[f] != t or not unknown[f]:
-                continue
-            steps += 1
-            idx = f + self.off
-            known_in = known[idx]
-            fill = unknown[idx]
-            coherent = self._coherent(idx, known_in)
-            q = None if goff is None else self._guided(f, idx, known_in, fill, coherent, goff, window)
-            if q is None:
-                fallbacks += goff is not None
-                q = self._global(f, known_in, coherent)
-            tgt = idx[fill]
-            src = q + self.off[fill]
-            flat_img[tgt] = flat_img[src]
-            flat_grey[tgt] = flat_grey[src]
-            conf[tgt] = self.cur_conf[f]
-            unknown[tgt] = False
-            known[tgt] = True
-            here[tgt] = True
-            fr, fc = divmod(f, Wp)
-            qr, qc = divmod(q, Wp)
-            d_row[tgt] = qr - fr
-            d_col[tgt] = qc - fc
-            self.flat_off[tgt] = q - f
-            r0, r1 = max(fr - h - 1, pad), min(fr + h + 2, pad + H)
-            c0, c1 = max(fc - h - 1, pad), min(fc + h + 2, pad + W)
-            self._gradients(r0, r1, c0, c1)
-            r0, r1 = max(fr - reach, pad), min(fr + reach + 1, pad + H)
-            c0, c1 = max(fc - reach, pad), min(fc + reach + 1, pad + W)
-            self._push(self._front(r0, r1, c0, c1))
+        window = (wr * Wp + wc).ravel()[near].astype(np.int64)
+        img, grey, conf = self.img.reshape(-1, 3), self.grey.ravel(), self.conf.ravel()
+        inside, unknown, known, here = (a.ravel() for a in (self.inside, self.unknown, self.known, self.here))
+        d_row, d_col = self.d_row.ravel(), self.d_col.ravel()
+        gx, gy = self.gx.ravel(), self.gy.ravel()
+        key, tick, item, pos = self.heap
+        st = self.state
+        geometry = (Wp, pad, H, W, self.h)
+        _k.push_front(conf, inside, unknown, known, gx, gy, self.cur_conf, self.off, key, tick, item, pos, st, Wp,
+                      pad, pad + H, pad, pad + W)
+        while True:
+            f = _k.run(img, grey, conf, inside, unknown, known, here, self.src_ok.ravel(), gx, gy, self.cur_conf,
+                       self.flat_off, d_row, d_col, goff, pri, float(weight), self.off, window, key, tick, item, pos,
+                       st, *geometry)
+            if f < 0:
+                break
+            q = self._global(int(f))
+            _k.apply_fill(f, q, img, grey, conf, inside, unknown, known, here, gx, gy, self.cur_conf, self.flat_off,
+                          d_row, d_col, self.off, key, tick, item, pos, st, *geometry)
         if self.unknown.any():  # cannot happen: every hole component touches a known pixel
             raise MaskError("hole: some pixels could not be reached from the known region")
-        log.debug("exemplar level %dx%d: %d patches, %d global fallbacks", W, H, steps, fallbacks)
+        log.debug("exemplar level %dx%d: %d patches, %d global fallbacks", W, H, st[_k.STEPS],
+                  st[_k.FALLBACKS] if guide is not None else 0)
         return self.d_row[self.inner].copy(), self.d_col[self.inner].copy()
