@@ -21,7 +21,8 @@ import time
 
 #: The modules of ``zoopraxis`` that hold numba kernels (``tests/test_warm.py`` checks that
 #: every module importing numba is listed here).
-KERNEL_MODULES = ("zoopraxis.cycle._kernels", "zoopraxis.viz._raster", "zoopraxis.render._composite")
+KERNEL_MODULES = ("zoopraxis.cycle._kernels", "zoopraxis.viz._raster", "zoopraxis.render._composite",
+                  "zoopraxis.render._inpaint_kernels")
 
 
 def kernels() -> dict[str, object]:
@@ -96,12 +97,27 @@ def _composite() -> None:
     over(np.zeros((2, 2, 3), np.float32), np.zeros((1, 1, 4), np.float32), (0, 0), 1.0)
 
 
+def _inpaint() -> None:
+    """The exemplar inpainting's fill loop, through :func:`zoopraxis.render.inpaint` on a
+    picture of two pyramid levels (the coarse one's global search, the fine one's guided
+    search against the coarse fill)."""
+    import numpy as np
+
+    from zoopraxis.render import inpaint
+
+    rgb = np.random.default_rng(0).random((64, 64, 3)).astype(np.float32)
+    hole = np.zeros((64, 64), bool)
+    hole[24:36, 20:40] = True
+    inpaint(rgb, hole, patch=3, coarse_pixels=1000)
+
+
 def _pymatting() -> None:
     """pymatting's kernels (the edge matte's): explicit signatures, compiled (or loaded) at import."""
     import pymatting  # noqa: F401
 
 
-WARMERS = {"zoopraxis.cycle._kernels": _cycle, "zoopraxis.viz._raster": _raster, "zoopraxis.render._composite": _composite}
+WARMERS = {"zoopraxis.cycle._kernels": _cycle, "zoopraxis.viz._raster": _raster, "zoopraxis.render._composite": _composite,
+           "zoopraxis.render._inpaint_kernels": _inpaint}
 
 
 def warm(out=None) -> dict[str, list[str]]:

@@ -10,18 +10,20 @@ runs into, so straight edges are continued through the hole before flat regions 
 What makes it fast here:
 
 - a pyramid, coarse to fine: the search over every patch of the picture (the paper's global
-  search, as a masked SSD in correlation form with :func:`cv2.matchTemplate`) runs only on a
-  small copy of the picture (``coarse_pixels``); each finer level runs the same
+  search, an exact masked SSD that stops a candidate once it exceeds the best so far) runs
+  only on a small copy of the picture (``coarse_pixels``); each finer level runs the same
   fill-front algorithm with its own priorities but searches only small windows (``search``
   pixels) around the sources the coarser level chose, scaled up, and around the sources of
   the neighbours already filled at this level (coherence);
-- the candidate patches of a window are compared at once, gathered as one array;
+- the whole fill-front loop of a level (priorities, heap, searches, copies) is one numba
+  kernel (:mod:`zoopraxis.render._inpaint_kernels`): 0.6 s instead of 4.3 s on this machine
+  under load for the bench's 1000x700 picture with a 13% hole, and the same offsets;
 - source patches come only from pixels known in the input (never from pixels filled
   before; optionally only from a ``source`` region), so every filled pixel is a copy of one
   input pixel: the result is exact in the input's dtype and the pixels outside the hole
   are never touched;
-- after a fill only the priorities of the boundary pixels near it are recomputed; a heap
-  with stale-entry stamps gives the next pixel.
+- after a fill only the priorities of the boundary pixels near it are recomputed, in an
+  indexed heap (each pixel queued once, its entry updated in place).
 
 OpenCV's Telea (fast marching, :func:`cv2.inpaint`) and the frequency-selective
 reconstruction of ``cv2.xphoto.inpaint`` (FSR) are offered as quick fallbacks: they smear
@@ -280,7 +282,6 @@ class _Level:
         if not self.src_ok.any():
             raise MaskError(f"hole: leaves no {patch}x{patch} square of known source pixels to copy from; "
                             "use a smaller patch, a smaller hole, a larger source or method='telea'")
-        self.src_img = self.img.copy()  # known input pixels, zero elsewhere: what matching reads
         self.grey = self.img @ _LUMA
         self.conf = self.known.astype(np.float32)
         self.gx = np.zeros_like(self.grey)
@@ -299,36 +300,6 @@ class _Level:
         self.state = np.zeros(4, np.int64)
         _k.gradients(self.grey.ravel(), self.known.ravel(), self.gx.ravel(), self.gy.ravel(), Wp, pad, pad + H, pad,
                      pad + W)
-
-    # --- search -----------------------------------------------------------------------------
-    def _global(self, f: int) -> int:
-        """Best source centre over every source patch of the level (masked SSD, correlation
-        form). A coherent source (one a filled neighbour used) within ``_TIE`` per known
-        value of the best is preferred: with flat known pixels many patches tie."""
-        if not hasattr(self, "_i2"):
-            self._i2 = (self.src_img ** 2).sum(2)
-            h = self.h
-            self._valid = self.src_ok[h: self.src_ok.shape[0] - h, h: self.Wp - h]
-        p, h, Wp = self.patch, self.h, self.Wp
-        known_in_patch = self.known.ravel()[f + self.off]
-        coherent = _k.coherent(f, self.off, self.known.ravel(), self.here.ravel(), self.flat_off)
-        mask = known_in_patch.reshape(p, p).astype(np.float32)
-        tmpl = self.img.reshape(-1, 3)[f + self.off].reshape(p, p, 3) * mask[..., None]
-        ssd = (cv2.matchTemplate(self._i2, mask, cv2.TM_CCORR)
-               - 2 * cv2.matchTemplate(self.src_img, tmpl, cv2.TM_CCORR))
-        ssd[~self._valid] = np.inf
-        best = int(np.argmin(ssd))
-        if coherent.size:
-            q = f + coherent
-            q = q[(q >= 0) & (q < self.src_ok.size)]
-            q = q[self.src_ok.ravel()[q]]
-            if q.size:
-                r, c = np.divmod(q, Wp)
-                near = ssd[r - h, c - h] <= ssd.ravel()[best] + _TIE * 3 * known_in_patch.sum()
-                if near.any():
-                    return int(q[np.argmax(near)])
-        r, c = divmod(best, ssd.shape[1])
-        return (r + h) * Wp + (c + h)
 
     # --- the fill ---------------------------------------------------------------------------
     def fill(self, guide: tuple[np.ndarray, np.ndarray] | None, search: int,
@@ -357,18 +328,13 @@ class _Level:
         gx, gy = self.gx.ravel(), self.gy.ravel()
         key, tick, item, pos = self.heap
         st = self.state
+        src_ok = self.src_ok.ravel()
         geometry = (Wp, pad, H, W, self.h)
         _k.push_front(conf, inside, unknown, known, gx, gy, self.cur_conf, self.off, key, tick, item, pos, st, Wp,
                       pad, pad + H, pad, pad + W)
-        while True:
-            f = _k.run(img, grey, conf, inside, unknown, known, here, self.src_ok.ravel(), gx, gy, self.cur_conf,
-                       self.flat_off, d_row, d_col, goff, pri, float(weight), self.off, window, key, tick, item, pos,
-                       st, *geometry)
-            if f < 0:
-                break
-            q = self._global(int(f))
-            _k.apply_fill(f, q, img, grey, conf, inside, unknown, known, here, gx, gy, self.cur_conf, self.flat_off,
-                          d_row, d_col, self.off, key, tick, item, pos, st, *geometry)
+        _k.run(img, grey, conf, inside, unknown, known, here, src_ok, np.flatnonzero(src_ok), gx, gy, self.cur_conf,
+               self.flat_off, d_row, d_col, goff, pri, float(weight), _TIE, self.off, window, key, tick, item, pos, st,
+               *geometry)
         if self.unknown.any():  # cannot happen: every hole component touches a known pixel
             raise MaskError("hole: some pixels could not be reached from the known region")
         log.debug("exemplar level %dx%d: %d patches, %d global fallbacks", W, H, st[_k.STEPS],

@@ -274,11 +274,71 @@ def apply_fill(f, q, img, grey, conf, inside, unknown, known, here, gx, gy, cur_
 
 
 @numba.njit(cache=True, nogil=True)
-def run(img, grey, conf, inside, unknown, known, here, src_ok, gx, gy, cur_conf, flat_off, d_row, d_col, goff, prior,
-        weight, off, window, key, tick, item, pos, st, Wp, pad, H, W, h):
-    """Fill patches in priority order until the heap is empty (returns -1) or a patch needs
-    the global search (returns its centre, popped: the caller searches, calls
-    :func:`apply_fill` and runs again). ``goff`` empty: every patch needs the global search."""
+def _ssd(img, f, cand, kn, nk, bound):
+    """Squared difference of the patches at ``cand`` and ``f`` over the offsets ``kn[:nk]``;
+    stops once it exceeds ``bound`` (the value returned is then only known to exceed it)."""
+    ssd = 0.0
+    for k in range(nk):
+        a, b = cand + kn[k], f + kn[k]
+        for ch in range(3):
+            d = img[a, ch] - img[b, ch]
+            ssd += d * d
+        if ssd > bound:
+            break
+    return ssd
+
+
+@numba.njit(cache=True, nogil=True)
+def global_best(f, img, known, here, flat_off, sources, src_ok, off, tie):
+    """The best source centre over every source patch (``sources``, flat centres in row
+    order): least squared difference over the patch's known pixels, the first on a tie. A
+    coherent source (one a filled neighbour used, commonest first) within ``tie`` per known
+    value of the best is preferred: with flat known pixels many patches tie."""
+    P = off.size
+    kn = np.empty(P, np.int64)
+    nk = 0
+    for k in range(P):
+        if known[f + off[k]]:
+            kn[nk] = off[k]
+            nk += 1
+    # the values farthest from the patch's mean first: a poor candidate exceeds the bound sooner
+    mean = np.zeros(3)
+    for k in range(nk):
+        for ch in range(3):
+            mean[ch] += img[f + kn[k], ch] / nk
+    spread = np.empty(nk)
+    for k in range(nk):
+        spread[k] = 0.0
+        for ch in range(3):
+            spread[k] -= (img[f + kn[k], ch] - mean[ch]) ** 2
+    kn = kn[:nk][np.argsort(spread, kind="mergesort")]
+    coh = coherent(f, off, known, here, flat_off)
+    N = src_ok.size
+    bound = np.inf
+    for j in range(coh.size):  # a coherent source bounds the search from the start
+        q = f + coh[j]
+        if 0 <= q < N and src_ok[q]:
+            bound = min(bound, _ssd(img, f, q, kn, nk, np.inf))
+    best, best_ssd = -1, bound
+    for j in range(sources.size):
+        cand = sources[j]
+        ssd = _ssd(img, f, cand, kn, nk, best_ssd)
+        if ssd < best_ssd or (best < 0 and ssd <= best_ssd):
+            best, best_ssd = cand, ssd
+    limit = best_ssd + tie * 3 * nk
+    for j in range(coh.size):
+        q = f + coh[j]
+        if 0 <= q < N and src_ok[q] and _ssd(img, f, q, kn, nk, limit) <= limit:
+            return q
+    return best
+
+
+@numba.njit(cache=True, nogil=True)
+def run(img, grey, conf, inside, unknown, known, here, src_ok, sources, gx, gy, cur_conf, flat_off, d_row, d_col, goff,
+        prior, weight, tie, off, window, key, tick, item, pos, st, Wp, pad, H, W, h):
+    """Fill patches in priority order until the heap is empty: each from the guided search
+    when ``goff`` is given and it finds a source patch, else from the global search over
+    ``sources`` (:func:`global_best`)."""
     guided = goff.size > 0
     while st[HEAP_SIZE] > 0:
         f = heap_pop(key, tick, item, pos, st)
@@ -291,7 +351,6 @@ def run(img, grey, conf, inside, unknown, known, here, src_ok, gx, gy, cur_conf,
             if q < 0:
                 st[FALLBACKS] += 1
         if q < 0:
-            return f
+            q = global_best(f, img, known, here, flat_off, sources, src_ok, off, tie)
         apply_fill(f, q, img, grey, conf, inside, unknown, known, here, gx, gy, cur_conf, flat_off, d_row, d_col, off,
                    key, tick, item, pos, st, Wp, pad, H, W, h)
-    return -1
