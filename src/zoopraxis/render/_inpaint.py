@@ -14,7 +14,10 @@ What makes it fast here:
   only on a small copy of the picture (``coarse_pixels``); each finer level runs the same
   fill-front algorithm with its own priorities but searches only small windows (``search``
   pixels) around the sources the coarser level chose, scaled up, and around the sources of
-  the neighbours already filled at this level (coherence);
+  the neighbours already filled at this level (coherence), and judges a candidate over the
+  patch's known pixels and, at a quarter of the weight, over its unknown ones against the
+  coarser level's fill (so that a coherent source cannot carry an edge where the coarser
+  level put none);
 - the whole fill-front loop of a level (priorities, heap, searches, copies) is one numba
   kernel (:mod:`zoopraxis.render._inpaint_kernels`): 0.6 s instead of 4.3 s on this machine
   under load for the bench's 1000x700 picture with a 13% hole, and the same offsets;
@@ -52,6 +55,11 @@ METHODS = ("exemplar", "telea", "fsr", "fsr_best")
 _LUMA = np.array([0.299, 0.587, 0.114], np.float32)
 #: Squared difference per known value within which a coherent source ties with the best one.
 _TIE = 1e-4
+#: Weight of the guide's own fill in a guided search (per squared difference over a patch's
+#: unknown pixels, beside 1 over its known ones): without it a finer level can carry a
+#: coherent source (perfect on the pixels it already filled) into pixels where the coarser
+#: level put something else, e.g. the hills' edge 30 px down into the demo's meadow.
+_PRIOR_WEIGHT = 0.25
 
 
 def inpaint(rgb: np.ndarray, hole: np.ndarray, *, method: str = "exemplar", source: np.ndarray | None = None,
@@ -210,16 +218,37 @@ def exemplar_offsets(rgb: np.ndarray, hole: np.ndarray, *, source: np.ndarray | 
         if ho2.all() or not _sources(co2, patch).any():
             break
         levels.append((im2, ho2, co2))
-    guide = None
+    guide, filled = None, None
     for k, (im, ho, co) in enumerate(reversed(levels)):
+        prior = None
         if guide is not None:
             d_row, d_col = guide
             up = np.s_[: ho.shape[0], : ho.shape[1]]
             guide = (2 * np.repeat(np.repeat(d_row, 2, 0), 2, 1)[up], 2 * np.repeat(np.repeat(d_col, 2, 0), 2, 1)[up])
+            prior = _guide_fill(im, ho, guide, filled)
         log.debug("exemplar level %d of %d: %dx%d, %d hole pixels", k + 1, len(levels), ho.shape[1], ho.shape[0],
                   int(ho.sum()))
-        guide = _Level(im, ho, co, patch).fill(guide, search)
+        level = _Level(im, ho, co, patch)
+        guide = level.fill(guide, search, prior, _PRIOR_WEIGHT)
+        filled = level.img[level.inner]
     return guide
+
+
+def _guide_fill(img: np.ndarray, hole: np.ndarray, guide: tuple[np.ndarray, np.ndarray],
+                coarse: np.ndarray) -> np.ndarray:
+    """What the coarser level's fill looks like at this level: each hole pixel the pixel its
+    scaled-up offset points at, where that one is known here, else the coarse fill enlarged
+    (``cv2.pyrUp``); ``img`` outside the hole. ``[row, col]``, (H, W, 3) float32."""
+    H, W = hole.shape
+    out = cv2.pyrUp(coarse, dstsize=(2 * coarse.shape[1], 2 * coarse.shape[0]))[:H, :W]
+    out[~hole] = img[~hole]
+    rr, cc = np.nonzero(hole)
+    sr, sc = rr + guide[0][rr, cc], cc + guide[1][rr, cc]
+    ok = (sr >= 0) & (sr < H) & (sc >= 0) & (sc < W)
+    rr, cc, sr, sc = rr[ok], cc[ok], sr[ok], sc[ok]
+    ok = ~hole[sr, sc]
+    out[rr[ok], cc[ok]] = img[sr[ok], sc[ok]]
+    return out
 
 
 def _check_rgb(rgb) -> np.ndarray:
