@@ -31,7 +31,7 @@ import tempfile  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-import numpy as np  # noqa: E402
+from timing import fitted_exponent  # noqa: E402
 
 NAME = "start"
 REPO = Path(__file__).resolve().parents[1]
@@ -99,11 +99,6 @@ def _mask_files(n: int) -> list[Path]:
     return files[:n]
 
 
-def _fit(ns, ts) -> float:
-    """Exponent k of ``t = c N^k`` (least squares on the logs)."""
-    return float(np.polyfit(np.log(ns), np.log(ts), 1)[0])
-
-
 def _inference_s(files: list[Path], repeats: int) -> float:
     """Median seconds of the inference alone on these masks, in this process (warmed up
     when repeated)."""
@@ -164,8 +159,8 @@ def run() -> dict:
         "floor_import_numpy_s": statistics.median(floor),
         "help_s": statistics.median(help_),
         "order": {str(n): v for n, v in order.items()},
-        "exponent": {"process": _fit(ns, [order[n]["process_s"] for n in ns]),
-                     "inference": _fit(ns, [order[n]["inference_s"] for n in ns])},
+        "exponent": {"process": fitted_exponent(ns, [order[n]["process_s"] for n in ns]),
+                     "inference": fitted_exponent(ns, [order[n]["inference_s"] for n in ns])},
         "targets": {str(n): {"seconds": t, "met": bool(order[n]["process_s"] <= t)} for n, t in TARGETS.items()},
         "first_call": {"after_warm": warm, "empty_cache": cold},
         "demo": {**demo, "target_s": DEMO_TARGET_S, "met": bool(demo["s"] <= DEMO_TARGET_S),
