@@ -19,8 +19,10 @@ What makes it fast here:
   coarser level's fill (so that a coherent source cannot carry an edge where the coarser
   level put none);
 - the whole fill-front loop of a level (priorities, heap, searches, copies) is one numba
-  kernel (:mod:`zoopraxis.render._inpaint_kernels`): 0.6 s instead of 4.3 s on this machine
-  under load for the bench's 1000x700 picture with a 13% hole, and the same offsets;
+  kernel (:mod:`zoopraxis.render._inpaint_kernels`): for the bench's 1000x700 picture with
+  a 13% hole 0.63 s of CPU instead of 3.3 s for the former Python loop with
+  ``cv2.matchTemplate`` (same run, 2026-12-18, a loaded machine), with the same offsets
+  before the coarse fill was added to the guided search;
 - source patches come only from pixels known in the input (never from pixels filled
   before; optionally only from a ``source`` region), so every filled pixel is a copy of one
   input pixel: the result is exact in the input's dtype and the pixels outside the hole
@@ -93,8 +95,9 @@ def inpaint(rgb: np.ndarray, hole: np.ndarray, *, method: str = "exemplar", sour
         ``"exemplar"``: the picture is halved (its shorter side not below ``4 * patch``)
         until it has at most this many pixels; that level searches every patch of the
         picture, the finer ones only around the sources it chose. ``0``, or at least the
-        picture's size: one level, the paper's own global search at full size (slow: 36 s
-        for 400x300 with half of it missing, against 1.4 s on the pyramid). Besides
+        picture's size: one level, the paper's own global search at full size (slow: 3.5 s
+        of CPU for 400x300 with its middle half missing, against 0.66 s on the pyramid; 36 s
+        and 1.4 s with the former search). Besides
         speed, the coarse level sees structure larger than a patch: a checkerboard of
         16 px squares comes back whole on the pyramid, not with one 9x9 level.
     radius : float
