@@ -27,6 +27,8 @@ from pathlib import Path  # noqa: E402
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 
+from timing import fitted_exponent  # noqa: E402
+
 NAME = "extract_growth"
 REPO = Path(__file__).resolve().parents[1]
 DAVIS = REPO.parent / "shared" / "data" / "davis"
@@ -75,13 +77,15 @@ def _grabcut_crop(rgb8: np.ndarray, box, margin: float = 0.5) -> np.ndarray:
 
 
 def _timed(fn, repeats: int):
-    runs, result = [], None
+    """Median wall and CPU seconds of ``repeats`` calls (each a first one), and the last result."""
+    wall, cpu, result = [], [], None
     for _ in range(repeats):
         _fresh()
-        t0 = time.perf_counter()
+        w, c = time.perf_counter(), time.process_time()
         result = fn()
-        runs.append(time.perf_counter() - t0)
-    return statistics.median(runs), result
+        wall.append(time.perf_counter() - w)
+        cpu.append(time.process_time() - c)
+    return statistics.median(wall), statistics.median(cpu), result
 
 
 def _ours(extract, pic, box) -> np.ndarray:
@@ -96,11 +100,6 @@ def _ours(extract, pic, box) -> np.ndarray:
 
 def _iou(a: np.ndarray, b: np.ndarray) -> float:
     return float((a & b).sum() / max(1, (a | b).sum()))
-
-
-def exponent(sides, seconds) -> float:
-    """Least-squares slope of ``log seconds`` on ``log sides``."""
-    return float(np.polyfit(np.log(np.asarray(sides, float)), np.log(np.asarray(seconds, float)), 1)[0])
 
 
 def run() -> dict:
@@ -120,32 +119,35 @@ def run() -> dict:
             pic8 = to_uint8(pic)
             if k == 0:
                 _ours(extract, rgb, padded_box(gt))  # warm-up: the kernels and OpenCV's first calls
-            ours_s, ours = _timed(lambda: _ours(extract, pic, box), REPEATS[side])
-            cv_s, cv = _timed(lambda: _grabcut_crop(pic8, box), REPEATS[side])
+            ours_s, ours_cpu, ours = _timed(lambda: _ours(extract, pic, box), REPEATS[side])
+            cv_s, cv_cpu, cv = _timed(lambda: _grabcut_crop(pic8, box), REPEATS[side])
             rows.append({"picture": f"{seq}/{frame}", "side": side, "size": [pic.shape[1], pic.shape[0]],
-                         "ours_s": ours_s, "grabcut_s": cv_s, "ours_iou": _iou(ours, truth),
-                         "grabcut_iou": _iou(cv, truth)})
+                         "ours_s": ours_s, "grabcut_s": cv_s, "ours_cpu_s": ours_cpu, "grabcut_cpu_s": cv_cpu,
+                         "ours_iou": _iou(ours, truth), "grabcut_iou": _iou(cv, truth)})
     mean = {m: [float(np.mean([r[m] for r in rows if r["side"] == s])) for s in SIDES]
-            for m in ("ours_s", "grabcut_s", "ours_iou", "grabcut_iou")}
+            for m in ("ours_s", "grabcut_s", "ours_cpu_s", "grabcut_cpu_s", "ours_iou", "grabcut_iou")}
     return {"sides": list(SIDES), "rows": rows, "mean": mean, "load": os.getloadavg()[0],
-            "k": {"ours": exponent(SIDES, mean["ours_s"]), "grabcut": exponent(SIDES, mean["grabcut_s"])}}
+            "k": {m: fitted_exponent(SIDES, mean[m]) for m in ("ours_s", "grabcut_s", "ours_cpu_s", "grabcut_cpu_s")}}
 
 
 def table(r: dict) -> str:
     """The result as a plain text table."""
     if "skipped" in r:
         return f"extract_growth benchmark SKIPPED, nothing measured: {r['skipped']}"
-    lines = [f"Extraction, box only, by box side S (one thread, load average {r['load']:.1f}; median of "
+    lines = [f"Extraction, box only, by box side S (one thread, load average {r['load']:.1f}, wall and CPU seconds; median of "
              f"{REPEATS[SIDES[0]]} calls for S <= 200, one call above)", "",
-             f"{'picture':<14}{'S':>5}{'picture size':>14}{'ours s':>9}{'cv2 s':>8}{'ours IoU':>10}{'cv2 IoU':>9}"]
+             f"{'picture':<14}{'S':>5}{'picture size':>14}{'ours s':>9}{'cpu':>8}{'cv2 s':>8}{'cpu':>8}"
+             f"{'ours IoU':>10}{'cv2 IoU':>9}"]
     for x in r["rows"]:
         lines.append(f"{x['picture']:<14}{x['side']:>5}{'%dx%d' % tuple(x['size']):>14}{x['ours_s']:>9.3f}"
-                     f"{x['grabcut_s']:>8.3f}{x['ours_iou']:>10.3f}{x['grabcut_iou']:>9.3f}")
-    m = r["mean"]
-    lines += ["", "mean of the three pictures:",
-              "  S          " + "".join(f"{s:>9}" for s in r["sides"]) + f"{'k':>7}",
-              "  ours s     " + "".join(f"{v:>9.3f}" for v in m["ours_s"]) + f"{r['k']['ours']:>7.2f}",
-              "  cv2 crop s " + "".join(f"{v:>9.3f}" for v in m["grabcut_s"]) + f"{r['k']['grabcut']:>7.2f}",
-              "  ours IoU   " + "".join(f"{v:>9.3f}" for v in m["ours_iou"]),
-              "  cv2 IoU    " + "".join(f"{v:>9.3f}" for v in m["grabcut_iou"])]
+                     f"{x['ours_cpu_s']:>8.3f}{x['grabcut_s']:>8.3f}{x['grabcut_cpu_s']:>8.3f}"
+                     f"{x['ours_iou']:>10.3f}{x['grabcut_iou']:>9.3f}")
+    m, k = r["mean"], r["k"]
+    lines += ["", "mean of the three pictures (k: the exponent of t = c S^k):",
+              "  S              " + "".join(f"{s:>9}" for s in r["sides"]) + f"{'k':>7}"]
+    for key, label in (("ours_s", "ours s"), ("ours_cpu_s", "ours cpu s"), ("grabcut_s", "cv2 crop s"),
+                       ("grabcut_cpu_s", "cv2 crop cpu s")):
+        lines.append(f"  {label:<15}" + "".join(f"{v:>9.3f}" for v in m[key]) + f"{k[key]:>7.2f}")
+    lines += ["  ours IoU       " + "".join(f"{v:>9.3f}" for v in m["ours_iou"]),
+              "  cv2 IoU        " + "".join(f"{v:>9.3f}" for v in m["grabcut_iou"])]
     return "\n".join(lines)
