@@ -16,10 +16,11 @@ from zoopraxis.extract._extract import (
     extract_many,
     soft_alpha,
 )
+from zoopraxis.extract._boxcut import BoxCut, BoxCutCache, box_cut
 from zoopraxis.extract._matte import Matte, edge_matte, trimap
 from zoopraxis.extract._proposals import BackgroundModel, Proposal, ProposalConfig, propose_boxes
 from zoopraxis.extract._strokes import assign_strokes
 
-__all__ = ["EXTRACT_VERSION", "TUNED_ON", "BackgroundModel", "ExtractConfig", "Extraction", "Matte", "Proposal", "ProposalConfig",
-           "assign_strokes", "check_box", "edge_matte", "extract", "extract_many",
+__all__ = ["EXTRACT_VERSION", "TUNED_ON", "BackgroundModel", "BoxCut", "BoxCutCache", "ExtractConfig", "Extraction", "Matte", "Proposal", "ProposalConfig",
+           "assign_strokes", "box_cut", "check_box", "edge_matte", "extract", "extract_many",
            "propose_boxes", "soft_alpha", "trimap"]

@@ -61,11 +61,9 @@ import cv2
 import numpy as np
 from scipy import ndimage
 
-from zoopraxis.errors import ConfigError, MaskError
-from zoopraxis.extract._cuts import band_refine, box_only_cut, keep_animal, to_grid
-from zoopraxis.extract._graphcut import ColourModel, Palette, colour_cut, colour_cuts, edge_weights, iterate_colour_cut
-from zoopraxis.extract._strokes import Polyline, claim_clicks, edge_cost, stroke_mask, touching
-from zoopraxis.io import to_uint8
+from zoopraxis.errors import ConfigError
+from zoopraxis.extract._graphcut import ColourModel, Palette, edge_weights, iterate_colour_cut
+from zoopraxis.extract._strokes import Polyline
 
 
 #: The DAVIS sequences of ``../shared/data`` the extraction's settings were chosen on; the
@@ -277,7 +275,7 @@ def check_box(box, shape: tuple[int, int], *, name: str = "box") -> tuple[int, i
 def click_cuts(img: np.ndarray, mask: np.ndarray, box_only: np.ndarray,
                clicks: Sequence[tuple[tuple[float, float], bool]], fixed_fg: np.ndarray, fixed_bg: np.ndarray,
                *, smoothness: float, components: tuple[int, int], reach: float = 3.0, least: int = 15,
-               iterations: int = 2) -> np.ndarray:
+               iterations: int = 2, depths: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """Correct ``mask`` with a cut of its own in a window around each click, in order.
 
     A click at ``(x, y)`` (``True``: foreground) where ``box_only`` has the other label sits
@@ -290,11 +288,14 @@ def click_cuts(img: np.ndarray, mask: np.ndarray, box_only: np.ndarray,
     boundary the click's way: a foreground click only adds foreground, a background click
     only removes it. Windows with fewer than 20 pixels of either label are left as they are.
     ``img`` is ``(H, W, 3)`` (0-255); masks ``bool`` ``(H, W)``; clicks in its grid.
+    ``depths``: the Euclidean distance transforms of ``box_only`` and of ``~box_only``, when
+    already computed (:class:`zoopraxis.extract.BoxCut` keeps them).
     """
     h, w = mask.shape
     out = mask.copy()
-    depth_in = ndimage.distance_transform_edt(box_only)
-    depth_out = ndimage.distance_transform_edt(~box_only)
+    if depths is None:
+        depths = ndimage.distance_transform_edt(box_only), ndimage.distance_transform_edt(~box_only)
+    depth_in, depth_out = depths
     for (x, y), want in clicks:
         c = int(round(min(max(x, 0), w - 1)))
         r = int(round(min(max(y, 0), h - 1)))
@@ -364,104 +365,9 @@ def extract(
     TPAMI 2013. X. Chen, Z. Zhao, Y. Zhang, M. Duan, D. Qi, H. Zhao, "FocalClick: towards
     practical interactive image segmentation", CVPR 2022.
     """
-    img = np.asarray(rgb)
-    if img.ndim != 3 or img.shape[2] != 3:
-        raise ConfigError(f"{name}: expected an (H, W, 3) RGB picture, got shape {img.shape}")
-    if img.dtype != np.uint8:
-        img = to_uint8(img)
-    h, w = img.shape[:2]
-    x0, y0, x1, y1 = check_box(box, (h, w), name=f"{name}: box")
-    brush = config.brush if brush is None else float(brush)
-    for kind, strokes in (("fg", fg), ("bg", bg)):
-        for line in strokes:
-            pts = np.asarray(line, dtype=np.float64).reshape(-1, 2)
-            if ((pts[:, 0] < x0) | (pts[:, 0] > x1) | (pts[:, 1] < y0) | (pts[:, 1] > y1)).any():
-                raise ConfigError(f"{name}: a {kind} stroke leaves the box ({x0},{y0},{x1},{y1})")
-    bw, bh = x1 - x0 + 1, y1 - y0 + 1
-    cx0 = max(0, int(x0 - config.margin * bw))
-    cy0 = max(0, int(y0 - config.margin * bh))
-    cx1 = min(w, int(x1 + config.margin * bw) + 1)
-    cy1 = min(h, int(y1 + config.margin * bh) + 1)
-    crop = img[cy0:cy1, cx0:cx1]
-    crop = cv2.cvtColor(crop, cv2.COLOR_RGB2LAB) if config.colour == "lab" else crop
-    ch, cw = crop.shape[:2]
-    offset = np.array([cx0, cy0], dtype=np.float64)
+    from zoopraxis.extract._boxcut import box_cut
 
-    scale = min(1.0, config.coarse_side / max(ch, cw))
-    small = crop if scale == 1.0 else cv2.resize(crop, (max(1, round(cw * scale)), max(1, round(ch * scale))),
-                                                  interpolation=cv2.INTER_AREA)
-    sh, sw = small.shape[:2]
-    inside = np.zeros((sh, sw), bool)
-    inside[int(round((y0 - cy0) * scale)) : int(round((y1 - cy0) * scale)) + 1,
-           int(round((x0 - cx0) * scale)) : int(round((x1 - cx0) * scale)) + 1] = True
-    runs = colour_cuts(small, inside, config.starts, iterations=config.iterations, components=config.components)
-    weights = [st[1] for st in config.starts]
-    if config.grabcut_start:
-        weights.append(GRABCUT_SMOOTHNESS * scale)  # per full-resolution pixel: the same energy at this scale
-        none = np.zeros((sh, sw), bool)
-        runs.append(colour_cut(small, inside, none, none, smoothness=weights[-1], iterations=GRABCUT_ITERATIONS,
-                               components=GRABCUT_COMPONENTS))
-    outside = np.ones((ch, cw), bool)  # everything outside the box is background
-    outside[y0 - cy0 : y1 - cy0 + 1, x0 - cx0 : x1 - cx0 + 1] = False
-    pick, box_only = box_only_cut(crop, small, inside, outside, runs, config)
-    smoothness = weights[pick]
-    coarse_fg = stroke_mask((sh, sw), fg, brush, offset, scale)
-    coarse_bg = stroke_mask((sh, sw), bg, brush, offset, scale) & ~coarse_fg
-    fixed_fg = stroke_mask((ch, cw), fg, brush, offset)
-    fixed_bg = stroke_mask((ch, cw), bg, brush, offset)
-    if not (fg or bg):
-        fg_full = box_only
-    else:  # the strokes edit the box-only result, on the coarse grid first
-        base = to_grid(box_only, (sh, sw)) & inside
-        cost = edge_cost(small, config.click_edges)
-
-        def clicks(strokes):
-            return [tuple((np.asarray(line[0], np.float64) - offset) * scale) for line in strokes if len(line) == 1]
-
-        claim_fg = claim_clicks(cost, base, clicks(fg), True, brush * scale, config.click_shrink,
-                                img=small, tol=config.click_colour)
-        claim_bg = claim_clicks(cost, base, clicks(bg), False, brush * scale, config.click_shrink,
-                                img=small, tol=config.click_colour)
-        coarse_fg |= claim_fg
-        coarse_bg = (coarse_bg | claim_bg) & ~coarse_fg
-        recut = colour_cut(small, inside, coarse_fg, coarse_bg, iterations=config.stroke_iterations,
-                           init=base, smoothness=smoothness, components=config.components).mask
-        # a collapse (the contrast term's pull to a short outline wins on a low-contrast animal:
-        # DAVIS rhino 00010 after three background clicks) is passed over, as the box-only
-        # starts' are: the strokes and claims then edit the box-only result directly
-        fill = min(config.min_fill * inside.sum(), 0.5 * base.sum())
-        recut = recut if recut.sum() >= fill else (base | coarse_fg) & ~coarse_bg
-        # the re-cut's changes far from every stroke and claim are its colour models drifting:
-        # there the box-only result stays (at full resolution, below)
-        kept = touching(recut ^ base, coarse_fg | coarse_bg) if config.click_local else None
-        base = recut if kept is None else np.where(kept, recut, base)
-        fixed_fg |= to_grid(coarse_fg, (ch, cw), nearest=True)
-        fixed_bg |= to_grid(coarse_bg, (ch, cw), nearest=True)
-        fixed_bg &= ~fixed_fg
-        fixed_bg |= outside & ~fixed_fg
-        fg_full = to_grid(base, (ch, cw))
-        if config.refine_iterations and scale != 1.0 and fg_full.any():
-            fg_full = band_refine(crop, fg_full, fixed_fg, fixed_bg, config.band, config.refine_iterations)
-        if kept is not None:
-            grown = cv2.dilate(to_grid(kept, (ch, cw), nearest=True).astype(np.uint8),
-                               np.ones((2 * config.band + 1,) * 2, np.uint8)).astype(bool)
-            fg_full = np.where(grown, fg_full, box_only)
-        fg_full = (fg_full | fixed_fg) & ~fixed_bg
-        dots = [(tuple(np.asarray(line[0], np.float64) - offset), want)
-                for strokes, want in ((fg, True), (bg, False)) for line in strokes if len(line) == 1]
-        if config.local_iterations and dots:
-            fg_full = click_cuts(crop, fg_full, box_only, dots, fixed_fg, fixed_bg,
-                                 smoothness=config.local_smoothness * smoothness, components=config.components,
-                                 reach=config.local_reach, least=config.local_min, iterations=config.local_iterations)
-    fg_full = keep_animal(fg_full, fixed_fg, fixed_bg, least=config.min_piece,
-                          fill_within=box_only if (fg or bg) else None)
-    if not fg_full.any():
-        raise MaskError(f"{name}: the extraction is empty; add a foreground stroke on the animal")
-    mask = np.zeros((h, w), bool)
-    mask[cy0:cy1, cx0:cx1] = fg_full
-    alpha = np.zeros((h, w), np.float32)
-    alpha[cy0:cy1, cx0:cx1] = soft_alpha(img[cy0:cy1, cx0:cx1], fg_full, config.feather)
-    return Extraction(mask=mask, alpha=alpha, box=(x0, y0, x1, y1))
+    return box_cut(rgb, box, config=config, name=name).cut(fg, bg, brush=brush, name=name)
 
 
 def soft_alpha(rgb8: np.ndarray, mask: np.ndarray, radius: int) -> np.ndarray:

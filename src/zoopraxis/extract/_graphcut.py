@@ -242,6 +242,8 @@ def colour_cut(
     init_quantile: float = 0.0,
     extra_fg: np.ndarray | float = 0.0,
     extra_bg: np.ndarray | float = 0.0,
+    palette: Palette | None = None,
+    weights: dict | None = None,
 ) -> Cut:
     """GrabCut's alternation of colour models and min-cuts, from one start.
 
@@ -268,6 +270,9 @@ def colour_cut(
         keeps its colours out of the animal's model, so they are not carried along.
     extra_fg, extra_bg : (H, W) float or float
         Added costs of labelling a pixel foreground / background (soft user input).
+    palette, weights : optional
+        ``Palette(img)`` and ``edge_weights(img, smoothness)`` when already computed (they
+        are only read).
 
     Returns
     -------
@@ -275,7 +280,7 @@ def colour_cut(
         The last cut's mask, energy and colour margin.
     """
     h, w = inside.shape
-    pal = Palette(img)
+    pal = Palette(img) if palette is None else palette
     outside = ~inside | fixed_bg
     if init is not None:
         start = ((init & inside) | fixed_fg) & ~fixed_bg
@@ -287,7 +292,7 @@ def colour_cut(
             cost = pal.cost(bg_model).reshape(h, w)
             start = start & (cost > np.quantile(cost[start], init_quantile)) | fixed_fg
     fg_model = ColourModel.from_pixels(pal.pixels[start.ravel()], components[0])
-    weights = edge_weights(img, smoothness)
+    weights = edge_weights(img, smoothness) if weights is None else weights
     return iterate_colour_cut(pal, weights, inside, fixed_fg, fixed_bg, fg_model, bg_model, iterations, extra_fg, extra_bg)
 
 

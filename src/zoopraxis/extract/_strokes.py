@@ -69,7 +69,7 @@ def geodesic_distance(cost: np.ndarray, seeds: np.ndarray) -> np.ndarray:
 
 def claim_clicks(cost: np.ndarray, base: np.ndarray, clicks: Sequence[tuple[float, float]],
                  want_fg: bool, radius: float, shrink: float, *, img: np.ndarray | None = None,
-                 tol: float = 0.0) -> np.ndarray:
+                 tol: float = 0.0, depths: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """The regions single clicks claim, as a ``bool`` mask.
 
     A click where ``base`` (the box-only result) has the other label corrects a region: it
@@ -80,14 +80,16 @@ def claim_clicks(cost: np.ndarray, base: np.ndarray, clicks: Sequence[tuple[floa
     within ``tol`` (Euclidean) of the click's colour (its 3x3 mean): a click on a thin leg
     far from ``base`` otherwise floods the flat background around the leg (DAVIS flamingo).
     A click that agrees with ``base`` claims its brush disc of ``radius``. Clicks are
-    ``(x, y)`` in the grid of ``cost``.
+    ``(x, y)`` in the grid of ``cost``. ``depths``: the Euclidean distance transforms of
+    ``base`` and of ``~base``, when already computed.
     """
     h, w = base.shape
     out = np.zeros((h, w), bool)
     if not len(clicks):
         return out
-    depth_in = ndimage.distance_transform_edt(base)
-    depth_out = ndimage.distance_transform_edt(~base)
+    if depths is None:
+        depths = ndimage.distance_transform_edt(base), ndimage.distance_transform_edt(~base)
+    depth_in, depth_out = depths
     for x, y in clicks:
         c = int(round(min(max(x, 0), w - 1)))
         r = int(round(min(max(y, 0), h - 1)))
