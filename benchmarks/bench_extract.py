@@ -1,6 +1,11 @@
 """Extraction speed: one snapshot from its box, on one core.
 
-Target (issue 3): at most 0.5 s for a 200x200 box. Reference in the same process: plain
+Target (issue 3): at most 0.5 s for a 200x200 box; (issue 19) a stroke answers in at most
+0.25 s given the box-only state (:class:`zoopraxis.extract.BoxCut`, kept by
+:func:`zoopraxis.extract.extract`'s cache). "ours" and "1 click" are first calls (the cache
+emptied before each: the box-only state and the stroke); "stroke" is the same click on a
+warm cache (what the studio waits for after the first cut: hashing the crop, the strokes'
+phase and the soft alpha). Reference in the same process: plain
 OpenCV GrabCut (``cv2.grabCut``, 5 iterations) on the whole picture with the same box, the
 call the issue measured at about 3 s for 500x500; and ``cv2.grabCut`` on our padded crop
 only, to separate the saving of the crop from that of our own solver.
@@ -30,6 +35,7 @@ DAVIS = REPO.parent / "shared" / "data" / "davis"
 FRAMES = (("bear", "00000"), ("camel", "00040"), ("rhino", "00020"))
 REPEATS = 3
 TARGET_S = 0.5
+STROKE_TARGET_S = 0.25
 
 
 def _time(fn, repeats=REPEATS) -> dict:
@@ -57,6 +63,7 @@ def run() -> dict:
     cv2.setNumThreads(1)
     from zoopraxis.eval.extract import padded_box, plain_grabcut
     from zoopraxis.extract import extract
+    from zoopraxis.extract._boxcut import CACHE
     from zoopraxis.io import mask_box, read_mask, read_picture
 
     rows = []
@@ -69,16 +76,20 @@ def run() -> dict:
         x0, y0 = min(max(0.0, cx - 100), w - 201.0), min(max(0.0, cy - 100), h - 201.0)
         for kind, box in (("200x200", (x0, y0, x0 + 199, y0 + 199)), ("gt box +10%", padded_box(gt))):
             bw, bh = box[2] - box[0] + 1, box[3] - box[1] + 1
+            click = [[(box[0] + 5, box[1] + 5)]]
             rows.append({
                 "picture": f"{seq}/{frame}", "box": kind, "box_size": [round(bw), round(bh)],
-                "ours": _time(lambda: extract(rgb, box)),
-                "ours_one_click": _time(lambda: extract(rgb, box, bg=[[(box[0] + 5, box[1] + 5)]])),
+                "ours": _time(lambda: (CACHE.clear(), extract(rgb, box))),
+                "ours_one_click": _time(lambda: (CACHE.clear(), extract(rgb, box, bg=click))),
+                "stroke_given_state": _time(lambda: extract(rgb, box, bg=click), repeats=7),
                 "grabcut_crop": _time(lambda: _grabcut_crop(rgb, box)),
                 "grabcut_whole": _time(lambda: plain_grabcut(rgb, box), repeats=1),
             })
     sq = [r for r in rows if r["box"] == "200x200"]
-    mean = {k: float(np.mean([r[k]["median_s"] for r in sq])) for k in ("ours", "ours_one_click", "grabcut_crop", "grabcut_whole")}
-    return {"rows": rows, "mean_200x200": mean, "target_s": TARGET_S,
+    mean = {k: float(np.mean([r[k]["median_s"] for r in sq]))
+            for k in ("ours", "ours_one_click", "stroke_given_state", "grabcut_crop", "grabcut_whole")}
+    return {"rows": rows, "mean_200x200": mean, "target_s": TARGET_S, "stroke_target_s": STROKE_TARGET_S,
+            "load_average": list(os.getloadavg()),
             "ratios": {"grabcut_whole_over_ours": mean["grabcut_whole"] / mean["ours"],
                        "grabcut_crop_over_ours": mean["grabcut_crop"] / mean["ours"]}}
 
@@ -87,14 +98,20 @@ def table(r: dict) -> str:
     """The result as a plain text table."""
     if "skipped" in r:
         return f"extract benchmark SKIPPED, nothing measured: {r['skipped']}"
-    lines = ["Extraction of one snapshot, one thread (median of 3 after one warm-up; whole-picture GrabCut once)", "",
-             f"{'picture':<14}{'box':<13}{'size':>9}{'ours s':>9}{'1 click':>9}{'cv2 crop':>10}{'cv2 whole':>11}"]
+    load = r.get("load_average", [float("nan")] * 3)
+    lines = ["Extraction of one snapshot, one thread (median of 3 after one warm-up, the stroke of 7; whole-picture "
+             f"GrabCut once); load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} at the end", "",
+             f"{'picture':<14}{'box':<13}{'size':>9}{'ours s':>9}{'1 click':>9}{'stroke':>9}{'cv2 crop':>10}{'cv2 whole':>11}"]
     for x in r["rows"]:
         lines.append(f"{x['picture']:<14}{x['box']:<13}{'%dx%d' % tuple(x['box_size']):>9}"
                      f"{x['ours']['median_s']:>9.3f}{x['ours_one_click']['median_s']:>9.3f}"
+                     f"{x['stroke_given_state']['median_s']:>9.3f}"
                      f"{x['grabcut_crop']['median_s']:>10.3f}{x['grabcut_whole']['median_s']:>11.3f}")
     m, ra = r["mean_200x200"], r["ratios"]
-    lines += ["", f"200x200 mean: ours {m['ours']:.3f} s (target {r['target_s']} s), one click {m['ours_one_click']:.3f} s, "
+    lines += ["", f"200x200 mean: ours {m['ours']:.3f} s (target {r['target_s']} s), first call with one click "
+              f"(state + stroke) {m['ours_one_click']:.3f} s, the stroke given the state {m['stroke_given_state']:.3f} s "
+              f"(target {r['stroke_target_s']} s),",
+              "  "
               f"cv2.grabCut on the crop {m['grabcut_crop']:.3f} s, on the whole picture {m['grabcut_whole']:.3f} s",
               f"whole-picture GrabCut / ours = {ra['grabcut_whole_over_ours']:.1f}x, crop GrabCut / ours = {ra['grabcut_crop_over_ours']:.1f}x"]
     return "\n".join(lines)

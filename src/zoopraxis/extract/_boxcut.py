@@ -37,6 +37,10 @@ from zoopraxis.io import to_uint8
 
 #: Box-only states kept by :func:`box_cut` (least recently used dropped first).
 CACHE_SIZE = 8
+#: Bytes the states kept by :func:`box_cut` may hold together (the newest is always kept): a
+#: 200x200 box holds about 6.4 MB (its 400x400 crop), a box of a whole 4000x3000 photograph
+#: about 0.3 GB.
+CACHE_BYTES = 512 * 2**20
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -291,22 +295,27 @@ class BoxCutCache:
     the crop's bytes, the picture's size, the box (as :func:`check_box` makes it) and the
     settings.
 
-    Two threads asking for the same missing state both compute it (the same result); the
-    lock only guards the table.
+    A state is computed once: a thread asking for one another thread is computing waits for
+    it. The lock only guards the table; states are computed outside it.
 
     Parameters
     ----------
     size : int
         States kept at most (>= 0; 0 keeps none).
+    max_bytes : int
+        Bytes the states may hold together (:meth:`BoxCut.nbytes`, counted as they grow);
+        the least recently used go first, the newest always stays.
     """
 
-    def __init__(self, size: int = CACHE_SIZE):
-        if size < 0:
-            raise ConfigError(f"box-cut cache size: expected >= 0, got {size}")
+    def __init__(self, size: int = CACHE_SIZE, max_bytes: int = CACHE_BYTES):
+        if size < 0 or max_bytes < 0:
+            raise ConfigError(f"box-cut cache: expected size >= 0 and max_bytes >= 0, got {size} and {max_bytes}")
         self.size = size
+        self.max_bytes = max_bytes
         self.hits = 0
         self.misses = 0
         self._states: OrderedDict = OrderedDict()
+        self._pending: dict = {}
         self._lock = threading.Lock()
 
     def key(self, img: np.ndarray, box: tuple[int, int, int, int], config: ExtractConfig) -> tuple:
@@ -320,23 +329,50 @@ class BoxCutCache:
         return digest, (h, w), box, config
 
     def get(self, img: np.ndarray, box, config: ExtractConfig = ExtractConfig(), *, name: str = "snapshot") -> BoxCut:
-        """The state of ``box`` in the uint8 picture ``img``, from the table or computed."""
+        """The state of ``box`` in the uint8 picture ``img``, from the table or computed.
+
+        A state asked for while another thread computes it is waited for, not computed twice."""
         box = check_box(box, img.shape[:2], name=f"{name}: box")
         key = self.key(img, box, config)
-        with self._lock:
-            state = self._states.get(key)
-            if state is not None:
+        while True:
+            with self._lock:
+                state = self._states.get(key)
+                if state is not None:
+                    self._states.move_to_end(key)
+                    self._trim()
+                    self.hits += 1
+                    return state
+                busy = self._pending.get(key)
+                if busy is None:
+                    busy = self._pending[key] = threading.Event()
+                    self.misses += 1
+                    break
+            busy.wait()  # then a hit, or (the other thread failed, or keeps nothing) computed here
+        try:
+            state = BoxCut(img, box, config=config, name=name)
+            with self._lock:
+                self._states[key] = state
                 self._states.move_to_end(key)
-                self.hits += 1
-                return state
-            self.misses += 1
-        state = BoxCut(img, box, config=config, name=name)
-        with self._lock:
-            self._states[key] = state
-            self._states.move_to_end(key)
-            while len(self._states) > self.size:
-                self._states.popitem(last=False)
+                self._trim()
+        finally:
+            with self._lock:
+                del self._pending[key]
+            busy.set()
         return state
+
+    def _trim(self) -> None:
+        """Drop the least recently used states beyond :attr:`size` or :attr:`max_bytes` (lock held)."""
+        while len(self._states) > self.size:
+            self._states.popitem(last=False)
+        total = sum(st.nbytes() for st in self._states.values())
+        while len(self._states) > 1 and total > self.max_bytes:
+            _, old = self._states.popitem(last=False)
+            total -= old.nbytes()
+
+    def nbytes(self) -> int:
+        """Bytes the states kept hold together."""
+        with self._lock:
+            return sum(st.nbytes() for st in self._states.values())
 
     def clear(self) -> None:
         """Forget every state (and the counts)."""

@@ -38,6 +38,11 @@ then at full resolution. Beyond GrabCut:
   only where the box-only result had it as foreground (a click that closes a loop of legs
   otherwise takes the ground between them).
 
+The box-only half (everything up to the box-only result) is kept by a
+:class:`zoopraxis.extract.BoxCut` in a process-wide cache (:mod:`zoopraxis.extract._boxcut`), so
+a stroke on a snapshot already cut pays only the strokes' half; the results are the same,
+bit for bit.
+
 The box-only settings (the starts, GrabCut's start, the chooser, ``min_piece``,
 ``refine_top``, ``full_iterations``) were chosen on four of the eight shared DAVIS sequences
 (:data:`TUNED_ON`), every 10th frame from frame 5; ``zoopraxis eval extract`` (every 10th
@@ -357,6 +362,13 @@ def extract(
         A box outside the picture or of zero area, a stroke outside its box.
     MaskError
         Nothing was extracted.
+
+    Notes
+    -----
+    The box-only state (:class:`zoopraxis.extract.BoxCut`) is computed once per picture
+    crop, box and ``config`` and kept in a process-wide LRU (:func:`zoopraxis.extract.box_cut`,
+    8 states); a later call with the same three pays only the strokes' phase. The result is
+    the same either way.
 
     References
     ----------
