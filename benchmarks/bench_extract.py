@@ -22,6 +22,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
     os.environ.setdefault(_var, "1")
 
 import statistics  # noqa: E402
+import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import cv2  # noqa: E402
@@ -41,6 +42,20 @@ STROKE_TARGET_S = 0.25
 def _time(fn, repeats=REPEATS) -> dict:
     runs = run_times(fn, repeats)
     return {"median_s": statistics.median(runs), "min_s": min(runs)}
+
+
+def _time_cpu(fn, repeats=REPEATS) -> dict:
+    """:func:`_time` and the median CPU time of the calls (this process's; one thread: on a
+    loaded machine what the wall time would be on a core of its own)."""
+    cpu = []
+
+    def timed():
+        t0 = time.process_time()
+        fn()
+        cpu.append(time.process_time() - t0)
+
+    out = _time(timed, repeats)
+    return {**out, "cpu_s": statistics.median(cpu[1:])}
 
 
 def _grabcut_crop(rgb, box, margin=0.5):
@@ -81,13 +96,14 @@ def run() -> dict:
                 "picture": f"{seq}/{frame}", "box": kind, "box_size": [round(bw), round(bh)],
                 "ours": _time(lambda: (CACHE.clear(), extract(rgb, box))),
                 "ours_one_click": _time(lambda: (CACHE.clear(), extract(rgb, box, bg=click))),
-                "stroke_given_state": _time(lambda: extract(rgb, box, bg=click), repeats=7),
+                "stroke_given_state": _time_cpu(lambda: extract(rgb, box, bg=click), repeats=7),
                 "grabcut_crop": _time(lambda: _grabcut_crop(rgb, box)),
                 "grabcut_whole": _time(lambda: plain_grabcut(rgb, box), repeats=1),
             })
     sq = [r for r in rows if r["box"] == "200x200"]
     mean = {k: float(np.mean([r[k]["median_s"] for r in sq]))
             for k in ("ours", "ours_one_click", "stroke_given_state", "grabcut_crop", "grabcut_whole")}
+    mean["stroke_given_state_cpu"] = float(np.mean([r["stroke_given_state"]["cpu_s"] for r in sq]))
     return {"rows": rows, "mean_200x200": mean, "target_s": TARGET_S, "stroke_target_s": STROKE_TARGET_S,
             "load_average": list(os.getloadavg()),
             "ratios": {"grabcut_whole_over_ours": mean["grabcut_whole"] / mean["ours"],
@@ -101,16 +117,16 @@ def table(r: dict) -> str:
     load = r.get("load_average", [float("nan")] * 3)
     lines = ["Extraction of one snapshot, one thread (median of 3 after one warm-up, the stroke of 7; whole-picture "
              f"GrabCut once); load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} at the end", "",
-             f"{'picture':<14}{'box':<13}{'size':>9}{'ours s':>9}{'1 click':>9}{'stroke':>9}{'cv2 crop':>10}{'cv2 whole':>11}"]
+             f"{'picture':<14}{'box':<13}{'size':>9}{'ours s':>9}{'1 click':>9}{'stroke':>9}{'cpu':>7}{'cv2 crop':>10}{'cv2 whole':>11}"]
     for x in r["rows"]:
         lines.append(f"{x['picture']:<14}{x['box']:<13}{'%dx%d' % tuple(x['box_size']):>9}"
                      f"{x['ours']['median_s']:>9.3f}{x['ours_one_click']['median_s']:>9.3f}"
-                     f"{x['stroke_given_state']['median_s']:>9.3f}"
+                     f"{x['stroke_given_state']['median_s']:>9.3f}{x['stroke_given_state']['cpu_s']:>7.3f}"
                      f"{x['grabcut_crop']['median_s']:>10.3f}{x['grabcut_whole']['median_s']:>11.3f}")
     m, ra = r["mean_200x200"], r["ratios"]
     lines += ["", f"200x200 mean: ours {m['ours']:.3f} s (target {r['target_s']} s), first call with one click "
               f"(state + stroke) {m['ours_one_click']:.3f} s, the stroke given the state {m['stroke_given_state']:.3f} s "
-              f"(target {r['stroke_target_s']} s),",
+              f"(CPU {m['stroke_given_state_cpu']:.3f} s; target {r['stroke_target_s']} s),",
               "  "
               f"cv2.grabCut on the crop {m['grabcut_crop']:.3f} s, on the whole picture {m['grabcut_whole']:.3f} s",
               f"whole-picture GrabCut / ours = {ra['grabcut_whole_over_ours']:.1f}x, crop GrabCut / ours = {ra['grabcut_crop_over_ours']:.1f}x"]
