@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 import pytest
 
-from zoopraxis.errors import ConfigError
+from zoopraxis.errors import ConfigError, MaskError
 from zoopraxis.extract import BoxCut, BoxCutCache, ExtractConfig, extract
 from zoopraxis.extract import _boxcut
 from zoopraxis.extract._cuts import band_refine, box_only_cut, keep_animal, to_grid
@@ -275,3 +275,14 @@ def test_bad_strokes_and_boxes_are_refused_on_a_hit_too(fresh_cache):
         extract(rgb, (500, 10, 600, 50))
     with pytest.raises(ConfigError, match=r"expected an \(H, W, 3\) RGB picture"):
         extract(rgb[..., 0], box)
+
+
+def test_an_empty_box_only_cut_is_refused_every_time(fresh_cache):
+    flat = np.full((100, 120, 3), 0.5, np.float32)  # nothing to tell apart: the cut finds nothing
+    for _ in range(2):  # a miss, then a hit
+        with pytest.raises(MaskError, match="flat: the extraction is empty"):
+            extract(flat, (30, 30, 90, 70), name="flat")
+    assert (fresh_cache.misses, fresh_cache.hits) == (1, 1) and fresh_cache.nbytes() > 0
+    # a foreground stroke still makes something of the same state
+    assert extract(flat, (30, 30, 90, 70), fg=[[(60.0, 50.0)]]).mask[50, 60]
+    assert fresh_cache.hits == 2

@@ -102,7 +102,7 @@ class BoxCut:
         crop = cv2.cvtColor(self.rgb8, cv2.COLOR_RGB2LAB) if config.colour == "lab" else self.rgb8.copy()
         self.crop = _frozen(crop)
         ch, cw = crop.shape[:2]
-        self.offset = np.array([cx0, cy0], dtype=np.float64)
+        self.offset = _frozen(np.array([cx0, cy0], dtype=np.float64))
         scale = self.scale = min(1.0, config.coarse_side / max(ch, cw))
         small = crop if scale == 1.0 else cv2.resize(crop, (max(1, round(cw * scale)), max(1, round(ch * scale))),
                                                       interpolation=cv2.INTER_AREA)
@@ -153,7 +153,10 @@ class BoxCut:
     @cached_property
     def palette(self) -> Palette:
         """The coarse copy's colour bins."""
-        return Palette(self.small)
+        pal = Palette(self.small)
+        for a in (pal.pixels, pal.index, pal.colours):
+            _frozen(a)
+        return pal
 
     @cached_property
     def coarse_weights(self) -> dict:
@@ -169,14 +172,14 @@ class BoxCut:
         arrays = [self.rgb8, self.crop, self.small, self.inside, self.outside, self.box_only, self.offset]
         for attr in ("coarse_base", "walk_cost", "_box_only_result"):
             v = self.__dict__.get(attr)
-            arrays += list(v) if isinstance(v, tuple) else [] if v is None else [v]
+            arrays += list(v) if isinstance(v, tuple) else [v]
         for attr in ("coarse_depths", "box_only_depths"):
             arrays += list(self.__dict__.get(attr, ()))
         arrays += list(self.__dict__.get("coarse_weights", {}).values())
         pal = self.__dict__.get("palette")
         if pal is not None:
             arrays += [pal.pixels, pal.index, pal.colours]
-        return int(sum(a.nbytes for a in arrays))
+        return int(sum(a.nbytes for a in arrays if a is not None))
 
     def cut(self, fg: Sequence[Polyline] = (), bg: Sequence[Polyline] = (), *, brush: float | None = None,
             name: str = "snapshot") -> Extraction:
