@@ -39,12 +39,10 @@ REPEATS = {100: 3, 200: 3, 400: 1, 800: 1}
 
 
 def _fresh():
-    """Forget any box-only cut kept between calls, so that each call is a first one."""
-    from zoopraxis import extract as ex
+    """Forget the box-only states :func:`zoopraxis.extract.extract` keeps, so that each call is a first one."""
+    from zoopraxis.extract._boxcut import CACHE
 
-    clear = getattr(ex, "clear_cache", None)
-    if clear is not None:
-        clear()
+    CACHE.clear()
 
 
 def _scaled(rgb: np.ndarray, gt: np.ndarray, side: int):
