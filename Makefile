@@ -22,7 +22,7 @@ $(STAMP): pyproject.toml
 
 # numba's cache of every kernel (and pymatting's), so that no command compiles on first use
 # (python -m zoopraxis.warm; again when a kernel's source changes: numba keys its cache on it).
-$(WARM): $(STAMP) src/zoopraxis/warm.py src/zoopraxis/cycle/_kernels.py src/zoopraxis/viz/_raster.py src/zoopraxis/render/_composite.py
+$(WARM): $(STAMP) src/zoopraxis/warm.py src/zoopraxis/cycle/_kernels.py src/zoopraxis/viz/_raster.py src/zoopraxis/render/_composite.py src/zoopraxis/warp/_box_kernels.py
 	$(BIN)/python -m zoopraxis.warm
 	@touch $(WARM)
 

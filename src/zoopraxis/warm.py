@@ -21,7 +21,8 @@ import time
 
 #: The modules of ``zoopraxis`` that hold numba kernels (``tests/test_warm.py`` checks that
 #: every module importing numba is listed here).
-KERNEL_MODULES = ("zoopraxis.cycle._kernels", "zoopraxis.viz._raster", "zoopraxis.render._composite")
+KERNEL_MODULES = ("zoopraxis.cycle._kernels", "zoopraxis.viz._raster", "zoopraxis.render._composite",
+                  "zoopraxis.warp._box_kernels")
 
 
 def kernels() -> dict[str, object]:
@@ -96,12 +97,29 @@ def _composite() -> None:
     over(np.zeros((2, 2, 3), np.float32), np.zeros((1, 1, 4), np.float32), (0, 0), 1.0)
 
 
+def _box_kernels() -> None:
+    """The box warps' loops, through the functions that call them, with the types of a
+    morph and a frame: ``uint8`` snapshots, float32 in-betweens (whole and cut), float32
+    node grids (one map's two columns of the spline's values)."""
+    import numpy as np
+
+    from zoopraxis.warp._box import reach_box, visible_box
+
+    pic = np.zeros((4, 4, 4), np.uint8)
+    pic[1, 2, 3] = 255
+    for p in (pic, pic.astype(np.float32), pic.astype(np.float32)[1:, 1:]):
+        visible_box(p)
+    nodes = np.zeros((3, 3, 4), np.float32)
+    reach_box([nodes[..., 0:2], nodes[..., 2:4]], [(0, 0, 2, 2), (0, 0, 2, 2)], (8, 8), 4)
+
+
 def _pymatting() -> None:
     """pymatting's kernels (the edge matte's): explicit signatures, compiled (or loaded) at import."""
     import pymatting  # noqa: F401
 
 
-WARMERS = {"zoopraxis.cycle._kernels": _cycle, "zoopraxis.viz._raster": _raster, "zoopraxis.render._composite": _composite}
+WARMERS = {"zoopraxis.cycle._kernels": _cycle, "zoopraxis.viz._raster": _raster, "zoopraxis.render._composite": _composite,
+           "zoopraxis.warp._box_kernels": _box_kernels}
 
 
 def warm(out=None) -> dict[str, list[str]]:

@@ -43,11 +43,9 @@ def visible_box(picture: np.ndarray) -> tuple[int, int, int, int]:
     (int, int, int, int)
         Columns ``x0 .. x1 - 1`` and rows ``y0 .. y1 - 1`` hold every visible pixel.
     """
-    alpha = picture[..., 3] > 0
-    cols, rows = np.flatnonzero(alpha.any(0)), np.flatnonzero(alpha.any(1))
-    if not len(cols):
-        return 0, 0, 0, 0
-    return int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1
+    from zoopraxis.warp._box_kernels import alpha_span  # numba, compiled on first use
+
+    return tuple(int(v) for v in alpha_span(picture[..., 3]))
 
 
 def reach_box(nodes: Sequence[np.ndarray], sources: Sequence[tuple[int, int, int, int]], shape: tuple[int, int],
@@ -73,28 +71,21 @@ def reach_box(nodes: Sequence[np.ndarray], sources: Sequence[tuple[int, int, int
         Half-open pixel box of the output; every pixel outside it is transparent black.
         Empty (``x1 <= x0`` or ``y1 <= y0``) when nothing lands.
     """
+    from zoopraxis.warp._box_kernels import live_cells  # numba, compiled on first use
+
     h, w = shape
-    live = None
+    reach = 1.0 + MARGIN  # bilinear sampling takes pixels up to one away
+    span = np.array([np.iinfo(np.int64).max, -1, np.iinfo(np.int64).max, -1], np.int64)
     for g, (bx0, by0, bx1, by1) in zip(nodes, sources):
-        if bx1 <= bx0 or by1 <= by0:
-            continue
-        gx, gy = g[..., 0], g[..., 1]
-        quads = [(gx[:-1, :-1], gy[:-1, :-1]), (gx[:-1, 1:], gy[:-1, 1:]), (gx[1:, :-1], gy[1:, :-1]),
-                 (gx[1:, 1:], gy[1:, 1:])]
-        lo_x = np.minimum.reduce([q[0] for q in quads])
-        hi_x = np.maximum.reduce([q[0] for q in quads])
-        lo_y = np.minimum.reduce([q[1] for q in quads])
-        hi_y = np.maximum.reduce([q[1] for q in quads])
-        reach = 1.0 + MARGIN  # bilinear sampling takes pixels up to one away
-        cells = ((hi_x > bx0 - reach) & (lo_x < bx1 - 1 + reach) & (hi_y > by0 - reach) & (lo_y < by1 - 1 + reach))
-        live = cells if live is None else live | cells
-    if live is None or not live.any():
+        if bx1 > bx0 and by1 > by0:
+            live_cells(g, bx0 - reach, by0 - reach, bx1 - 1 + reach, by1 - 1 + reach, span)
+    if span[1] < 0:
         return 0, 0, 0, 0
-    ri, ci = np.flatnonzero(live.any(1)), np.flatnonzero(live.any(0))
+    r0, r1, c0, c1 = (int(v) for v in span)
     # cell k lies between the nodes k and k + 1, at pixels (k + 1/2) step - 1/2 - step and one step on
     half = (step - 1) / 2 - step
-    y0, y1 = int(np.floor(ri[0] * step + half)), int(np.ceil((ri[-1] + 1) * step + half)) + 1
-    x0, x1 = int(np.floor(ci[0] * step + half)), int(np.ceil((ci[-1] + 1) * step + half)) + 1
+    y0, y1 = int(np.floor(r0 * step + half)), int(np.ceil((r1 + 1) * step + half)) + 1
+    x0, x1 = int(np.floor(c0 * step + half)), int(np.ceil((c1 + 1) * step + half)) + 1
     return max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
 
 
@@ -154,10 +145,6 @@ def remap_box(picture: np.ndarray, xy: np.ndarray, *, out: np.ndarray | None = N
     -------
     (h, w, C) float32
     """
-    h, w = xy.shape[:2]
-    if not xy.flags.c_contiguous:
-        buf = scratch("box.xy", xy.shape)
-        np.copyto(buf, xy)
-        xy = buf
+    h, w = xy.shape[:2]  # a view of the enlarged grid is taken as it is (its rows strided)
     out = np.empty((h, w, picture.shape[2]), np.float32) if out is None else out
     return cv2.remap(picture, xy, None, cv2.INTER_LINEAR, dst=out, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
