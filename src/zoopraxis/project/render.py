@@ -15,7 +15,7 @@ Conventions: points ``(x, y)`` float64 pixels; pictures indexed ``[row, col]``.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import cv2
@@ -26,7 +26,7 @@ from zoopraxis.io import Animation, RefinedFile, read_animation, read_motion, re
 from zoopraxis.progress import notify
 from zoopraxis.project.folder import ProjectFolder
 from zoopraxis.refine import apply_affine
-from zoopraxis.render import AnchorTrack, Individual, PoseLibrary, Trajectory, inpaint, render_frame
+from zoopraxis.render import AnchorTrack, Backdrop, Individual, PoseLibrary, Trajectory, inpaint, render_frame
 
 FORMATS = ("gif", "mp4", "webp", "apng", "png", "sheet")
 SUFFIX = {"gif": ".gif", "mp4": ".mp4", "webp": ".webp", "apng": ".apng", "png": "", "sheet": "-sheet.png"}
@@ -265,6 +265,9 @@ class Scene:
     animation: Animation
     root: Path
     background_fps: float = 0.0
+    #: The still background made ready for frames once (:class:`zoopraxis.render.Backdrop`),
+    #: with the array it was made from.
+    _ready: dict = field(default_factory=dict, init=False, compare=False, repr=False)
 
     def backdrop(self, t: float) -> np.ndarray:
         """The background at time ``t`` (seconds): the picture, or the clip's frame (played
@@ -287,7 +290,13 @@ class Scene:
             Seconds from the clip's start.
         """
         a = self.animation
-        return render_frame(self.backdrop(t), self.individuals, self.library, t, fps=a.fps,
+        backdrop = self.backdrop(t)
+        if self.background.ndim == 3:  # a still picture: converted for every frame once
+            made = self._ready.get("still")
+            if made is None or made[0] is not self.background:
+                made = self._ready["still"] = (self.background, Backdrop.of(self.background))
+            backdrop = made[1]
+        return render_frame(backdrop, self.individuals, self.library, t, fps=a.fps,
                             blur_samples=a.blur, shutter=a.shutter)
 
     def loop_seconds(self, seconds: float, *, longest: float = 8.0, tol: float = 1e-3) -> float:

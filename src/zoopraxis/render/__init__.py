@@ -7,10 +7,10 @@ Conventions: pictures RGBA ``uint8`` indexed ``[row, col]``, backgrounds RGB flo
 """
 
 from zoopraxis.render._anchor import AnchorTrack
-from zoopraxis.render._animate import Individual, PoseLibrary, feet_y, render_frame
+from zoopraxis.render._animate import Backdrop, Individual, PoseLibrary, feet_y, render_frame
 from zoopraxis.render._feet import Feet, find_feet
 from zoopraxis.render._inpaint import exemplar_offsets, inpaint
 from zoopraxis.render._trajectory import Trajectory
 
-__all__ = ["AnchorTrack", "Feet", "Individual", "PoseLibrary", "Trajectory", "exemplar_offsets", "feet_y",
+__all__ = ["AnchorTrack", "Backdrop", "Feet", "Individual", "PoseLibrary", "Trajectory", "exemplar_offsets", "feet_y",
            "find_feet", "inpaint", "render_frame"]

@@ -446,46 +446,80 @@ def feet_y(rgba: np.ndarray, transform: np.ndarray) -> float:
     return float(apply_affine(transform, box)[:, 1].max()) if len(box) else -np.inf
 
 
-def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray], box: np.ndarray | None = None,
+def _lay_area(box: np.ndarray, transforms: Sequence[np.ndarray], shape: tuple[int, int]) -> tuple[int, int, int, int] | None:
+    """The half-open box ``(x0, y0, x1, y1)`` of frame pixels a sprite can touch at any of
+    the transforms (canvas to frame), one pixel to spare each side, cut to the frame;
+    None when it misses the frame. ``box`` is the sprite's visible corners on the canvas."""
+    if not len(box):
+        return None
+    h, w = shape
+    corners = np.asarray(transforms)[:, :, :2] @ box.T + np.asarray(transforms)[:, :, 2:]  # (n, 2, 4)
+    x0, y0 = np.floor(corners.min((0, 2))).astype(int) - 1
+    x1, y1 = np.ceil(corners.max((0, 2))).astype(int) + 1
+    x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+    return None if x1 <= x0 or y1 <= y0 else (int(x0), int(y0), int(x1), int(y1))
+
+
+def _lay(frame: np.ndarray, sprite: np.ndarray, transforms: Sequence[np.ndarray], area: tuple[int, int, int, int],
          corner: tuple[int, int] = (0, 0)) -> None:
     """Lay a premultiplied float32 RGBA sprite over ``frame`` (opaque RGB float32 in 0-255,
-    in place), averaged over the transforms (one, or several for motion blur). The sprite
-    may be a box of the canvas whose top-left pixel is ``corner`` (``(x, y)``); ``box`` is
-    its visible corners on the canvas."""
-    h, w = frame.shape[:2]
-    if box is None:
-        box = _sprite_box(sprite)
-        box = box + corner if len(box) else box
-    if not len(box):
-        return
-    corners = np.vstack([apply_affine(m, box) for m in transforms])
-    x0, y0 = np.floor(corners.min(0)).astype(int) - 1
-    x1, y1 = np.ceil(corners.max(0)).astype(int) + 1
-    x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
-    if x1 <= x0 or y1 <= y0:
-        return
+    in place) on the frame pixels ``area`` (:func:`_lay_area`), averaged over the
+    transforms (one, or several for motion blur): each placement warped into a kept work
+    array, then summed and laid in one pass (:func:`zoopraxis.render._composite.over`).
+    The sprite may be a box of the canvas whose top-left pixel is ``corner`` (``(x, y)``)."""
     from zoopraxis.render._composite import over  # numba, imported when a frame is first laid
 
-    size = (y1 - y0, x1 - x0, 4)
-    acc, tmp = scratch("lay.acc", size), scratch("lay.tmp", size)  # kept: fresh ones cost page faults
+    x0, y0, x1, y1 = area
+    stack = scratch("lay.stack", (len(transforms), y1 - y0, x1 - x0, 4))  # kept: fresh ones cost page faults
     for k, m in enumerate(transforms):
         local = m.copy()
         local[:, 2] += m[:, :2] @ np.asarray(corner, float) - (x0, y0)
-        cv2.warpAffine(sprite, local, (x1 - x0, y1 - y0), dst=acc if k == 0 else tmp, flags=cv2.INTER_LINEAR,
+        cv2.warpAffine(sprite, local, (x1 - x0, y1 - y0), dst=stack[k], flags=cv2.INTER_LINEAR,
                        borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-        if k:
-            cv2.add(acc, tmp, dst=acc)
-    over(frame, acc, (x0, y0), 1.0 / len(transforms))
+    over(frame, stack, (x0, y0), 1.0 / len(transforms))
 
 
-def render_frame(background: np.ndarray, individuals: Sequence[Individual], library: PoseLibrary, t: float, *,
-                 fps: float = 25.0, blur_samples: int = 1, shutter: float = 0.5) -> np.ndarray:
+@dataclass(frozen=True)
+class Backdrop:
+    """A background made ready for frames once: its levels in 0-255 (float32) and those
+    rounded to ``uint8``, the frame wherever no sprite lands.
+
+    Attributes
+    ----------
+    levels : (H, W, 3) float32
+        RGB in 0-255, indexed ``[row, col]``.
+    rgb8 : (H, W, 3) uint8
+        ``levels`` rounded and saturated.
+    """
+
+    levels: np.ndarray
+    rgb8: np.ndarray
+
+    @classmethod
+    def of(cls, background: np.ndarray) -> "Backdrop":
+        """The backdrop of an RGB float picture in [0, 1].
+
+        Parameters
+        ----------
+        background : (H, W, 3) float array
+            Indexed ``[row, col]``.
+        """
+        levels = np.multiply(np.asarray(background, np.float32), 255.0, dtype=np.float32)
+        return cls(levels, cv2.convertScaleAbs(levels))
+
+
+def render_frame(background: np.ndarray | Backdrop, individuals: Sequence[Individual], library: PoseLibrary,
+                 t: float, *, fps: float = 25.0, blur_samples: int = 1, shutter: float = 0.5) -> np.ndarray:
     """One frame at time ``t``: RGB ``uint8`` the size of ``background``.
+
+    Only the frame pixels a sprite can touch are composited (in float32, from the
+    backdrop's levels); the others are the backdrop's ``uint8`` rounding, the same bytes.
 
     Parameters
     ----------
-    background : (H, W, 3) float32 in [0, 1]
-        The picture with the animals removed (inpainted) or any backdrop.
+    background : (H, W, 3) float32 in [0, 1], or Backdrop
+        The picture with the animals removed (inpainted) or any backdrop; a
+        :class:`Backdrop` made once for many frames saves converting it each frame.
     individuals : sequence of Individual
     library : PoseLibrary
     fps : float
@@ -498,8 +532,8 @@ def render_frame(background: np.ndarray, individuals: Sequence[Individual], libr
     if blur_samples < 1 or not 0 <= shutter <= 1 or fps <= 0:
         raise ConfigError(f"render: expected blur_samples >= 1, shutter in [0, 1] and fps > 0, "
                           f"got {blur_samples}, {shutter}, {fps}")
-    bg = np.asarray(background, np.float32)
-    frame = np.multiply(bg, 255.0, out=scratch("frame", bg.shape))  # opaque: RGB is enough
+    backdrop = background if isinstance(background, Backdrop) else Backdrop.of(background)
+    shape = backdrop.levels.shape
     laid = []
     for i, ind in enumerate(individuals):
         a, b, s = ind.pose_at(t)
@@ -512,7 +546,16 @@ def render_frame(background: np.ndarray, individuals: Sequence[Individual], libr
         box = _sprite_box(sprite)
         box = box + corner if len(box) else box  # on the canvas
         depth = float(apply_affine(transforms[len(transforms) // 2], box)[:, 1].max()) if len(box) else -np.inf
-        laid.append((depth, sprite, transforms, box, corner))
-    for _, sprite, transforms, box, corner in sorted(laid, key=lambda item: item[0]):
-        _lay(frame, sprite, transforms, box, corner)
-    return cv2.convertScaleAbs(frame)  # rounds and saturates
+        area = _lay_area(box, transforms, shape[:2])
+        if area is not None:
+            laid.append((depth, sprite, transforms, area, corner))
+    laid.sort(key=lambda item: item[0])
+    frame = scratch("frame", shape)  # opaque: RGB is enough; only the areas laid are read
+    for *_, (x0, y0, x1, y1), _ in laid:
+        frame[y0:y1, x0:x1] = backdrop.levels[y0:y1, x0:x1]
+    for _, sprite, transforms, area, corner in laid:
+        _lay(frame, sprite, transforms, area, corner)
+    out = backdrop.rgb8.copy()
+    for *_, (x0, y0, x1, y1), _ in laid:
+        out[y0:y1, x0:x1] = cv2.convertScaleAbs(frame[y0:y1, x0:x1])  # rounds and saturates
+    return out
