@@ -5,7 +5,9 @@ paper: 0.76 s on a GPU); issue 19, at most 3 ms. Beside ours in the same run: th
 ``Morph.at`` (float64 splines, whole-picture maps and resamplings; its in-between compared
 with ours level by level) and one ``cv2.remap`` of one 500x500 RGBA float32 picture (the floor).
 ``Morph.at_box`` is the in-between on the box it covers, into a kept work array, as the
-renderer takes it: ``at`` adds a new whole picture, whose fresh memory costs page faults. References in the same run, on the same control points (100
+renderer takes it: ``at`` adds a new whole picture, whose fresh memory costs page faults; beside it main's
+``at_box`` before the one-pass box loops (``frame_reference.main_at_box``: the reach box and
+visible boxes in numpy, the maps copied before ``cv2.remap``). References in the same run, on the same control points (100
 outline pairs plus the 8 frame anchors, warped toward the halfway points and blended 1:1 in
 premultiplied colour): ``skimage.transform.ThinPlateSplineTransform`` with
 ``skimage.transform.warp`` (bilinear), and OpenCV contrib's
@@ -75,6 +77,8 @@ def run() -> dict:
     cv2.setNumThreads(1)
     from skimage.transform import ThinPlateSplineTransform, warp
 
+    from frame_reference import main_at_box
+
     from zoopraxis.warp import (Morph, frame_anchors, outline_pairs, premultiply, spline_maps, unpremultiply,
                                 warp_picture)
 
@@ -118,6 +122,9 @@ def run() -> dict:
         return cv2.remap(ours._a, xy, None, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
     ref = ours.at(0.5)
+    (mine, corner), (theirs, their_corner) = ours.at_box(0.5), main_at_box(ours, 0.5)
+    assert corner == their_corner and mine.shape == theirs.shape
+    box_diff = np.abs(mine - theirs)  # premultiplied float32 levels
     former = former_inbetween()
     rows = {"ours (Morph.at, grid 8)": {"s": _time(lambda: ours.at(0.5)), "iou_vs_ours": 1.0,
                                         "mean_diff": 0.0, "max_diff": 0},
@@ -125,6 +132,8 @@ def run() -> dict:
                                             "mean_diff": None, "max_diff": None},
             "ours, Morph.at_box (its box)": {"s": _time(lambda: ours.at_box(0.5, work="bench")), "iou_vs_ours": None,
                                              "mean_diff": None, "max_diff": None},
+            "main's Morph.at_box (numpy)": {"s": _time(lambda: main_at_box(ours, 0.5)), "iou_vs_ours": None,
+                                            "mean_diff": float(box_diff.mean()), "max_diff": float(box_diff.max())},
             "former Morph.at (float64)": {"s": _time(former_inbetween), "iou_vs_ours": _iou(former, ref),
                                           "mean_diff": float(np.abs(former.astype(int) - ref.astype(int)).mean()),
                                           "max_diff": int(np.abs(former.astype(int) - ref.astype(int)).max())},

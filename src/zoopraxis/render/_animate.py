@@ -397,7 +397,8 @@ class Individual:
             d = self.offset + np.asarray(self.anchor.distance(np.maximum(u, 0.0))) * self.anchor.scale(base)
         else:
             d = self.offset + self.speed * (ts + self.start)
-        shift = self.trajectory.position(d) - self.trajectory.position(self.offset)
+        at = self.trajectory.position(np.append(d, self.offset))  # one look-up for the times and the rest
+        shift = at[:-1] - at[-1]
         if self.follow:
             angle = self.trajectory.heading(d) - self.trajectory.heading(self.offset)
             pivot = self.trajectory.position(self.offset)

@@ -143,12 +143,16 @@ class ThinPlateSpline:
                 i, j = close[0]
                 raise ConfigError(f"thin-plate spline: control points {i} and {j} coincide at "
                                   f"{src[i].tolist()}; remove one or fit with smoothing > 0")
-        K = tps_kernel(d2) + smoothing * np.eye(n)
-        P = np.hstack([np.ones((n, 1)), src])
         L = np.zeros((n + 3, n + 3))
-        L[:n, :n] = K
-        L[:n, n:] = P
-        L[n:, :n] = P.T
+        K = L[:n, :n]  # tps_kernel(d2) + smoothing I, written in place
+        np.maximum(d2, 1e-300, out=K)
+        np.log(K, out=K)
+        K *= d2
+        K *= 0.5
+        L.ravel()[: n * (n + 4) : n + 4] += smoothing  # K's diagonal (L is C-contiguous: a view)
+        L[:n, n] = 1.0
+        L[:n, n + 1 :] = src
+        L[n:, :n] = L[:n, n:].T
         rhs = np.zeros((n + 3, dst.shape[1]))
         rhs[:n] = dst
         try:
