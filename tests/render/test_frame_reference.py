@@ -134,3 +134,60 @@ def test_blur_transforms_at_once_are_the_one_at_a_time_maps():
         ref = [_reference_transform(ind, float(t)) for t in times]
         assert np.allclose(ind.transforms_at(times), ref, atol=1e-9)
         assert np.allclose(ind.transform_at(0.7), ref[2], atol=1e-9)
+
+
+def test_a_stack_laid_by_over_equals_cv2_add_then_over():
+    from zoopraxis.render._composite import over
+
+    rng = np.random.default_rng(3)
+    stack = (rng.random((5, 12, 17, 4)) * 60).astype(np.float32)
+    stack[:, :4] = 0  # fully transparent rows: left as they are
+    stack[..., :3] = np.minimum(stack[..., :3], stack[..., 3:])  # premultiplied
+    base = (rng.random((30, 40, 3)) * 255).astype(np.float32)
+    summed = stack[0].copy()
+    for s in stack[1:]:
+        cv2.add(summed, s, dst=summed)  # the renderer's former accumulation
+    one, many = base.copy(), base.copy()
+    over(one, summed, (9, 7), 0.2)
+    over(many, stack, (9, 7), 0.2)
+    assert np.array_equal(one, many)
+    a = summed[..., 3:] * np.float32(0.2) / 255
+    expect = base[7:19, 9:26] * (1 - a) + summed[..., :3] * np.float32(0.2)
+    assert np.abs(many[7:19, 9:26] - expect).max() < 1e-3  # the over formula itself
+    assert np.array_equal(many[:7], base[:7]) and np.array_equal(many[7:11, 9:26], base[7:11, 9:26])
+
+
+def test_backdrop_made_once_gives_the_same_frames_and_the_rest_is_its_rounding():
+    from zoopraxis.render import Backdrop
+
+    lib, herd = _library(), _herd()
+    yy, xx = np.mgrid[:220, :320]
+    bg = np.dstack([xx / 320, yy / 220, 0.5 + 0 * xx]).astype(np.float32)
+    ready = Backdrop.of(bg)
+    assert ready.levels.dtype == np.float32 and np.array_equal(ready.levels, bg * np.float32(255))
+    assert np.array_equal(ready.rgb8, np.clip(np.round(bg * 255.0), 0, 255).astype(np.uint8))
+    for t in (0.0, 0.7, 1.3):
+        plain = render_frame(bg, herd, lib, t, blur_samples=3)
+        assert np.array_equal(render_frame(ready, herd, lib, t, blur_samples=3), plain)
+        empty = render_frame(ready, [], lib, t)
+        assert np.array_equal(empty, ready.rgb8) and empty is not ready.rgb8  # a copy: frames are the caller's
+        assert (plain != ready.rgb8).any()
+
+
+def test_a_scene_converts_its_still_background_once_and_never_reuses_another():
+    from dataclasses import replace
+    from pathlib import Path
+
+    from zoopraxis.io import Animation
+    from zoopraxis.project.render import Scene
+
+    lib, herd = _library(), _herd()[:3]
+    bg = np.full((220, 320, 3), 0.25, np.float32)
+    scene = Scene(bg, herd, lib, Animation(blur=3), Path("."))
+    first = scene.frame(0.4)
+    kept = scene._ready["still"][1]
+    assert np.array_equal(scene.frame(0.4), first) and scene._ready["still"][1] is kept
+    assert np.array_equal(first, render_frame(bg, herd, lib, 0.4, blur_samples=3))
+    other = replace(scene, background=np.full((220, 320, 3), 0.75, np.float32))
+    assert np.array_equal(other.frame(0.4), render_frame(other.background, herd, lib, 0.4, blur_samples=3))
+    assert not np.array_equal(other.frame(0.4), first)

@@ -108,3 +108,63 @@ def test_work_arrays_are_kept_by_name_and_grow():
     big = scratch("test.one", (100, 100))
     assert big.shape == (100, 100)
     assert scratch("test.one", (3,), np.float64).dtype == np.float64
+
+
+def _numpy_visible_box(picture):
+    """The visible box with numpy (main's implementation): the columns and rows with any alpha > 0."""
+    alpha = picture[..., 3] > 0
+    cols, rows = np.flatnonzero(alpha.any(0)), np.flatnonzero(alpha.any(1))
+    if not len(cols):
+        return 0, 0, 0, 0
+    return int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1
+
+
+def _numpy_reach_box(nodes, sources, shape, step):
+    """The reach box with numpy (main's implementation): every cell tested at once."""
+    h, w = shape
+    live = np.zeros((nodes[0].shape[0] - 1, nodes[0].shape[1] - 1), bool)
+    for g, (bx0, by0, bx1, by1) in zip(nodes, sources):
+        if bx1 <= bx0 or by1 <= by0:
+            continue
+        quads = np.stack([g[:-1, :-1], g[:-1, 1:], g[1:, :-1], g[1:, 1:]])
+        lo, hi = quads.min(0), quads.max(0)
+        live |= (hi[..., 0] > bx0 - 2) & (lo[..., 0] < bx1 + 1) & (hi[..., 1] > by0 - 2) & (lo[..., 1] < by1 + 1)
+    if not live.any():
+        return 0, 0, 0, 0
+    ri, ci = np.flatnonzero(live.any(1)), np.flatnonzero(live.any(0))
+    half = (step - 1) / 2 - step
+    y0, y1 = int(np.floor(ri[0] * step + half)), int(np.ceil((ri[-1] + 1) * step + half)) + 1
+    x0, x1 = int(np.floor(ci[0] * step + half)), int(np.ceil((ci[-1] + 1) * step + half)) + 1
+    return max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_visible_box_matches_numpy_on_sparse_pictures(seed):
+    rng = np.random.default_rng(seed)
+    h, w = rng.integers(1, 40, 2)
+    pic = np.zeros((h, w, 4), np.uint8)
+    count = int(rng.integers(0, 6))
+    pic[rng.integers(0, h, count), rng.integers(0, w, count), 3] = rng.integers(1, 256, count)
+    pic[..., :3] = 200  # colour without alpha is not visible
+    for p in (pic, pic.astype(np.float32), pic.astype(np.float32)[h // 3 :, w // 4 :]):
+        assert visible_box(p) == _numpy_visible_box(p), (seed, p.shape)
+    full = np.full((h, w, 4), 9, np.float32)
+    assert visible_box(full) == (0, 0, w, h)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_reach_box_matches_numpy_on_random_maps(seed):
+    rng = np.random.default_rng(seed)
+    h, w, step = 57, 83, 8
+    rows, cols = len(grid_nodes(h, step)), len(grid_nodes(w, step))
+    gy, gx = np.meshgrid(grid_nodes(h, step), grid_nodes(w, step), indexing="ij")
+    base = np.dstack([gx, gy])
+    seen = set()
+    for scale in (1.0, 6.0, 40.0):  # smooth to wild maps
+        nodes = [(base + rng.normal(0, scale, (rows, cols, 2))).astype(np.float32) for _ in range(2)]
+        for sources in ([(20, 10, 40, 30)], [(0, 0, 0, 0), (60, 40, 83, 57)], [(5, 5, 6, 6), (30, 2, 31, 50)],
+                        [(0, 0, 0, 0)]):
+            got = reach_box(nodes[: len(sources)], sources, (h, w), step)
+            assert got == _numpy_reach_box(nodes[: len(sources)], sources, (h, w), step), (seed, scale, sources)
+            seen.add("empty" if got == (0, 0, 0, 0) else "whole" if got == (0, 0, w, h) else "cut")
+    assert {"empty", "cut"} <= seen  # the cases compared are not all alike
