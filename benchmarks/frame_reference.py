@@ -7,7 +7,9 @@ blended; each sprite is laid with numpy, its blur positions accumulated by ``cv2
 into its box of the frame.
 
 ``main_frame``: the frame as main made it with the box warps, before the one-pass loops (see
-there).
+there): main's frames on the demo herd to within 1 level. It calls this branch's spline fit
+and trajectory look-ups, which give main's floats a little faster, so its time is somewhat
+under main's own (time main's checkout for that).
 """
 
 import cv2
