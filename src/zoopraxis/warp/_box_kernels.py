@@ -9,7 +9,6 @@ Conventions: node grids and alpha planes are indexed ``[row, col]``; node values
 from __future__ import annotations
 
 import numba
-import numpy as np
 
 
 @numba.njit(cache=True, nogil=True)
