@@ -122,3 +122,34 @@ def test_ordered_correspondences_keep_contour_order():
     assert (steps <= 80 // 8 + 1).all() and steps.sum() == 80  # monotone around the outline once
     cyclic = correspondences(da, db, pairing="cyclic")
     assert pairs.mean_cost <= cyclic.mean_cost + 1e-12
+
+
+def _roots_before_minima(descs, trim=0.3):
+    """Eq. 1 as the batched matrix first computed it: every distance's square root taken
+    before the minima (the reference for the same bits)."""
+    from zoopraxis.shape._matching import _padded, _trimmed_mean
+
+    f, _, valid, _ = _padded(descs, np.float64, True)
+    n, m, nb = f.shape
+    sq = (f * f).sum(-1)
+    out = np.empty((n, n))
+    for k in range(n):
+        g = (f[k] @ f.reshape(n * m, nb).T).reshape(1, m, n, m)
+        d = np.sqrt(np.maximum(sq[k, :, None, None] + sq[None, None] - 2.0 * g, 0.0))
+        d_rows = np.where(valid[None, None], d, np.inf)
+        d_cols = np.where(valid[k][None, :, None, None], d, np.inf)
+        out[k] = (_trimmed_mean(d_rows.min(axis=3), valid[k][None, :, None], 1, trim)
+                  + _trimmed_mean(d_cols.min(axis=1), valid[None], 2, trim))
+    out = 0.5 * (out + out.T)
+    np.fill_diagonal(out, 0.0)
+    return out
+
+
+@pytest.mark.parametrize("sizes", [(60,) * 7, (50, 55, 60, 65, 70, 52, 58)])
+def test_matrix_bits_unchanged_by_roots_after_minima(sizes):
+    # the square root is monotone, so taking it after the minima gives the same bits: the
+    # orders annealed from these distances cannot move by round-off (issue 19)
+    descs = [describe(build_shape(_blob(s, n=n))) for s, n in enumerate(sizes)]
+    got, ref = distance_matrix(descs), _roots_before_minima(descs)
+    assert np.array_equal(got, ref), np.abs(got - ref).max()
+    assert not np.allclose(ref, 0)  # a real matrix, not all zeros on both sides

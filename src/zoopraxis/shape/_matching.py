@@ -210,6 +210,12 @@ def _padded(
     return feats, labels, labels >= 0, names
 
 
+def _root(d2: np.ndarray) -> np.ndarray:
+    """Distances from squared distances that round-off may have taken below zero (in place)."""
+    np.maximum(d2, 0.0, out=d2)
+    return np.sqrt(d2, out=d2)
+
+
 def distance_matrix(
     descriptors: Sequence[Descriptor],
     targets: Sequence[Descriptor] | None = None,
@@ -284,15 +290,18 @@ def distance_matrix(
     sq_q = (fq * fq).sum(-1)
     sq_t = (ft * ft).sum(-1)
     flat_t = ft.reshape(nt * mt, nb)
+    # 2 f (exact: a power of two) so that the product is 2 <f, h> as it comes, bit for bit
+    fq2 = 2.0 * fq
     out = np.empty((nq, nt), dtype=np.float64)
     block = max(1, int(max_block_bytes // (m * nt * mt * np.dtype(dtype).itemsize * 3)))
     for k0 in range(0, nq, block):
         k1 = min(nq, k0 + block)
         bk = k1 - k0
-        g = (fq[k0:k1].reshape(bk * m, nb) @ flat_t.T).reshape(bk, m, nt, mt)
-        d2 = sq_q[k0:k1, :, None, None] + sq_t[None, None, :, :] - 2.0 * g
-        np.maximum(d2, 0.0, out=d2)
-        d = np.sqrt(d2, out=d2)
+        g2 = (fq2[k0:k1].reshape(bk * m, nb) @ flat_t.T).reshape(bk, m, nt, mt)
+        d = sq_q[k0:k1, :, None, None] + sq_t[None, None, :, :]
+        d -= g2  # the squared distances |f|^2 + |h|^2 - 2 <f, h>; their square roots come after
+        # the minima: sqrt(max(x, 0)) is monotone, so it commutes with min exactly, and is
+        # then taken of m * nt values instead of m * nt * mt (the same bits, in a third of the time)
         row_d = d  # for min over target points j
         col_d = d  # for min over query points i
         if labelled:
@@ -311,8 +320,8 @@ def distance_matrix(
         if padded:
             row_d = np.where(vt[None, None, :, :], row_d, np.inf)
             col_d = np.where(vq[k0:k1, :, None, None], col_d, np.inf)
-        row_min = row_d.min(axis=3)  # (bk, m, nt)
-        col_min = col_d.min(axis=1)  # (bk, nt, mt)
+        row_min = _root(row_d.min(axis=3))  # (bk, m, nt)
+        col_min = _root(col_d.min(axis=1))  # (bk, nt, mt)
         row_term = _trimmed_mean(row_min, vq[k0:k1, :, None] if padded else None, 1, trim)
         col_term = _trimmed_mean(col_min, vt[None, :, :] if padded else None, 2, trim)
         out[k0:k1] = row_term + col_term
