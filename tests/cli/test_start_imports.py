@@ -50,3 +50,14 @@ def test_order_imports_only_what_ordering_needs(tmp_path):
     # what it does need is there (the check sees imports), the rest is not
     assert got == {"rc": 0, "loaded": ["zoopraxis.cycle", "zoopraxis.shape"]}
     assert len(json.loads((tmp_path / "motion.json").read_text())["order"]) >= 3
+
+
+def test_order_of_a_missing_folder_answers_without_numba(tmp_path):
+    # the kernels start loading only once there are masks to order: a wrong path is answered
+    # at once, without waiting for numba in the background
+    code = ("import json, sys\nfrom zoopraxis.cli.main import main\nrc = main(sys.argv[1:])\n"
+            "print(json.dumps({'rc': rc, 'numba': 'numba' in sys.modules}))")
+    out = subprocess.run([sys.executable, "-c", code, "order", str(tmp_path / "missing")], capture_output=True,
+                         text=True, timeout=300, env={**os.environ, "PYTHONPATH": str(SRC)})
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == {"rc": 2, "numba": False}
+    assert "not a folder" in out.stderr and len(out.stderr.strip().splitlines()) == 1

@@ -12,7 +12,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from zoopraxis.cycle._energy import LAMBDA1, LAMBDA2, Energy, path_energy
-from zoopraxis.cycle._kernels import anneal_kernel, exact_kernel, polish_kernel
 from zoopraxis.errors import ConfigError
 
 #: Largest graph (inlier nodes) the exact search accepts.
@@ -203,6 +202,8 @@ def anneal_path(
     ----------
     Xu et al. 2008, Appendix A.
     """
+    from zoopraxis.cycle._kernels import anneal_kernel, polish_kernel  # here: numba's import is the start-up's
+
     dn, optional, scale = _prepare(distances, a, b, nodes, scale)
     pool = np.concatenate([[a, b], optional]).astype(np.int64)
     rng = np.random.default_rng(seed)
@@ -271,6 +272,8 @@ def exact_path(
     ConfigError
         More than :data:`EXACT_MAX_NODES` nodes, or the errors of :func:`anneal_path`.
     """
+    from zoopraxis.cycle._kernels import exact_kernel
+
     dn, optional, scale = _prepare(distances, a, b, nodes, scale)
     if len(optional) + 2 > EXACT_MAX_NODES:
         raise ConfigError(
