@@ -145,11 +145,37 @@ def _roots_before_minima(descs, trim=0.3):
     return out
 
 
+@pytest.mark.parametrize("block_bytes", [4 * 2**20, 1])  # one block; one snapshot a block, pairs mirrored
 @pytest.mark.parametrize("sizes", [(60,) * 7, (50, 55, 60, 65, 70, 52, 58)])
-def test_matrix_bits_unchanged_by_roots_after_minima(sizes):
-    # the square root is monotone, so taking it after the minima gives the same bits: the
-    # orders annealed from these distances cannot move by round-off (issue 19)
+def test_matrix_bits_unchanged_by_roots_after_minima_and_mirroring(sizes, block_bytes):
+    # the square root is monotone, so taking it after the minima gives the same bits, and so
+    # does taking a pair's minima from the other side: the orders annealed from these
+    # distances cannot move by round-off (issue 19)
     descs = [describe(build_shape(_blob(s, n=n))) for s, n in enumerate(sizes)]
-    got, ref = distance_matrix(descs), _roots_before_minima(descs)
+    got, ref = distance_matrix(descs, max_block_bytes=block_bytes), _roots_before_minima(descs)
     assert np.array_equal(got, ref), np.abs(got - ref).max()
     assert not np.allclose(ref, 0)  # a real matrix, not all zeros on both sides
+
+
+def test_mirrored_pairs_with_labels_are_the_same_bits(monkeypatch):
+    import zoopraxis.shape._matching as matching
+
+    shapes = []
+    for s in range(6):
+        xy = _blob(s, n=50 + 5 * s)
+        aux = [AuxiliaryContour("left", xy[[3, 20]] * 0.9 + 5)] if s % 2 else []
+        if s == 4:
+            aux.append(AuxiliaryContour("right", xy[[30, 40]] * 0.9 + 5))
+        shapes.append(describe(build_shape(xy, aux)))
+    seen = []
+    root = matching._root
+    monkeypatch.setattr(matching, "_root", lambda d2: seen.append(d2.shape) or root(d2))
+    mirrored = distance_matrix(shapes, max_block_bytes=1)
+    m = max(len(d.histograms) for d in shapes)  # points, padded to the most
+    assert (1, m, 2) in seen and (1, m, 6) in seen  # the fifth snapshot compared with itself and the last only
+    monkeypatch.setattr(matching, "_MIRROR_BYTES", 0)  # every pair compared from both sides
+    full = distance_matrix(shapes, max_block_bytes=1)
+    assert np.array_equal(mirrored, full) and np.array_equal(mirrored, distance_matrix(shapes))
+    ref = np.array([[snapshot_distance(a, b) for b in shapes] for a in shapes])
+    np.fill_diagonal(ref, 0)
+    assert np.allclose(mirrored, ref, atol=1e-9)

@@ -107,6 +107,9 @@ DEFAULT_METRIC = "hellinger"
 #: Default share of each shape's best-matched points left out of the Eq. 1 means.
 DEFAULT_TRIM = 0.3
 
+#: Memory for the minima that one set's distance matrix keeps to compare each pair once.
+_MIRROR_BYTES = 2**28
+
 
 def _trimmed_mean(values: np.ndarray, valid: np.ndarray | None, axis: int, trim: float) -> np.ndarray:
     """Mean along ``axis`` of the valid values, the lowest ``floor(trim * count)`` left out."""
@@ -229,7 +232,10 @@ def distance_matrix(
 
     The ``"hellinger"`` and ``"euclidean"`` metrics are computed for many pairs at once from
     one Gram matrix per block of queries, without a Python loop over pairs or points;
-    ``"chi2"`` loops over pairs.
+    ``"chi2"`` loops over pairs. For one set (``targets`` None) with more than two blocks,
+    each pair is compared once from the third block on and its minima are read from both
+    sides, when the matrix product allows it bit for bit (checked on the second block);
+    the result is the same matrix to the last bit either way.
 
     Parameters
     ----------
@@ -242,7 +248,8 @@ def distance_matrix(
     dtype : type, keyword-only
         Float type of the batched computation (float32 halves the memory).
     max_block_bytes : int, keyword-only
-        Memory for one block of queries.
+        Memory for one block of queries (the minima kept for one set add
+        ``2 n^2 m`` floats for ``m`` points a shape, when that is at most 256 MiB).
 
     Returns
     -------
@@ -292,39 +299,72 @@ def distance_matrix(
     flat_t = ft.reshape(nt * mt, nb)
     # 2 f (exact: a power of two) so that the product is 2 <f, h> as it comes, bit for bit
     fq2 = 2.0 * fq
-    out = np.empty((nq, nt), dtype=np.float64)
-    block = max(1, int(max_block_bytes // (m * nt * mt * np.dtype(dtype).itemsize * 3)))
-    for k0 in range(0, nq, block):
-        k1 = min(nq, k0 + block)
-        bk = k1 - k0
-        g2 = (fq2[k0:k1].reshape(bk * m, nb) @ flat_t.T).reshape(bk, m, nt, mt)
-        d = sq_q[k0:k1, :, None, None] + sq_t[None, None, :, :]
-        d -= g2  # the squared distances |f|^2 + |h|^2 - 2 <f, h>; their square roots come after
-        # the minima: sqrt(max(x, 0)) is monotone, so it commutes with min exactly, and is
-        # then taken of m * nt values instead of m * nt * mt (the same bits, in a third of the time)
+
+    def minima(k0: int, k1: int, t0: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Row and column minima of queries k0:k1 against targets t0:, and their product."""
+        bk, n = k1 - k0, nt - t0
+        g2 = fq2[k0:k1].reshape(bk * m, nb) @ flat_t[t0 * mt:].T
+        d = sq_q[k0:k1, :, None, None] + sq_t[None, None, t0:, :]
+        d -= g2.reshape(bk, m, n, mt)  # the squared distances |f|^2 + |h|^2 - 2 <f, h>; the square
+        # roots come after the minima: sqrt(max(x, 0)) is monotone, so it commutes with min
+        # exactly, and is then taken of m * nt values instead of m * nt * mt (the same bits)
         row_d = d  # for min over target points j
         col_d = d  # for min over query points i
         if labelled:
-            lab_q = lq[k0:k1, :, None, None]
-            lab_t = lt[None, None, :, :]
-            same_lab = lab_q == lab_t
+            same_lab = lq[k0:k1, :, None, None] == lt[None, None, t0:, :]
             # a query label the target lacks matches anything, and vice versa
             q_lonely = ~np.take_along_axis(
-                pres_t[None, :, :], np.maximum(lq[k0:k1], 0)[:, None, :], axis=2
+                pres_t[None, t0:, :], np.maximum(lq[k0:k1], 0)[:, None, :], axis=2
             ).transpose(0, 2, 1)[:, :, :, None]
             t_lonely = ~np.take_along_axis(
-                pres_q[k0:k1, None, :], np.maximum(lt, 0)[None, :, :], axis=2
+                pres_q[k0:k1, None, :], np.maximum(lt[t0:], 0)[None, :, :], axis=2
             )[:, None, :, :]
             row_d = np.where(same_lab | q_lonely, d, np.inf)
             col_d = np.where(same_lab | t_lonely, d, np.inf)
         if padded:
-            row_d = np.where(vt[None, None, :, :], row_d, np.inf)
+            row_d = np.where(vt[None, None, t0:, :], row_d, np.inf)
             col_d = np.where(vq[k0:k1, :, None, None], col_d, np.inf)
-        row_min = _root(row_d.min(axis=3))  # (bk, m, nt)
-        col_min = _root(col_d.min(axis=1))  # (bk, nt, mt)
-        row_term = _trimmed_mean(row_min, vq[k0:k1, :, None] if padded else None, 1, trim)
-        col_term = _trimmed_mean(col_min, vt[None, :, :] if padded else None, 2, trim)
-        out[k0:k1] = row_term + col_term
+        return _root(row_d.min(axis=3)), _root(col_d.min(axis=1)), g2  # (bk, m, n), (bk, n, mt)
+
+    def terms(k0: int, k1: int, row_min: np.ndarray, col_min: np.ndarray) -> np.ndarray:
+        return (_trimmed_mean(row_min, vq[k0:k1, :, None] if padded else None, 1, trim)
+                + _trimmed_mean(col_min, vt[None, :, :] if padded else None, 2, trim))
+
+    out = np.empty((nq, nt), dtype=np.float64)
+    block = max(1, int(max_block_bytes // (m * nt * mt * np.dtype(dtype).itemsize * 3)))
+    blocks = [(k0, min(nq, k0 + block)) for k0 in range(0, nq, block)]
+    # One set: the pairs of a block with the blocks before it are those blocks' pairs seen
+    # from the other side, so from the third block on only the targets from the block's own
+    # first snapshot are compared, and the minima of the rest are the earlier blocks' column
+    # and row minima, transposed. That gives the same bits as comparing every pair only if
+    # the matrix product is the same bits whichever side a point is on and wherever its
+    # block starts (it is, on this machine's OpenBLAS): the second block, compared with
+    # every target, checks it against the first and against its own half product, and
+    # every block is compared in full if it fails.
+    mirror = same and len(blocks) > 2 and 2 * nq * nt * m * np.dtype(dtype).itemsize <= _MIRROR_BYTES
+    if not mirror:
+        for k0, k1 in blocks:
+            row_min, col_min, _ = minima(k0, k1, 0)
+            out[k0:k1] = terms(k0, k1, row_min, col_min)
+    else:
+        rows = np.empty((nq, m, nt), dtype=fq.dtype)  # rows[k, i, l]: min over l's points j
+        cols = np.empty((nq, nt, mt), dtype=fq.dtype)  # cols[k, l, j]: min over k's points i
+        (a0, a1), (b0, b1) = blocks[0], blocks[1]
+        for index, (k0, k1) in enumerate(blocks):
+            t0 = k0 if index >= 2 and mirror else 0
+            row_min, col_min, g2 = minima(k0, k1, t0)
+            if index == 0:
+                first = g2[:, b0 * mt : b1 * mt]  # block 0 against block 1's targets
+            elif index == 1:
+                half = fq2[k0:k1].reshape(-1, nb) @ flat_t[k0 * mt:].T
+                mirror = bool(np.array_equal(g2[:, k0 * mt:], half) and np.array_equal(g2[:, : a1 * mt], first.T))
+                del first, half
+            rows[k0:k1, :, t0:] = row_min
+            cols[k0:k1, t0:] = col_min
+            if t0:
+                rows[k0:k1, :, :t0] = cols[:t0, k0:k1].transpose(1, 2, 0)
+                cols[k0:k1, :t0] = rows[:t0, :, k0:k1].transpose(2, 0, 1)
+            out[k0:k1] = terms(k0, k1, rows[k0:k1], cols[k0:k1])
     if same:
         out = 0.5 * (out + out.T)  # exact in theory; removes float round-off asymmetry
         np.fill_diagonal(out, 0.0)
