@@ -189,7 +189,10 @@ def label_pieces(mask: np.ndarray, *, connectivity: int = 8) -> tuple[np.ndarray
     if connectivity not in (8, 4):
         raise ConfigError(f"connectivity: expected 8 or 4, got {connectivity!r}")
     m = np.ascontiguousarray(np.asarray(mask, dtype=bool), dtype=np.uint8)
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=connectivity, ltype=cv2.CV_32S)
+    # Grana's block-based scan (SAUF for 4-connectivity): the pieces are renumbered below,
+    # so the algorithm does not show, and it takes 0.4 ms for a 480x270 mask instead of 1 ms
+    count, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(m, connectivity, cv2.CV_32S,
+                                                                            cv2.CCL_GRANA)
     count -= 1
     if count > 1:  # renumber by first pixel: the top row of each piece, then its first column there
         top = stats[1:, cv2.CC_STAT_TOP]
