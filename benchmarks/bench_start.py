@@ -6,12 +6,9 @@ Measured, each beside its reference in this run:
   imports, reading, ordering, writing ``motion.json``), median of a loop of runs (hyperfine is
   not installed: a loop of ``subprocess.run``), wall and CPU (user + system) seconds;
   references: the inference alone (contours + shape contexts + distances +
-  ``order_snapshots``) on the same masks in this process, a process that only imports NumPy
-  (the floor any command pays), and, for N = 30 and 100, the same command with numba's
-  import and the kernels' loading left to the first annealing call instead of the
-  background thread (:func:`zoopraxis.cycle.preload_kernels`) that overlaps them with the
-  reading and comparing (the thread needs a free core: on a loaded machine its wall time
-  is the CPU time);
+  ``order_snapshots``) on the same masks in this process, and a process that only imports
+  NumPy (the floor any command pays); on a loaded machine the CPU seconds say more than
+  the wall seconds;
 - ``zoopraxis --help``, whole process;
 - the first kernel call in a fresh process after ``python -m zoopraxis.warm`` (``make setup``),
   with what numba compiled there (nothing, when the warm-up covered it); reference: the same
@@ -46,20 +43,10 @@ DAVIS = REPO.parent / "shared" / "data" / "davis"
 SEQUENCES = ("camel", "elephant", "goat", "bear")
 SIZES = (10, 30, 100, 300)
 REPEATS = {10: 5, 30: 5, 100: 3, 300: 1}
-#: Sizes also run without the preload thread (the reference for it).
-NO_PRELOAD_SIZES = (30, 100)
 TARGETS = {30: 1.0, 100: 2.5}  # issue 19, whole process
 DEMO_TARGET_S = 20.0
 DEMO_BEFORE_S = "30-36"  # issue 19, this machine, before this work
 FLOOR_LABEL = 'ref: python -c "import numpy"'
-#: ``zoopraxis order`` with the kernels loaded by the first annealing call, not in the background.
-_NO_PRELOAD = (
-    "import sys\n"
-    "import zoopraxis.project.order as order\n"
-    "order.preload_kernels = lambda: None\n"
-    "from zoopraxis.cli.main import main\n"
-    "sys.exit(main(sys.argv[1:]))\n"
-)
 
 _FIRST_CALL = r"""
 import json, time
@@ -97,24 +84,22 @@ def _children_cpu_s() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _process_runs(argvs: dict[str, list[str]], repeats: int) -> dict[str, tuple[list[float], list[float]]]:
-    """Wall and CPU seconds of ``repeats`` whole processes of each command, the commands
-    taking turns (so that a change of load falls on all of them), after one round not
+def _process_runs(argv: list[str], repeats: int) -> tuple[list[float], list[float]]:
+    """Wall and CPU (user + system) seconds of ``repeats`` whole processes, after one not
     counted (the page cache) unless only one is asked for."""
-    runs = {name: ([], []) for name in argvs}
+    walls, cpus = [], []
     for k in range(repeats + (repeats > 1)):
-        for name, argv in argvs.items():
-            c0, t0 = _children_cpu_s(), time.perf_counter()
-            subprocess.run(argv, check=True, capture_output=True, env=_env(), timeout=900)
-            if k or repeats == 1:
-                runs[name][0].append(time.perf_counter() - t0)
-                runs[name][1].append(_children_cpu_s() - c0)
-    return runs
+        c0, t0 = _children_cpu_s(), time.perf_counter()
+        subprocess.run(argv, check=True, capture_output=True, env=_env(), timeout=900)
+        if k or repeats == 1:
+            walls.append(time.perf_counter() - t0)
+            cpus.append(_children_cpu_s() - c0)
+    return walls, cpus
 
 
 def _process_s(argv: list[str], repeats: int) -> list[float]:
     """Wall seconds of ``repeats`` whole processes (see :func:`_process_runs`)."""
-    return _process_runs({"": argv}, repeats)[""][0]
+    return _process_runs(argv, repeats)[0]
 
 
 def _child(code: str, *args, **env) -> dict:
@@ -176,17 +161,10 @@ def run() -> dict:
             files = _mask_files(n)
             for p in files:  # ids unique across sequences
                 (folder / "masks" / f"{p.parent.parent.name}-{p.stem}.png").symlink_to(p)
-            args = ["order", str(folder), "--json", str(folder / "m.json")]
-            argvs = {"preload": [py, "-m", "zoopraxis", *args]}
-            if n in NO_PRELOAD_SIZES:
-                argvs["no_preload"] = [py, "-c", _NO_PRELOAD, *args]
-            runs = _process_runs(argvs, REPEATS[n])
-            walls, cpus = runs["preload"]
+            argv = [py, "-m", "zoopraxis", "order", str(folder), "--json", str(folder / "m.json")]
+            walls, cpus = _process_runs(argv, REPEATS[n])
             order[n] = {"process_s": statistics.median(walls), "runs_s": [round(t, 3) for t in walls],
                         "cpu_s": statistics.median(cpus), "inference_s": _inference_s(files, REPEATS[n])}
-            if "no_preload" in runs:
-                order[n]["no_preload_s"] = statistics.median(runs["no_preload"][0])
-                order[n]["no_preload_cpu_s"] = statistics.median(runs["no_preload"][1])
         with tempfile.TemporaryDirectory() as cache:
             cold = _child(_FIRST_CALL, NUMBA_CACHE_DIR=cache)
         warm = _child(_FIRST_CALL)
@@ -196,8 +174,7 @@ def run() -> dict:
         "benchmark": NAME,
         "load_before": [round(x, 2) for x in load],
         "load_after": [round(x, 2) for x in os.getloadavg()],
-        "how": "a loop of subprocess.run, median; the commands of one size in turn, one round first not counted "
-               "(hyperfine is not installed)",
+        "how": "a loop of subprocess.run, median; one run first not counted (hyperfine is not installed)",
         "floor_import_numpy_s": statistics.median(floor),
         "help_s": statistics.median(help_),
         "order": {str(n): v for n, v in order.items()},
@@ -218,16 +195,13 @@ def table(r: dict) -> str:
         "Whole processes, one thread (" + r["how"] + ")",
         f"load average before {r['load_before']}, after {r['load_after']}",
         "",
-        f"{'':<44}{'process s':>10}{'CPU s':>8}{'inference s':>13}{'process - inference':>21}",
-        f"{FLOOR_LABEL:<44}{r['floor_import_numpy_s']:>10.3f}",
-        f"{'zoopraxis --help':<44}{r['help_s']:>10.3f}",
+        f"{'':<36}{'process s':>10}{'CPU s':>8}{'inference s':>13}{'process - inference':>21}",
+        f"{FLOOR_LABEL:<36}{r['floor_import_numpy_s']:>10.3f}",
+        f"{'zoopraxis --help':<36}{r['help_s']:>10.3f}",
     ]
     for n, v in r["order"].items():
-        lines.append(f"{'zoopraxis order, N = ' + n:<44}{v['process_s']:>10.3f}{v.get('cpu_s', float('nan')):>8.3f}"
+        lines.append(f"{'zoopraxis order, N = ' + n:<36}{v['process_s']:>10.3f}{v.get('cpu_s', float('nan')):>8.3f}"
                      f"{v['inference_s']:>13.3f}{v['process_s'] - v['inference_s']:>21.3f}")
-        if "no_preload_s" in v:
-            lines.append(f"{'  ref: kernels loaded by the first call':<44}{v['no_preload_s']:>10.3f}"
-                         f"{v['no_preload_cpu_s']:>8.3f}")
     e = r["exponent"]
     lines.append(f"fitted t ~ N^k: process k = {e['process']:.2f}, inference k = {e['inference']:.2f}")
     for n, t in r["targets"].items():

@@ -53,8 +53,7 @@ def test_order_imports_only_what_ordering_needs(tmp_path):
 
 
 def test_order_of_a_missing_folder_answers_without_numba(tmp_path):
-    # the kernels start loading only once there are masks to order: a wrong path is answered
-    # at once, without waiting for numba in the background
+    # numba comes with the first search, so a wrong path is answered without importing it
     code = ("import json, sys\nfrom zoopraxis.cli.main import main\nrc = main(sys.argv[1:])\n"
             "print(json.dumps({'rc': rc, 'numba': 'numba' in sys.modules}))")
     out = subprocess.run([sys.executable, "-c", code, "order", str(tmp_path / "missing")], capture_output=True,

@@ -11,7 +11,6 @@ from zoopraxis.cycle._energy import Energy, path_energy
 from zoopraxis.cycle._fill import FILL_FACTOR, fill_gaps
 from zoopraxis.cycle._graph import extremal_pair, find_outliers
 from zoopraxis.cycle._order import MotionCycle, OrderConfig, order_snapshots
-from zoopraxis.cycle._preload import preload_kernels
 from zoopraxis.cycle._search import (
     DEFAULT_SCHEDULE,
     EXACT_MAX_NODES,
@@ -44,7 +43,6 @@ __all__ = [
     "motion_sequence",
     "order_snapshots",
     "path_energy",
-    "preload_kernels",
     "random_order",
     "shortest_path_order",
     "spanning_tree",

@@ -19,7 +19,7 @@ from collections.abc import Collection, Mapping, Sequence
 
 import numpy as np
 
-from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots, preload_kernels
+from zoopraxis.cycle import PAPER_SCHEDULE, MotionCycle, OrderConfig, order_snapshots
 from zoopraxis.errors import SnapshotSetError
 from zoopraxis.io import MotionFile, SnapshotSequence, is_project, list_mask_files, read_mask
 from zoopraxis.project.fingerprints import order_inputs
@@ -205,9 +205,7 @@ def order_folder(
 
     For a project (``project.json``), the snapshots that are not excluded take part, with
     the project's auxiliary contours, one-animal flags and border share, and ``cycle`` and
-    ``seed`` default to the project's. Once the masks are found, the annealing kernels start
-    loading in a background thread (:func:`zoopraxis.cycle.preload_kernels`) while the masks
-    are read and compared.
+    ``seed`` default to the project's.
 
     Parameters
     ----------
@@ -227,7 +225,6 @@ def order_folder(
     if isinstance(source, ProjectFolder) or is_project(source):
         folder = ProjectFolder.of(source)
         project = folder.project
-        preload_kernels()  # numba's part, on the other core while the masks are read and compared
         masks, names = project_masks(folder)
         options = project_options(folder, options)
         result = order_masks(masks, names=names, cycle=cycle or project.cycle,
@@ -236,7 +233,6 @@ def order_folder(
     cycle = cycle or "auto"
     seed = 0 if seed is None else seed
     paths = list_mask_files(source)
-    preload_kernels()
     masks = {sid: read_mask(p) for sid, p in paths.items()}
     result = order_masks(masks, names={k: str(p) for k, p in paths.items()}, cycle=cycle, seed=seed,
                          **options)
