@@ -202,7 +202,7 @@ def anneal_path(
     ----------
     Xu et al. 2008, Appendix A.
     """
-    from zoopraxis.cycle._kernels import anneal_kernel, polish_kernel  # here: numba's import is the start-up's
+    from zoopraxis.cycle._kernels import anneal_kernel, polish_kernel  # numba comes with the first search
 
     dn, optional, scale = _prepare(distances, a, b, nodes, scale)
     pool = np.concatenate([[a, b], optional]).astype(np.int64)

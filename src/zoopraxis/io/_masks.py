@@ -189,8 +189,9 @@ def label_pieces(mask: np.ndarray, *, connectivity: int = 8) -> tuple[np.ndarray
     if connectivity not in (8, 4):
         raise ConfigError(f"connectivity: expected 8 or 4, got {connectivity!r}")
     m = np.ascontiguousarray(np.asarray(mask, dtype=bool), dtype=np.uint8)
-    # Grana's block-based scan (SAUF for 4-connectivity): the pieces are renumbered below,
-    # so the algorithm does not show, and it takes 0.4 ms for a 480x270 mask instead of 1 ms
+    # Grana's block-based scan (SAUF for 4-connectivity): the pieces are renumbered below, so
+    # the algorithm does not show; on one OpenCV thread it takes 0.4 ms for a 480x270 mask
+    # instead of 1 ms (with more threads OpenCV's parallel scan takes about 1 ms of CPU either way)
     count, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(m, connectivity, cv2.CV_32S,
                                                                             cv2.CCL_GRANA)
     count -= 1
