@@ -4,9 +4,11 @@ Measured, each beside its reference in this run:
 
 - ``zoopraxis order`` of N DAVIS masks (N = 10, 30, 100, 300), the whole process (start,
   imports, reading, ordering, writing ``motion.json``), median of a loop of runs (hyperfine is
-  not installed: a loop of ``subprocess.run``); reference: the inference alone
-  (contours + shape contexts + distances + ``order_snapshots``) on the same masks in this
-  process, and a process that only imports NumPy (the floor any command pays);
+  not installed: a loop of ``subprocess.run``), wall and CPU (user + system) seconds;
+  references: the inference alone (contours + shape contexts + distances +
+  ``order_snapshots``) on the same masks in this process, and a process that only imports
+  NumPy (the floor any command pays); on a loaded machine the CPU seconds say more than
+  the wall seconds;
 - ``zoopraxis --help``, whole process;
 - the first kernel call in a fresh process after ``python -m zoopraxis.warm`` (``make setup``),
   with what numba compiled there (nothing, when the warm-up covered it); reference: the same
@@ -24,6 +26,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
     os.environ.setdefault(_var, "1")
 
 import json  # noqa: E402
+import resource  # noqa: E402
 import statistics  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
@@ -76,16 +79,27 @@ def _env(**extra) -> dict:
     return {**os.environ, "PYTHONPATH": str(REPO / "src"), **extra}
 
 
-def _process_s(argv: list[str], repeats: int) -> list[float]:
-    """Wall seconds of ``repeats`` whole processes, after one not counted (the page cache)
-    unless only one is asked for."""
-    times = []
+def _children_cpu_s() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _process_runs(argv: list[str], repeats: int) -> tuple[list[float], list[float]]:
+    """Wall and CPU (user + system) seconds of ``repeats`` whole processes, after one not
+    counted (the page cache) unless only one is asked for."""
+    walls, cpus = [], []
     for k in range(repeats + (repeats > 1)):
-        t0 = time.perf_counter()
+        c0, t0 = _children_cpu_s(), time.perf_counter()
         subprocess.run(argv, check=True, capture_output=True, env=_env(), timeout=900)
         if k or repeats == 1:
-            times.append(time.perf_counter() - t0)
-    return times
+            walls.append(time.perf_counter() - t0)
+            cpus.append(_children_cpu_s() - c0)
+    return walls, cpus
+
+
+def _process_s(argv: list[str], repeats: int) -> list[float]:
+    """Wall seconds of ``repeats`` whole processes (see :func:`_process_runs`)."""
+    return _process_runs(argv, repeats)[0]
 
 
 def _child(code: str, *args, **env) -> dict:
@@ -142,10 +156,10 @@ def run() -> dict:
             files = _mask_files(n)
             for p in files:  # ids unique across sequences
                 (folder / "masks" / f"{p.parent.parent.name}-{p.stem}.png").symlink_to(p)
-            runs = _process_s([py, "-m", "zoopraxis", "order", str(folder), "--json", str(folder / "m.json")],
-                              REPEATS[n])
-            order[n] = {"process_s": statistics.median(runs), "runs_s": [round(t, 3) for t in runs],
-                        "inference_s": _inference_s(files, REPEATS[n])}
+            argv = [py, "-m", "zoopraxis", "order", str(folder), "--json", str(folder / "m.json")]
+            walls, cpus = _process_runs(argv, REPEATS[n])
+            order[n] = {"process_s": statistics.median(walls), "runs_s": [round(t, 3) for t in walls],
+                        "cpu_s": statistics.median(cpus), "inference_s": _inference_s(files, REPEATS[n])}
         with tempfile.TemporaryDirectory() as cache:
             cold = _child(_FIRST_CALL, NUMBA_CACHE_DIR=cache)
         warm = _child(_FIRST_CALL)
@@ -176,13 +190,13 @@ def table(r: dict) -> str:
         "Whole processes, one thread (" + r["how"] + ")",
         f"load average before {r['load_before']}, after {r['load_after']}",
         "",
-        f"{'':<36}{'process s':>10}{'inference s':>13}{'process - inference':>21}",
+        f"{'':<36}{'process s':>10}{'CPU s':>8}{'inference s':>13}{'process - inference':>21}",
         f"{FLOOR_LABEL:<36}{r['floor_import_numpy_s']:>10.3f}",
         f"{'zoopraxis --help':<36}{r['help_s']:>10.3f}",
     ]
     for n, v in r["order"].items():
-        lines.append(f"{'zoopraxis order, N = ' + n:<36}{v['process_s']:>10.3f}{v['inference_s']:>13.3f}"
-                     f"{v['process_s'] - v['inference_s']:>21.3f}")
+        lines.append(f"{'zoopraxis order, N = ' + n:<36}{v['process_s']:>10.3f}{v.get('cpu_s', float('nan')):>8.3f}"
+                     f"{v['inference_s']:>13.3f}{v['process_s'] - v['inference_s']:>21.3f}")
     e = r["exponent"]
     lines.append(f"fitted t ~ N^k: process k = {e['process']:.2f}, inference k = {e['inference']:.2f}")
     for n, t in r["targets"].items():
