@@ -237,5 +237,45 @@ def test_grabcut_start_is_among_the_starts(monkeypatch):
     rgb, disc = _scene()
     config = ex.ExtractConfig()
     assert _iou(extract(rgb, (62, 32, 158, 128), config=config).mask, disc) > 0.95
-    extract(rgb, (62, 32, 158, 128), config=ex.ExtractConfig(grabcut_start=False, refine_top=1))
-    assert seen == [len(config.starts) + 1, config.refine_top, len(config.starts)]
+    extract(rgb, (62, 32, 158, 128), config=ex.ExtractConfig(grabcut_start=False, refine_top=1, grabcut_full=0))
+    # the coarse starts; the refine_top best at full resolution and cv2.grabCut's own cut; then
+    # without GrabCut's starts a single cut at full resolution, nothing to choose
+    assert seen == [len(config.starts) + 1, config.refine_top + 1, len(config.starts)]
+
+
+def test_the_box_edge_is_background():
+    """The box's outer ``box_ring`` pixels are background in the box-only cut, and the rule
+    is one that could fail: a disc cut by the box's edge (a box drawn too tight) loses
+    that ring and nothing more."""
+    from zoopraxis.extract._cuts import box_ring
+    from zoopraxis.extract._extract import ExtractConfig
+
+    outside = np.ones((10, 12), bool)
+    outside[2:8, 3:10] = False
+    ring = box_ring(outside, 2)
+    assert ring.sum() == 6 * 7 - 2 * 3 and not ring[4:6, 5:8].any() and not (ring & outside).any()
+    assert not box_ring(outside, 0).any()
+    rgb, disc = _scene()
+    box = (62, 50, 158, 128)  # drawn too tight: its top edge cuts through the disc
+    cut = extract(rgb, box).mask
+    inner = np.zeros_like(disc)
+    w = ExtractConfig().box_ring
+    inner[50 + w : 129 - w, 62 + w : 159 - w] = True  # the box without its edge
+    assert not (cut & ~inner).any() and _iou(cut, disc & inner) > 0.95
+    assert (extract(rgb, box, config=ExtractConfig(box_ring=0)).mask & ~inner).any()  # without it, the edge is taken
+
+
+def test_the_box_edge_stops_the_ground_on_a_real_frame(data_dir):
+    """DAVIS elephant 00035 (a tuning frame of :data:`zoopraxis.extract.TUNED_ON`), the eval
+    protocol's box: without the box's edge held as background every cut takes the pale sand
+    behind the legs out to the box's bottom edge (measured box-only IoU 0.614 with
+    ``box_ring=0``, 0.799 with 2; plain cv2.grabCut 0.614)."""
+    from zoopraxis.eval.extract import padded_box
+    from zoopraxis.extract._extract import ExtractConfig
+
+    gt = read_mask(data_dir / "davis" / "elephant" / "masks" / "00035.png")
+    rgb = read_picture(data_dir / "davis" / "elephant" / "frames" / "00035.jpg").rgb
+    box = padded_box(gt)
+    held = _iou(extract(rgb, box).mask, gt)
+    loose = _iou(extract(rgb, box, config=ExtractConfig(box_ring=0)).mask, gt)
+    assert held > loose + 0.1 and held > 0.75, (held, loose)

@@ -146,6 +146,15 @@ def full_cut(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: n
     return (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
 
 
+def box_ring(outside: np.ndarray, width: int) -> np.ndarray:
+    """The pixels of the box within ``width`` pixels of its edge (the box is ``~outside``;
+    ``width <= 0``: none), as a mask of the grid of ``outside``."""
+    box = ~outside
+    if width <= 0:
+        return np.zeros(box.shape, bool)
+    return box & ~ndimage.binary_erosion(box, iterations=width, border_value=0)
+
+
 def box_only_cut(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outside: np.ndarray, runs: Sequence[Cut],
               config: "ExtractConfig") -> tuple[int, np.ndarray]:
     """The box-only result: the start it came from and its full-resolution mask.
@@ -153,11 +162,23 @@ def box_only_cut(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outsid
     The ``config.refine_top`` coarse cuts of the highest boundary contrast (:func:`cut_scores`
     on the coarse grid ``small``) are each brought to the full-resolution ``crop``: refined in
     a band around their boundary, then cut again by GrabCut over the whole box
-    (``config.full_iterations`` fits and cuts, its colour models from that result) and rid of
-    specks (:func:`keep_animal`). The one of the highest contrast at full resolution wins.
-    ``inside`` is the box on the coarse grid, ``outside`` its complement on the full one.
+    (``config.full_iterations`` fits and cuts, its colour models from that result) with the
+    box's own edge (its outer ``config.box_ring`` pixels, :func:`box_ring`) held as
+    background, and rid of specks (:func:`keep_animal`). With ``config.grabcut_full``,
+    ``cv2.grabCut`` over the whole box at full resolution (that many fits and cuts, OpenCV's
+    settings, the same edge held) is one more of them. The one of the highest contrast at full
+    resolution wins. ``inside`` is the box on the coarse grid, ``outside`` its complement on
+    the full one. The start returned is the index in ``runs`` of the coarse cut the winner
+    came from; for ``cv2.grabCut``'s cut, GrabCut's own start (the last of ``runs`` when
+    ``config.grabcut_start``, else the first chosen).
+
+    The box's edge is background because a box is drawn around the animal (GrabCut's
+    premise): the cuts otherwise run out to it over ground as pale as the animal (the sand
+    behind an elephant's legs, DAVIS elephant); held there, the ground's colour joins the
+    background model.
     """
     none = np.zeros(outside.shape, bool)
+    held = outside | box_ring(outside, config.box_ring)
     coarse = cut_scores(small, inside, runs, config.min_fill)
     if np.all(coarse == -np.inf):
         top = [int(np.argmax([r.mask.sum() for r in runs]))]
@@ -169,7 +190,12 @@ def box_only_cut(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outsid
         if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
             fg = band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
         if config.full_iterations and fg.any():
-            fg = full_cut(crop, fg, none, outside, config.full_iterations)
+            fg = full_cut(crop, fg, none, held, config.full_iterations)
         full.append(keep_animal(fg, none, none, least=config.min_piece))
+    starts = list(top)
+    if config.grabcut_full:
+        fg = full_cut(crop, ~held, none, held, config.grabcut_full)
+        full.append(keep_animal(fg, none, none, least=config.min_piece))
+        starts.append(len(runs) - 1 if config.grabcut_start else top[0])
     best = choose_cut(crop, ~outside, full, config.min_fill) if len(full) > 1 else 0
-    return top[best], full[best]
+    return starts[best], full[best]

@@ -75,8 +75,9 @@ TUNED_ON = ("bear", "camel", "elephant", "goat")
 #: The version of the extraction algorithm, part of the key of ``out/extract.json`` with the
 #: settings: raised when the same :class:`ExtractConfig` makes other masks than before
 #: (2: the box-only result cut again at full resolution; 3: holes the strokes' result
-#: encloses in the box-only background are left open).
-EXTRACT_VERSION = 3
+#: encloses in the box-only background are left open; 4: the box's edge held as background
+#: at full resolution, and cv2.grabCut's own cut of the whole box among those chosen from).
+EXTRACT_VERSION = 4
 #: GrabCut's own settings (``cv2.grabCut``): pairwise weight gamma per full-resolution pixel,
 #: colour-model fits and cuts, Gaussians of the foreground and the background models.
 GRABCUT_SMOOTHNESS = 50.0
@@ -169,6 +170,19 @@ class ExtractConfig:
         saves the band refinement of the others; five cost about 1 s more per snapshot than
         two); as implemented with 2: 0.754. The tie between 1 and 2 was broken for 2 (a
         second chance for the chooser); 3 iterations were not tried on these frames.
+    box_ring : int
+        The box's outer ``box_ring`` pixels are held as background in the full-resolution
+        cuts of the box-only pass (:func:`~zoopraxis.extract._cuts.box_ring`; 0: only the
+        outside of the box). On :data:`TUNED_ON` (every 10th frame from frame 5, box only,
+        from memoised candidates), with ``grabcut_full`` 0 / 5: 0 gave 0.753 / 0.759, 2 gave
+        0.765 / 0.770, 4 gave 0.769 / 0.779 (elephant 0.706 -> 0.771, plain ``cv2.grabCut``
+        0.741); wider rings were not tried (they eat into an animal in a box drawn tight, and
+        the protocol's box, padded by 10%, would reward them).
+    grabcut_full : int
+        ``cv2.grabCut``'s fits and cuts over the whole box at full resolution (OpenCV's
+        settings, in the colour space of the models, the box's edge held as with
+        ``box_ring``), one more cut the full-resolution chooser takes from (0: none); 5 is
+        what ``zoopraxis eval extract`` runs plain GrabCut with.
     colour : {"lab", "rgb"}
         Colour space of the colour models.
     brush : float
@@ -198,6 +212,8 @@ class ExtractConfig:
     band: int = 4
     refine_top: int = 2
     full_iterations: int = 2
+    box_ring: int = 4
+    grabcut_full: int = 5
     colour: str = "lab"
     brush: float = 4.0
     feather: int = 3
@@ -209,10 +225,11 @@ class ExtractConfig:
                 or self.refine_iterations < 0 or self.local_iterations < 0 or self.local_reach < 0
                 or self.local_min < 1 or self.local_smoothness < 0 or self.click_colour < 0 or not self.starts
                 or self.refine_top < 1 or self.full_iterations < 0
+                or self.box_ring < 0 or self.grabcut_full < 0
                 or any(len(st) != 2 or not 0 <= st[0] < 1 or st[1] < 0 for st in self.starts)):
             raise ConfigError(
                 "extract config: expected margin >= 0, coarse_side >= 16, iterations >= 1, "
-                "stroke_iterations >= 1, refine_iterations >= 0, refine_top >= 1, full_iterations >= 0, "
+                "stroke_iterations >= 1, refine_iterations >= 0, refine_top >= 1, full_iterations >= 0, box_ring >= 0, grabcut_full >= 0, "
                 "local_iterations >= 0, local_reach >= 0, "
                 "local_min >= 1, local_smoothness >= 0, click_colour >= 0 and starts of (leave_out in [0, 1), "
                 "smoothness >= 0)"
