@@ -265,6 +265,30 @@ def test_the_box_edge_is_background():
     assert (extract(rgb, box, config=ExtractConfig(box_ring=0)).mask & ~inner).any()  # without it, the edge is taken
 
 
+def test_a_box_drawn_tight_is_cut_again_without_its_edge():
+    """A small disc in a box 2 pixels around it (as tight as ``extract --auto`` proposes):
+    its edge holds so much of the disc's colour that the background model takes it and every
+    cut collapses; they are then cut again with only the outside of the box held (the same
+    mask as with ``box_ring=0``, the disc's rim in the box's edge kept). A larger disc in as
+    tight a box does not collapse and only loses its rim in the edge (measured radius 20:
+    IoU 0.955, 1.0 with ``box_ring=0``)."""
+    from zoopraxis.extract._cuts import box_ring
+    from zoopraxis.extract._extract import ExtractConfig
+
+    rng = np.random.default_rng(0)
+    rgb = np.clip(rng.normal([0.35, 0.5, 0.35], 0.06, (160, 220, 3)), 0, 1).astype(np.float32)
+    rr, cc = np.mgrid[:160, :220]
+    disc = (cc - 110) ** 2 + (rr - 80) ** 2 <= 12**2
+    rgb[disc] = np.clip(rng.normal([0.8, 0.2, 0.15], 0.05, (disc.sum(), 3)), 0, 1)
+    box = (96, 66, 124, 94)
+    mask = extract(rgb, box).mask
+    outside = np.ones(disc.shape, bool)
+    outside[66:95, 96:125] = False
+    assert _iou(mask, disc) > 0.95
+    assert (mask & box_ring(outside, ExtractConfig().box_ring)).any()  # the rim in the edge is kept
+    assert (mask == extract(rgb, box, config=ExtractConfig(box_ring=0)).mask).all()
+
+
 def test_the_box_edge_stops_the_ground_on_a_real_frame(data_dir):
     """DAVIS elephant 00035 (a tuning frame of :data:`zoopraxis.extract.TUNED_ON`), the eval
     protocol's box: without the box's edge held as background every cut takes the pale sand

@@ -170,7 +170,10 @@ def box_only_cut(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outsid
     resolution wins. ``inside`` is the box on the coarse grid, ``outside`` its complement on
     the full one. The start returned is the index in ``runs`` of the coarse cut the winner
     came from; for ``cv2.grabCut``'s cut, GrabCut's own start (the last of ``runs`` when
-    ``config.grabcut_start``, else the first chosen).
+    ``config.grabcut_start``, else the first chosen). Where every one of them fills less than
+    ``config.min_fill`` of the box (a box drawn tight, its edge the animal's colour: the
+    colour then joins the background model), they are cut again with only the outside of the
+    box held.
 
     The box's edge is background because a box is drawn around the animal (GrabCut's
     premise): the cuts otherwise run out to it over ground as pale as the animal (the sand
@@ -178,24 +181,26 @@ def box_only_cut(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outsid
     background model.
     """
     none = np.zeros(outside.shape, bool)
-    held = outside | box_ring(outside, config.box_ring)
     coarse = cut_scores(small, inside, runs, config.min_fill)
     if np.all(coarse == -np.inf):
         top = [int(np.argmax([r.mask.sum() for r in runs]))]
     else:
         top = [int(k) for k in np.argsort(-coarse, kind="stable")[: config.refine_top] if coarse[k] > -np.inf]
-    full = []
-    for k in top:
-        fg = to_grid(runs[k].mask, outside.shape) & ~outside
-        if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
-            fg = band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
-        if config.full_iterations and fg.any():
-            fg = full_cut(crop, fg, none, held, config.full_iterations)
-        full.append(keep_animal(fg, none, none, least=config.min_piece))
-    starts = list(top)
-    if config.grabcut_full:
-        fg = full_cut(crop, ~held, none, held, config.grabcut_full)
-        full.append(keep_animal(fg, none, none, least=config.min_piece))
-        starts.append(len(runs) - 1 if config.grabcut_start else top[0])
+    starts = list(top) + ([len(runs) - 1 if config.grabcut_start else top[0]] if config.grabcut_full else [])
+    least = config.min_fill * (~outside).sum()
+    for held in (outside | box_ring(outside, config.box_ring), outside):
+        full = []
+        for k in top:
+            fg = to_grid(runs[k].mask, outside.shape) & ~outside
+            if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
+                fg = band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
+            if config.full_iterations and fg.any():
+                fg = full_cut(crop, fg, none, held, config.full_iterations)
+            full.append(keep_animal(fg, none, none, least=config.min_piece))
+        if config.grabcut_full:
+            fg = full_cut(crop, ~held, none, held, config.grabcut_full)
+            full.append(keep_animal(fg, none, none, least=config.min_piece))
+        if not config.box_ring or any(m.sum() >= least for m in full):
+            break  # else a box drawn tight: its edge is the animal's colour, and every cut collapsed
     best = choose_cut(crop, ~outside, full, config.min_fill) if len(full) > 1 else 0
     return starts[best], full[best]
