@@ -1,8 +1,9 @@
 """The cuts of one box and the choice among them (Xu et al. section 3, GrabCut): the
 boundary contrast that scores a cut (:func:`cut_scores`, :func:`choose_cut`), GrabCut at full
 resolution over the whole box or in a band along a boundary (:func:`full_cut`,
-:func:`band_refine`), the pieces of the animal kept (:func:`keep_animal`), and the box-only
-result they make together (:func:`box_only_cut`). :func:`zoopraxis.extract.extract` runs them.
+:func:`band_refine`), the box's edge held as background (:func:`box_ring`), the pieces of
+the animal kept (:func:`keep_animal`), and the box-only result they make together
+(:func:`box_only_cut`). :func:`zoopraxis.extract.extract` runs them.
 
 Conventions: pictures are ``[row, col]``; masks ``bool`` of their grid.
 """

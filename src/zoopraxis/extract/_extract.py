@@ -11,10 +11,12 @@ then at full resolution. Beyond GrabCut:
   pixel); the two whose outlines follow the picture's edges best (the highest boundary
   contrast, :func:`~zoopraxis.extract._cuts.cut_scores`) are each refined along their boundary at full resolution and
   then cut again by GrabCut over the whole box at full resolution, its colour models started
-  from them, and of those two the one of the higher contrast at full resolution wins
-  (:func:`box_only_cut`): the coarse starts give robustness against the background GrabCut
-  takes from a loose box, the full-resolution cut the detail (legs, ears) the coarse copy
-  has no pixels for;
+  from them, the box's own edge (``box_ring`` pixels) held as background; with
+  ``cv2.grabCut``'s own cut of the box at full resolution as a third, the one of the highest
+  contrast at full resolution wins (:func:`box_only_cut`): the coarse starts give
+  robustness against the background GrabCut takes from a loose box, the full-resolution cut
+  the detail (legs, ears) the coarse copy has no pixels for, the held edge keeps the cut
+  from running out over ground as pale as the animal to the box's edge;
 - strokes edit the box-only result instead of restarting: the models start from it, and a
   single click claims the region around it that the box-only result got wrong, up to the
   picture's edges and only through colours like the click's own
@@ -39,7 +41,7 @@ then at full resolution. Beyond GrabCut:
   otherwise takes the ground between them).
 
 The box-only settings (the starts, GrabCut's start, the chooser, ``min_piece``,
-``refine_top``, ``full_iterations``) were chosen on four of the eight shared DAVIS sequences
+``refine_top``, ``full_iterations``, ``box_ring``, ``grabcut_full``) were chosen on four of the eight shared DAVIS sequences
 (:data:`TUNED_ON`), every 10th frame from frame 5; ``zoopraxis eval extract`` (every 10th
 frame from frame 0) reports the other four apart. The click settings (``click_shrink``,
 ``click_edges``, ``click_colour``, ``local_*``) were chosen earlier on all eight and are not
