@@ -293,7 +293,7 @@ def test_the_box_edge_stops_the_ground_on_a_real_frame(data_dir):
     """DAVIS elephant 00035 (a tuning frame of :data:`zoopraxis.extract.TUNED_ON`), the eval
     protocol's box: without the box's edge held as background every cut takes the pale sand
     behind the legs out to the box's bottom edge (measured box-only IoU 0.614 with
-    ``box_ring=0``, 0.799 with 2; plain cv2.grabCut 0.614)."""
+    ``box_ring=0``, 0.799 with 2, 0.802 with the default 4; plain cv2.grabCut 0.614)."""
     from zoopraxis.eval.extract import padded_box
     from zoopraxis.extract._extract import ExtractConfig
 

@@ -179,7 +179,11 @@ class ExtractConfig:
         from memoised candidates), with ``grabcut_full`` 0 / 5: 0 gave 0.753 / 0.759, 2 gave
         0.765 / 0.770, 4 gave 0.769 / 0.779 (elephant 0.706 -> 0.771, plain ``cv2.grabCut``
         0.741); wider rings were not tried (they eat into an animal in a box drawn tight, and
-        the protocol's box, padded by 10%, would reward them).
+        the protocol's box, padded by 10%, would reward them). In ``zoopraxis eval extract``
+        (every 10th frame from frame 0, all eight) 4 with ``grabcut_full`` 5 gave box only
+        0.763 (0.754 before; held out 0.766, 0.761), after 1 / 3 / 5 clicks 0.805 / 0.855 /
+        0.883 and NoC@85 3.56 (0.801 / 0.853 / 0.885 / 3.55), ahead of plain ``cv2.grabCut``
+        on every sequence (elephant 0.733 / 0.716, rhino 0.755 / 0.735).
     grabcut_full : int
         ``cv2.grabCut``'s fits and cuts over the whole box at full resolution (OpenCV's
         settings, in the colour space of the models, the box's edge held as with
