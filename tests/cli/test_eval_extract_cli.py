@@ -36,14 +36,15 @@ def test_cli_eval_extract(slice_dirs, tmp_path, capsys):
     assert seq["name"] == "bear" and [f["frame"] for f in seq["frames"]] == list(FRAMES["bear"])
     ours, grabcut = seq["summary"]["ours"], seq["summary"]["grabcut"]
     assert len(ours["iou"]) == len(grabcut["iou"]) == 6  # the box, then after each of 5 clicks
-    # measured on this frame: box 0.902 (cv2.grabCut 0.631), 0.939 after one click, 0.969 after
-    # three, 0.971 after five; the box alone reaches IoU 0.85 (NoC@85 0). Extraction version 3:
-    # box 0.837, 0.936 / 0.964 / 0.962 after 1 / 3 / 5 clicks, NoC@85 1
+    # measured on this frame (extraction version 5: the box reaches the picture's top edge,
+    # which is no edge of the box): box 0.837 (cv2.grabCut 0.631), 0.936 after one click,
+    # 0.964 after three, 0.962 after five, NoC@85 1 (version 4, which held the picture's edge
+    # as the box's: box 0.902, NoC@85 0)
     assert all(b >= a - 0.01 for a, b in zip(ours["iou"], ours["iou"][1:]))  # no click loses much
     assert ours["iou"][5] > ours["iou"][1] > ours["iou"][0] + 0.02
-    assert ours["iou"][0] > 0.88 and ours["iou"][0] > grabcut["iou"][0] + 0.15
+    assert ours["iou"][0] > 0.82 and ours["iou"][0] > grabcut["iou"][0] + 0.15
     assert ours["iou"][1] > 0.92 and ours["iou"][3] > 0.95
-    assert ours["noc85"] == 0 and grabcut["noc85"] > 1
+    assert ours["noc85"] <= 1 and grabcut["noc85"] > 1
     for m in ("ours", "grabcut"):  # the table prints the report's figures
         s = seq["summary"][m]
         for v in (s["iou"][0], s["iou"][1], s["iou"][3], s["iou"][5]):

@@ -265,6 +265,28 @@ def test_the_box_edge_is_background():
     assert (extract(rgb, box, config=ExtractConfig(box_ring=0)).mask & ~inner).any()  # without it, the edge is taken
 
 
+def test_the_picture_edge_is_no_box_edge():
+    """Where the box reaches the picture's edge, nothing is held there: an animal the frame
+    cuts (DAVIS bear 00030-00050, the example herd's brown-left at x = 0) keeps its pixels
+    at the edge, while the sides drawn inside the picture keep their ring."""
+    from zoopraxis.extract._cuts import box_ring
+
+    outside = np.ones((10, 12), bool)
+    outside[0:8, 0:10] = False  # the box reaches the grid's top and left borders
+    ring = box_ring(outside, 2)
+    assert not ring[:, 0:8][0:6].any()  # no ring along the top or the left
+    assert ring[0:8, 8:10].all() and ring[6:8, 0:10].all()  # the bottom and right ones stay
+    assert ring.sum() == 8 * 10 - 6 * 8
+    rng = np.random.default_rng(0)
+    rgb = np.clip(rng.normal([0.35, 0.5, 0.35], 0.06, (160, 220, 3)), 0, 1).astype(np.float32)
+    rr, cc = np.mgrid[:160, :220]
+    truth = (cc - 20) ** 2 + (rr - 80) ** 2 <= 40**2  # the frame's left edge cuts it
+    rgb[truth] = np.clip(rng.normal([0.8, 0.2, 0.15], 0.05, (truth.sum(), 3)), 0, 1)
+    cut = extract(rgb, (0, 28, 72, 132)).mask
+    assert cut[:, 0].sum() >= 0.9 * truth[:, 0].sum() > 0  # the column at the picture's edge kept
+    assert _iou(cut, truth) > 0.95
+
+
 def test_a_box_drawn_tight_is_cut_again_without_its_edge():
     """A small disc in a box 2 pixels around it (as tight as ``extract --auto`` proposes):
     its edge holds so much of the disc's colour that the background model takes it and every

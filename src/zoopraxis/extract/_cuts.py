@@ -148,12 +148,16 @@ def full_cut(crop: np.ndarray, fg: np.ndarray, fixed_fg: np.ndarray, fixed_bg: n
 
 
 def box_ring(outside: np.ndarray, width: int) -> np.ndarray:
-    """The pixels of the box within ``width`` pixels of its edge (the box is ``~outside``;
-    ``width <= 0``: none), as a mask of the grid of ``outside``."""
+    """The pixels of the box within ``width`` pixels of its drawn edges (the box is
+    ``~outside``; ``width <= 0``: none), as a mask of the grid of ``outside``.
+
+    Only the edges that have ``outside`` beyond them count: where the box reaches the
+    border of the grid (the crop stops at the picture's edge), the animal may go on past
+    the picture, and that side is no edge a user drew round it."""
     box = ~outside
     if width <= 0:
         return np.zeros(box.shape, bool)
-    return box & ~ndimage.binary_erosion(box, iterations=width, border_value=0)
+    return box & ~ndimage.binary_erosion(box, iterations=width, border_value=1)
 
 
 def box_only_cut(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outside: np.ndarray, runs: Sequence[Cut],

@@ -81,8 +81,9 @@ TUNED_ON = ("bear", "camel", "elephant", "goat")
 #: settings: raised when the same :class:`ExtractConfig` makes other masks than before
 #: (2: the box-only result cut again at full resolution; 3: holes the strokes' result
 #: encloses in the box-only background are left open; 4: the box's edge held as background
-#: at full resolution, and cv2.grabCut's own cut of the whole box among those chosen from).
-EXTRACT_VERSION = 4
+#: at full resolution, and cv2.grabCut's own cut of the whole box among those chosen from;
+#: 5: not where the box reaches the picture's edge).
+EXTRACT_VERSION = 5
 #: GrabCut's own settings (``cv2.grabCut``): pairwise weight gamma per full-resolution pixel,
 #: colour-model fits and cuts, Gaussians of the foreground and the background models.
 GRABCUT_SMOOTHNESS = 50.0
@@ -186,7 +187,12 @@ class ExtractConfig:
         (every 10th frame from frame 0, all eight) 4 with ``grabcut_full`` 5 gave box only
         0.763 (0.754 before; held out 0.766, 0.761), after 1 / 3 / 5 clicks 0.805 / 0.855 /
         0.883 and NoC@85 3.56 (0.801 / 0.853 / 0.885 / 3.55), ahead of plain ``cv2.grabCut``
-        on every sequence (elephant 0.733 / 0.716, rhino 0.755 / 0.735).
+        on every sequence (elephant 0.733 / 0.716, rhino 0.755 / 0.735). The sides of the
+        box on the picture's edge hold no ring (version 5: an animal the frame cuts keeps
+        its pixels there); that changed the five eval frames whose box reaches the edge
+        (bear 00030-00050 0.870 / 0.859 / 0.902 -> 0.812 / 0.832 / 0.837, mallard-fly
+        00040 and 00050 0.722 / 0.772 -> 0.719 / 0.946): box only 0.764, after 1 / 3 / 5
+        clicks 0.804 / 0.855 / 0.883, NoC@85 3.59.
     grabcut_full : int
         ``cv2.grabCut``'s fits and cuts over the whole box at full resolution (OpenCV's
         settings, in the colour space of the models, the box's edge held as with
