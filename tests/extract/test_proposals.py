@@ -10,9 +10,11 @@ from zoopraxis.extract import BackgroundModel, ProposalConfig, propose_boxes
 from zoopraxis.io import mask_box, read_mask, read_picture
 
 def _expected(mask, pad=0.02):
+    from zoopraxis.extract._proposals import MIN_PAD
+
     x0, y0, x1, y1 = mask_box(mask)
-    px = max(2, round(pad * (x1 - x0 + 1)))
-    py = max(2, round(pad * (y1 - y0 + 1)))
+    px = max(MIN_PAD, round(pad * (x1 - x0 + 1)))
+    py = max(MIN_PAD, round(pad * (y1 - y0 + 1)))
     return x0 - px, y0 - py, x1 + px, y1 + py
 
 
@@ -33,7 +35,7 @@ def test_uint8_input_and_a_disc_cut_by_the_border():
     rgb, masks = sky(1, discs=[(0, 120, 30, (0.2, 0.15, 0.1)), (200, 100, 20, (0.2, 0.15, 0.1))])
     props = propose_boxes((rgb * 255).astype(np.uint8))
     assert props[0].box[0] == 0 and props[1].box[0] == pytest.approx(_expected(masks[1])[0], abs=3)
-    assert props[0].box[2] == pytest.approx(30 + 2, abs=3)
+    assert props[0].box[2] == pytest.approx(30 + 6, abs=3)
 
 
 def test_fragments_merge_and_neighbours_do_not():
@@ -42,7 +44,9 @@ def test_fragments_merge_and_neighbours_do_not():
                            (200, 100, 20, (0.1, 0.1, 0.1))])
     props = propose_boxes(rgb)
     assert len(props) == 2
-    assert props[0].box[2] >= 130 and props[1].box[0] >= 176
+    from zoopraxis.extract._proposals import MIN_PAD
+
+    assert props[0].box[2] >= 130 and props[1].box[0] >= 180 - MIN_PAD - 1
 
 
 def test_thin_parts_stay_inside_the_box():

@@ -43,6 +43,13 @@ log = logging.getLogger(__name__)
 _TRIM = 0.975
 
 
+
+#: The least margin, in pixels, a proposal leaves round what it found: more than the box's
+#: edge that the box-only cut holds as background (``ExtractConfig.box_ring``, 4 pixels),
+#: so that the edge is ground, not the animal's rim (with 2 pixels, a disc of radius 25
+#: proposed on a sky lost its rim: IoU 0.967).
+MIN_PAD = 6
+
 @dataclass(frozen=True)
 class ProposalConfig:
     """Settings of :func:`propose_boxes`. Lengths are fractions of the picture's diagonal
@@ -94,7 +101,8 @@ class ProposalConfig:
         Above this share of the picture in the foreground, the background is not simple and
         nothing is proposed.
     pad : float
-        Margin added around each box, as a fraction of its side (at least 2 pixels).
+        Margin added around each box, as a fraction of its side (at least :data:`MIN_PAD`
+        pixels).
     max_side : int
         Pictures with a longer side are analysed on a scaled-down copy.
     seed : int
@@ -422,8 +430,8 @@ def propose_boxes(rgb: np.ndarray, *, config: ProposalConfig = ProposalConfig())
         # back to the picture's resolution: a working pixel covers [k / scale, (k + 1) / scale)
         fx0, fy0 = int(np.floor(x0 / scale)), int(np.floor(y0 / scale))
         fx1, fy1 = int(np.ceil((x1 + 1) / scale)) - 1, int(np.ceil((y1 + 1) / scale)) - 1
-        px = max(2, int(round(config.pad * (fx1 - fx0 + 1))))
-        py = max(2, int(round(config.pad * (fy1 - fy0 + 1))))
+        px = max(MIN_PAD, int(round(config.pad * (fx1 - fx0 + 1))))
+        py = max(MIN_PAD, int(round(config.pad * (fy1 - fy0 + 1))))
         box = (max(0, fx0 - px), max(0, fy0 - py), min(full_cols - 1, fx1 + px), min(full_rows - 1, fy1 + py))
         if not (box[0] < box[2] and box[1] < box[3]):
             continue
