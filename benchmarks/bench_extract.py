@@ -58,18 +58,24 @@ def _time_cpu(fn, repeats=REPEATS) -> dict:
     return {**out, "cpu_s": statistics.median(cpu[1:])}
 
 
-def _grabcut_crop(rgb, box, margin=0.5):
-    img = np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8)
+def grabcut_crop(rgb, box, margin=0.5) -> np.ndarray:
+    """``cv2.grabCut`` (5 iterations) on the padded crop the extraction sees (the box plus
+    ``margin`` of its size, clipped to the picture); the mask of the whole picture. ``rgb``
+    float in [0, 1] or uint8, ``[row, col]``; ``box`` ``(x0, y0, x1, y1)`` pixels."""
+    img = rgb if rgb.dtype == np.uint8 else np.clip(np.round(rgb * 255), 0, 255).astype(np.uint8)
     h, w = img.shape[:2]
     x0, y0, x1, y1 = (int(round(v)) for v in box)
     bw, bh = x1 - x0 + 1, y1 - y0 + 1
     cx0, cy0 = max(0, int(x0 - margin * bw)), max(0, int(y0 - margin * bh))
     cx1, cy1 = min(w, int(x1 + margin * bw) + 1), min(h, int(y1 + margin * bh) + 1)
-    crop = img[cy0:cy1, cx0:cx1]
-    lab = np.full(crop.shape[:2], cv2.GC_BGD, np.uint8)
+    lab = np.full((cy1 - cy0, cx1 - cx0), cv2.GC_BGD, np.uint8)
     lab[y0 - cy0 : y1 - cy0 + 1, x0 - cx0 : x1 - cx0 + 1] = cv2.GC_PR_FGD
     cv2.setRNGSeed(0)
-    cv2.grabCut(crop, lab, None, np.zeros((1, 65)), np.zeros((1, 65)), 5, cv2.GC_INIT_WITH_MASK)
+    cv2.grabCut(np.ascontiguousarray(img[cy0:cy1, cx0:cx1]), lab, None, np.zeros((1, 65)), np.zeros((1, 65)), 5,
+                cv2.GC_INIT_WITH_MASK)
+    out = np.zeros((h, w), bool)
+    out[cy0:cy1, cx0:cx1] = (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
+    return out
 
 
 def run() -> dict:
@@ -97,7 +103,7 @@ def run() -> dict:
                 "ours": _time(lambda: (CACHE.clear(), extract(rgb, box))),
                 "ours_one_click": _time(lambda: (CACHE.clear(), extract(rgb, box, bg=click))),
                 "stroke_given_state": _time_cpu(lambda: extract(rgb, box, bg=click), repeats=7),
-                "grabcut_crop": _time(lambda: _grabcut_crop(rgb, box)),
+                "grabcut_crop": _time(lambda: grabcut_crop(rgb, box)),
                 "grabcut_whole": _time(lambda: plain_grabcut(rgb, box), repeats=1),
             })
     sq = [r for r in rows if r["box"] == "200x200"]

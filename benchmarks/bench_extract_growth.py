@@ -27,6 +27,7 @@ from pathlib import Path  # noqa: E402
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 
+from bench_extract import grabcut_crop  # noqa: E402
 from timing import fitted_exponent  # noqa: E402
 
 NAME = "extract_growth"
@@ -55,23 +56,6 @@ def _scaled(rgb: np.ndarray, gt: np.ndarray, side: int):
     pic = cv2.resize(rgb, size, interpolation=cv2.INTER_AREA if f < 1 else cv2.INTER_LINEAR)
     mask = cv2.resize(gt.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST).astype(bool)
     return pic, mask, padded_box(mask)
-
-
-def _grabcut_crop(rgb8: np.ndarray, box, margin: float = 0.5) -> np.ndarray:
-    """``cv2.grabCut`` (5 iterations) on the padded crop ours sees; the mask of the picture."""
-    h, w = rgb8.shape[:2]
-    x0, y0, x1, y1 = (int(round(v)) for v in box)
-    bw, bh = x1 - x0 + 1, y1 - y0 + 1
-    cx0, cy0 = max(0, int(x0 - margin * bw)), max(0, int(y0 - margin * bh))
-    cx1, cy1 = min(w, int(x1 + margin * bw) + 1), min(h, int(y1 + margin * bh) + 1)
-    lab = np.full((cy1 - cy0, cx1 - cx0), cv2.GC_BGD, np.uint8)
-    lab[y0 - cy0 : y1 - cy0 + 1, x0 - cx0 : x1 - cx0 + 1] = cv2.GC_PR_FGD
-    cv2.setRNGSeed(0)
-    cv2.grabCut(np.ascontiguousarray(rgb8[cy0:cy1, cx0:cx1]), lab, None, np.zeros((1, 65)), np.zeros((1, 65)), 5,
-                cv2.GC_INIT_WITH_MASK)
-    out = np.zeros((h, w), bool)
-    out[cy0:cy1, cx0:cx1] = (lab == cv2.GC_FGD) | (lab == cv2.GC_PR_FGD)
-    return out
 
 
 def _timed(fn, repeats: int):
@@ -118,7 +102,7 @@ def run() -> dict:
             if k == 0:
                 _ours(extract, rgb, padded_box(gt))  # warm-up: the kernels and OpenCV's first calls
             ours_s, ours_cpu, ours = _timed(lambda: _ours(extract, pic, box), REPEATS[side])
-            cv_s, cv_cpu, cv = _timed(lambda: _grabcut_crop(pic8, box), REPEATS[side])
+            cv_s, cv_cpu, cv = _timed(lambda: grabcut_crop(pic8, box), REPEATS[side])
             rows.append({"picture": f"{seq}/{frame}", "side": side, "size": [pic.shape[1], pic.shape[0]],
                          "ours_s": ours_s, "grabcut_s": cv_s, "ours_cpu_s": ours_cpu, "grabcut_cpu_s": cv_cpu,
                          "ours_iou": _iou(ours, truth), "grabcut_iou": _iou(cv, truth)})

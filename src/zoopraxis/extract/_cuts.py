@@ -193,12 +193,15 @@ def box_only_cut(crop: np.ndarray, small: np.ndarray, inside: np.ndarray, outsid
         top = [int(k) for k in np.argsort(-coarse, kind="stable")[: config.refine_top] if coarse[k] > -np.inf]
     starts = list(top) + ([len(runs) - 1 if config.grabcut_start else top[0]] if config.grabcut_full else [])
     least = config.min_fill * (~outside).sum()
+    refined = []  # each chosen coarse cut at full resolution, refined along its boundary
+    for k in top:
+        fg = to_grid(runs[k].mask, outside.shape) & ~outside
+        if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
+            fg = band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
+        refined.append(fg)
     for held in (outside | box_ring(outside, config.box_ring), outside):
         full = []
-        for k in top:
-            fg = to_grid(runs[k].mask, outside.shape) & ~outside
-            if config.refine_iterations and fg.shape != runs[k].mask.shape and fg.any():
-                fg = band_refine(crop, fg, none, outside, config.band, config.refine_iterations)
+        for fg in refined:
             if config.full_iterations and fg.any():
                 fg = full_cut(crop, fg, none, held, config.full_iterations)
             full.append(keep_animal(fg, none, none, least=config.min_piece))

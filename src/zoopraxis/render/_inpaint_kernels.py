@@ -29,15 +29,21 @@ def _less(key, tick, a, b):
 
 
 @numba.njit(cache=True, nogil=True)
+def _swap(key, tick, item, pos, a, b):
+    """Exchange heap slots ``a`` and ``b``, keeping ``pos`` (an item's slot) in step."""
+    key[a], key[b] = key[b], key[a]
+    tick[a], tick[b] = tick[b], tick[a]
+    item[a], item[b] = item[b], item[a]
+    pos[item[a]] = a
+    pos[item[b]] = b
+
+
+@numba.njit(cache=True, nogil=True)
 def _sift_up(key, tick, item, pos, j):
     while j > 0:
         parent = (j - 1) >> 1
         if _less(key, tick, j, parent):
-            key[j], key[parent] = key[parent], key[j]
-            tick[j], tick[parent] = tick[parent], tick[j]
-            item[j], item[parent] = item[parent], item[j]
-            pos[item[j]] = j
-            pos[item[parent]] = parent
+            _swap(key, tick, item, pos, j, parent)
             j = parent
         else:
             break
@@ -52,11 +58,7 @@ def _sift_down(key, tick, item, pos, j, n):
         b = a + 1
         m = b if b < n and _less(key, tick, b, a) else a
         if _less(key, tick, m, j):
-            key[j], key[m] = key[m], key[j]
-            tick[j], tick[m] = tick[m], tick[j]
-            item[j], item[m] = item[m], item[j]
-            pos[item[j]] = j
-            pos[item[m]] = m
+            _swap(key, tick, item, pos, j, m)
             j = m
         else:
             break
